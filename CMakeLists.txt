@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(vibrochute VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(VIBROCHUTE_WERROR "Treat warnings as errors" ON)
+option(VIBROCHUTE_TESTS "Build the test suite" ON)
+
+# No FMA contraction: the same source gives the same trajectory bit for bit whatever -march is,
+# and the physics stays comparable with LAMMPS built without it.
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+if(VIBROCHUTE_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+
+# Version and git hash are regenerated at every build, so provenance never goes stale.
+set(VERSION_CPP ${CMAKE_BINARY_DIR}/generated/version.cpp)
+add_custom_target(vibrochute_version ALL
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${VERSION_CPP}
+          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${VERSION_CPP}
+  COMMENT "Stamping version and git hash")
+
+file(GLOB_RECURSE ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/engine/*.cpp)
+list(FILTER ENGINE_SOURCES EXCLUDE REGEX ".*/engine/cli/main\\.cpp$")
+list(FILTER ENGINE_SOURCES EXCLUDE REGEX ".*/engine/bench/.*")
+add_library(vibrochute_engine STATIC ${ENGINE_SOURCES} ${VERSION_CPP})
+add_dependencies(vibrochute_engine vibrochute_version)
+target_include_directories(vibrochute_engine PUBLIC ${CMAKE_SOURCE_DIR}/engine)
+target_include_directories(vibrochute_engine SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(vibrochute_engine PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus ${HDF5_C_LIBRARIES})
+
+add_executable(vibrochute engine/cli/main.cpp)
+target_link_libraries(vibrochute PRIVATE vibrochute_engine CLI11::CLI11)
+
+if(VIBROCHUTE_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,47 @@
+#include "app/progress.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+
+namespace vibrochute {
+
+std::string format_duration(double s) {
+  if (!std::isfinite(s) || s < 0) return "--:--";
+  const long total = std::lround(s);
+  char buf[32];
+  if (total >= 3600) std::snprintf(buf, sizeof buf, "%ldh%02ldm", total / 3600, (total / 60) % 60);
+  else std::snprintf(buf, sizeof buf, "%ldm%02lds", total / 60, total % 60);
+  return buf;
+}
+
+ProgressLine::ProgressLine(const std::string& label, double total, const std::string& mode)
+    : label_(label), total_(total), enabled_(mode == "on" || (mode == "auto" && isatty(STDERR_FILENO))),
+      start_(std::chrono::steady_clock::now()), last_(start_) {}
+
+ProgressLine::~ProgressLine() {
+  if (drawn_) std::fputc('\n', stderr);
+}
+
+void ProgressLine::update(double done, double steps_per_s, bool force) {
+  if (!enabled_) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (!force && std::chrono::duration<double>(now - last_).count() < 0.5) return;
+  last_ = now;
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  const double frac = total_ > 0 ? done / total_ : 1.0;
+  const double eta = frac > 0 ? elapsed * (1 - frac) / frac : NAN;
+  std::fprintf(stderr, "\r%s t = %.2f / %.2f [%5.1f%%]  %.0f steps/s  elapsed %s  ETA %s   ", label_.c_str(), done,
+               total_, 100 * frac, steps_per_s, format_duration(elapsed).c_str(), format_duration(eta).c_str());
+  std::fflush(stderr);
+  drawn_ = true;
+}
+
+void ProgressLine::finish(const std::string& summary) {
+  if (!enabled_) return;
+  std::fprintf(stderr, "\r%s %s\n", label_.c_str(), summary.c_str());
+  drawn_ = false;
+}
+
+}  // namespace vibrochute

@@ -1,0 +1,27 @@
+#pragma once
+// A one-line progress report on stderr (simulated time, speed, ETA), redrawn at most twice a second.
+#include <chrono>
+#include <string>
+
+namespace vibrochute {
+
+class ProgressLine {
+ public:
+  // mode: "auto" (only when stderr is a terminal), "on", "off".
+  ProgressLine(const std::string& label, double total, const std::string& mode);
+  ~ProgressLine();
+  void update(double done, double steps_per_s, bool force = false);
+  void finish(const std::string& summary);
+  bool enabled() const { return enabled_; }
+
+ private:
+  std::string label_;
+  double total_;
+  bool enabled_;
+  bool drawn_ = false;
+  std::chrono::steady_clock::time_point start_, last_;
+};
+
+std::string format_duration(double seconds);
+
+}  // namespace vibrochute

@@ -1,0 +1,30 @@
+#pragma once
+// `vibrochute run`: base, initial packing, the flow, observers, and the run file.
+#include <string>
+
+#include "scene/scene.hpp"
+
+namespace vibrochute {
+
+struct RunOptions {
+  std::string out = "run.h5";
+  std::string command_line;
+};
+
+struct RunSummary {
+  std::int64_t steps = 0;
+  double wall_seconds = 0;
+  double steps_per_second = 0;
+  double particle_steps_per_second = 0;
+  std::size_t n_flowing = 0, n_base = 0;
+  std::string kernel;
+};
+
+// Runs the scene and writes OUT (via OUT.partial, renamed when complete). Throws on error; a failed
+// run never leaves OUT behind.
+RunSummary run_scene(const Scene& scene, const RunOptions& options);
+
+// `vibrochute base`: builds the bumpy base and writes it.
+void build_base_file(const Scene& scene, const std::string& out, const std::string& command_line);
+
+}  // namespace vibrochute

@@ -1,0 +1,98 @@
+// vibrochute: DEM of granular flows over normally vibrated inclined bumpy bases.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+#include <numbers>
+
+#include "app/run.hpp"
+#include "io/version.hpp"
+#include "scene/scene.hpp"
+#include "scene/time_step.hpp"
+
+using namespace vibrochute;
+
+namespace {
+
+std::string joined(int argc, char** argv) {
+  std::string s;
+  for (int k = 0; k < argc; ++k) s += (k ? " " : "") + std::string(argv[k]);
+  return s;
+}
+
+void print_check(const Scene& s) {
+  const auto a = advise_time_step(s);
+  const double g = s.gravity.magnitude;
+  std::printf("scene check\n");
+  std::printf("  stiffest contact: two smallest grains, m_eff = %.6g m_d\n", a.m_eff_min);
+  std::printf("  collision time t_c = %.6g sqrt(d/g), restitution e = %.4f\n", a.collision_time, a.restitution);
+  std::printf("  dt = %.6g = t_c / %.1f\n", s.run.dt, a.collision_time / s.run.dt);
+  std::printf("  stability bound dt < %.6g (2/(sqrt(12) omega0)): %s\n", a.stability_limit,
+              s.run.dt < a.stability_limit ? "ok" : "REFUSED");
+  std::printf("  accuracy bound  dt < %.6g (t_c/50, Silbert et al. 2001): %s\n", a.accuracy_limit,
+              s.run.dt <= a.accuracy_limit ? "ok" : "warning");
+  if (s.vibrated()) {
+    const double w = s.omega(), A = s.vibration.amplitude;
+    std::printf("  vibration: A = %g d, f = %g f_g, base speed A omega = %.4g sqrt(gd), S = %.4g, Gamma = %.4g\n", A,
+                s.vibration.frequency, A * w, A * A * w * w / g, A * w * w / g);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"vibrochute: DEM of granular flows over normally vibrated inclined bases\n"
+               "Units: lengths in d, time in sqrt(d/g), frequency in f_g = sqrt(g/d), mass in m_d."};
+  app.set_version_flag("--version", std::string(engine_version()) + " (" + git_hash() + ")");
+  app.require_subcommand(1);
+
+  std::string scene_path, out;
+  std::vector<std::string> sets;
+
+  auto* run = app.add_subcommand("run", "Run the flow of a scene and write its HDF5 run file");
+  run->add_option("scene", scene_path, "scene file (TOML)")->required()->check(CLI::ExistingFile);
+  run->add_option("--set", sets, "override a scene key: --set key.path=value (repeatable)");
+  run->add_option("--out", out, "run file to write (default run.h5)")->default_val("run.h5");
+
+  auto* base = app.add_subcommand("base", "Build the bumpy base of a scene (pour, settle, slice) into HDF5");
+  base->add_option("scene", scene_path, "scene file (TOML)")->required()->check(CLI::ExistingFile);
+  base->add_option("--set", sets, "override a scene key: --set key.path=value (repeatable)");
+  base->add_option("--out", out, "base file to write (default base.h5)")->default_val("base.h5");
+
+  auto* check = app.add_subcommand("check", "Print the time-step advice and impact estimates of a scene");
+  check->add_option("scene", scene_path, "scene file (TOML)")->required()->check(CLI::ExistingFile);
+  check->add_option("--set", sets, "override a scene key: --set key.path=value (repeatable)");
+
+  auto* keys = app.add_subcommand("keys", "List every scene key with its type, default and meaning");
+  auto* show = app.add_subcommand("show", "Print the fully resolved scene (defaults, file, overrides) as TOML");
+  show->add_option("scene", scene_path, "scene file (TOML)")->required()->check(CLI::ExistingFile);
+  show->add_option("--set", sets, "override a scene key: --set key.path=value (repeatable)");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (keys->parsed()) {
+      std::cout << describe_keys();
+      return 0;
+    }
+    const Scene scene = load_scene(scene_path, sets);
+    if (show->parsed()) {
+      std::cout << to_toml(scene);
+    } else if (check->parsed()) {
+      print_check(scene);
+    } else if (base->parsed()) {
+      build_base_file(scene, out, joined(argc, argv));
+      std::fprintf(stderr, "wrote %s\n", out.c_str());
+    } else if (run->parsed()) {
+      const auto sum = run_scene(scene, RunOptions{out, joined(argc, argv)});
+      std::fprintf(stderr, "wrote %s: %zu flowing + %zu base grains, %lld steps, %.3g particle-steps/s (%s)\n",
+                   out.c_str(), sum.n_flowing, sum.n_base, static_cast<long long>(sum.steps),
+                   sum.particle_steps_per_second, sum.kernel.c_str());
+    }
+  } catch (const SceneError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,34 @@
+#include "core/grains.hpp"
+
+#include <algorithm>
+
+namespace vibrochute {
+
+void Grains::resize(std::size_t n) {
+  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius, &mass,
+                  &inv_mass, &pair_inv_mass, &inv_inertia, &z_rest})
+    v->resize(n, 0.0);
+  id.resize(n, 0);
+}
+
+std::size_t Grains::add(double px, double py, double pz, double r, double m, std::int64_t grain_id) {
+  const std::size_t i = size();
+  resize(i + 1);
+  x[i] = px;
+  y[i] = py;
+  z[i] = pz;
+  z_rest[i] = pz;
+  radius[i] = r;
+  mass[i] = m;
+  inv_mass[i] = 1.0 / m;
+  pair_inv_mass[i] = 1.0 / m;
+  inv_inertia[i] = 1.0 / (0.4 * m * r * r);
+  id[i] = grain_id;
+  return i;
+}
+
+void Grains::zero_forces() {
+  for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz}) std::fill(v->begin(), v->end(), 0.0);
+}
+
+}  // namespace vibrochute

@@ -1,0 +1,43 @@
+#pragma once
+// Verlet list with skin, built from columns of cells in x-y (periodic) with grains sorted by z in
+// each column: the z extent is never assumed, so a grain thrown 100 d high costs nothing and is
+// never lost. Rebuilt when any grain has moved more than skin/2 since the last build (HOOMD's rule).
+#include <cstddef>
+#include <vector>
+
+#include "core/box.hpp"
+#include "core/grains.hpp"
+#include "neighbor/pair_list.hpp"
+
+namespace vibrochute {
+
+class NeighborList {
+ public:
+  // `reach` is the largest contact distance r_i + r_j of any pair.
+  NeighborList(const Box& box, double reach, double skin);
+
+  bool needs_rebuild(const Grains& g) const;
+  // Wraps positions into the box, rebuilds the pairs, carries every contact's history by grain id.
+  void build(Grains& g);
+
+  PairList& pairs() { return pairs_; }
+  const PairList& pairs() const { return pairs_; }
+  std::size_t builds() const { return builds_; }
+  double skin() const { return skin_; }
+
+ private:
+  Box box_;
+  double reach_, skin_;
+  int nx_, ny_;
+  PairList pairs_, old_;
+  std::vector<double> x0_, y0_, z0_;
+  std::vector<std::uint32_t> order_;   // grains sorted by (column, z)
+  std::vector<std::uint32_t> start_;   // column c holds order_[start_[c] .. start_[c+1])
+  std::vector<double> zsorted_;
+  std::size_t builds_ = 0;
+};
+
+// Every pair (i < j, not both base) closer than r_i + r_j + skin, by testing all pairs: the oracle.
+PairList brute_force_pairs(const Grains& g, const Box& box, double skin);
+
+}  // namespace vibrochute

@@ -1,0 +1,20 @@
+#pragma once
+// Candidate contact pairs (i < j by slot) with their periodic image shift and, next to them, the
+// tangential spring of the contact history, so the force loop streams through one structure.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace vibrochute {
+
+struct PairList {
+  std::vector<std::uint32_t> i, j;
+  std::vector<double> sx, sy;      // added to x_i - x_j: the periodic image of j nearest to i
+  std::vector<double> hx, hy, hz;  // tangential spring displacement of i relative to j (contact history)
+
+  std::size_t size() const { return i.size(); }
+  void clear();
+  void add(std::uint32_t a, std::uint32_t b, double shift_x, double shift_y);
+};
+
+}  // namespace vibrochute

@@ -1,0 +1,29 @@
+#include "observe/time_series.hpp"
+
+namespace vibrochute {
+
+double mean_vx(const Grains& g) {
+  double sum = 0;
+  for (std::size_t k = 0; k < g.n_flowing; ++k) sum += g.vx[k];
+  return g.n_flowing ? sum / static_cast<double>(g.n_flowing) : 0.0;
+}
+
+void TimeSeries::record(double time, const Grains& g, const ContactStats& stats, double base_z,
+                        std::int64_t builds) {
+  double ke = 0, kr = 0;
+  for (std::size_t k = 0; k < g.n_flowing; ++k) {
+    ke += 0.5 * g.mass[k] * (g.vx[k] * g.vx[k] + g.vy[k] * g.vy[k] + g.vz[k] * g.vz[k]);
+    const double inertia = 0.4 * g.mass[k] * g.radius[k] * g.radius[k];
+    kr += 0.5 * inertia * (g.wx[k] * g.wx[k] + g.wy[k] * g.wy[k] + g.wz[k] * g.wz[k]);
+  }
+  t.push_back(time);
+  mean_vx.push_back(vibrochute::mean_vx(g));
+  kinetic_energy.push_back(ke);
+  rotational_energy.push_back(kr);
+  max_overlap.push_back(stats.max_overlap);
+  base_offset.push_back(base_z);
+  contacts.push_back(static_cast<std::int64_t>(stats.contacts));
+  neighbor_builds.push_back(builds);
+}
+
+}  // namespace vibrochute

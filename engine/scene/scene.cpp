@@ -1,0 +1,316 @@
+#include "scene/scene.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <numbers>
+#include <sstream>
+#include <toml++/toml.h>
+#include <variant>
+
+#include "scene/time_step.hpp"
+
+namespace vibrochute {
+
+SceneError::SceneError(const std::string& f, const std::string& k, const std::string& r)
+    : std::runtime_error(f + ": " + (k.empty() ? std::string() : "key '" + k + "': ") + r),
+      file(f), key(k), reason(r) {}
+
+double Scene::omega() const { return 2.0 * std::numbers::pi * vibration.frequency; }
+
+namespace {
+
+using Slot = std::variant<double*, std::int64_t*, std::string*>;
+struct Field {
+  std::string key;  // dotted path
+  Slot slot;
+  std::string doc;
+};
+
+// The schema: every key a scene may hold. One list, so loading, printing and documenting agree.
+std::vector<Field> fields(Scene& s) {
+  return {
+      {"seed", &s.seed, "seed of the flowing grains' placement"},
+      {"box.length", &s.box.length, "L, periodic length along the flow x (d)"},
+      {"box.width", &s.box.width, "W, periodic width along y (d)"},
+      {"gravity.angle", &s.gravity.angle, "theta, inclination in degrees"},
+      {"gravity.magnitude", &s.gravity.magnitude, "g (units of g)"},
+      {"grains.count", &s.grains.count, "N, flowing grains"},
+      {"grains.diameter", &s.grains.diameter, "mean diameter d"},
+      {"grains.polydispersity", &s.grains.polydispersity, "diameters uniform in d(1 +- p)"},
+      {"grains.density", &s.grains.density, "rho (m_d/d^3); 6/pi gives a d-grain unit mass"},
+      {"grains.initial_packing", &s.grains.initial_packing, "loose | dense"},
+      {"grains.loose_fraction", &s.grains.loose_fraction, "phi_i of the loose random placement"},
+      {"grains.dense_settle_time", &s.grains.dense_settle_time, "dense: longest settling before t = 0"},
+      {"contact.normal", &s.contact.normal, "hooke (Silbert L3) | hertz (H3)"},
+      {"contact.tangential", &s.contact.tangential, "history (Coulomb-capped spring) | none"},
+      {"contact.kn", &s.contact.kn, "normal stiffness k_n (m_d g / d)"},
+      {"contact.kt_over_kn", &s.contact.kt_over_kn, "k_t / k_n"},
+      {"contact.gamma_n", &s.contact.gamma_n, "normal damping gamma_n (sqrt(g/d))"},
+      {"contact.gamma_t", &s.contact.gamma_t, "tangential damping gamma_t (sqrt(g/d))"},
+      {"contact.friction", &s.contact.friction, "Coulomb coefficient mu"},
+      {"contact.base_mass", &s.contact.base_mass, "frozen (m_eff = m_flowing) | pair (m_i m_j/(m_i+m_j))"},
+      {"base.file", &s.base.file, "bumpy base HDF5 from `vibrochute base`; empty: build it in the run"},
+      {"base.seed", &s.base.seed, "seed of the base pour"},
+      {"base.diameter", &s.base.diameter, "base grain diameter (d)"},
+      {"base.bed_count", &s.base.bed_count, "grains poured to make the bed"},
+      {"base.slab_thickness", &s.base.slab_thickness, "t_b, slab cut around the bed's mid-plane (d)"},
+      {"base.keep", &s.base.keep, "whole (grain wholly inside the slab) | centre (centre inside)"},
+      {"base.pour_dt", &s.base.pour_dt, "time step of the pour"},
+      {"base.rest_speed", &s.base.rest_speed, "bed at rest when every grain is slower (sqrt(g d))"},
+      {"base.max_pour_time", &s.base.max_pour_time, "longest pour before giving up (sqrt(d/g))"},
+      {"vibration.amplitude", &s.vibration.amplitude, "A (d); z_b = A sin(omega t)"},
+      {"vibration.frequency", &s.vibration.frequency, "f (f_g); omega = 2 pi f"},
+      {"run.dt", &s.run.dt, "time step (sqrt(d/g))"},
+      {"run.duration", &s.run.duration, "simulated time (sqrt(d/g))"},
+      {"run.skin", &s.run.skin, "Verlet-list skin (d)"},
+      {"run.timeseries_interval", &s.run.timeseries_interval, "time between time-series rows"},
+      {"run.snapshot_interval", &s.run.snapshot_interval, "time between snapshots (0: none)"},
+      {"run.progress", &s.run.progress, "auto | on | off: progress line on stderr"},
+  };
+}
+
+const char* type_name(const Slot& s) {
+  return std::visit([](auto* p) -> const char* {
+    using T = std::remove_pointer_t<decltype(p)>;
+    if constexpr (std::is_same_v<T, double>) return "float";
+    else if constexpr (std::is_same_v<T, std::int64_t>) return "integer";
+    else return "string";
+  }, s);
+}
+
+std::string format_double(double v) {
+  char buf[64];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  std::string out(buf, end);
+  // TOML floats need a '.' or an exponent.
+  if (out.find_first_of(".eE") == std::string::npos && out.find_first_of("ni") == std::string::npos)
+    out += ".0";
+  return out;
+}
+
+std::string quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string value_text(const Slot& slot) {
+  return std::visit([](auto* p) -> std::string {
+    using T = std::remove_pointer_t<decltype(p)>;
+    if constexpr (std::is_same_v<T, double>) return format_double(*p);
+    else if constexpr (std::is_same_v<T, std::int64_t>) return std::to_string(*p);
+    else return quote(*p);
+  }, slot);
+}
+
+const char* toml_type(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a float";
+    case toml::node_type::boolean: return "a boolean";
+    default: return "a date or time";
+  }
+}
+
+// Assigns a TOML node to a schema slot, checking its type.
+void assign(const Field& f, const toml::node& node, const std::string& file) {
+  std::visit([&](auto* p) {
+    using T = std::remove_pointer_t<decltype(p)>;
+    if constexpr (std::is_same_v<T, double>) {
+      if (!node.is_number())
+        throw SceneError(file, f.key, std::string("expected a number, got ") + toml_type(node));
+      *p = node.value<double>().value();
+      if (!std::isfinite(*p)) throw SceneError(file, f.key, "must be finite");
+    } else if constexpr (std::is_same_v<T, std::int64_t>) {
+      if (node.is_integer()) {
+        *p = node.value<std::int64_t>().value();
+      } else if (node.is_floating_point() && std::floor(*node.value<double>()) == *node.value<double>() &&
+                 std::abs(*node.value<double>()) < 9e15) {
+        *p = static_cast<std::int64_t>(*node.value<double>());
+      } else {
+        throw SceneError(file, f.key, std::string("expected an integer, got ") + toml_type(node));
+      }
+    } else {
+      if (!node.is_string())
+        throw SceneError(file, f.key, std::string("expected a string, got ") + toml_type(node));
+      *p = *node.value<std::string>();
+    }
+  }, f.slot);
+}
+
+void apply_table(const toml::table& table, const std::string& prefix, std::map<std::string, const Field*>& by_key,
+                 const std::string& file) {
+  for (auto&& [k, node] : table) {
+    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (const auto* sub = node.as_table()) {
+      apply_table(*sub, key, by_key, file);
+      continue;
+    }
+    auto it = by_key.find(key);
+    if (it == by_key.end()) throw SceneError(file, key, "unknown key (`vibrochute keys` lists them)");
+    assign(*it->second, node, file);
+  }
+}
+
+void apply_override(const std::string& text, std::map<std::string, const Field*>& by_key) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw SceneError("--set", text, "expected key.path=value");
+  const std::string key = text.substr(0, eq);
+  const std::string value = text.substr(eq + 1);
+  auto it = by_key.find(key);
+  if (it == by_key.end()) throw SceneError("--set", key, "unknown key (`vibrochute keys` lists them)");
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    parsed = toml::table{{"v", value}};  // a bare word is a string
+  }
+  if (std::holds_alternative<std::string*>(it->second->slot) && !parsed["v"].is_string())
+    parsed = toml::table{{"v", value}};
+  assign(*it->second, *parsed.get("v"), "--set");
+}
+
+Scene parse_impl(const std::string& text, const std::string& file, const std::vector<std::string>& overrides) {
+  Scene scene;
+  auto schema = fields(scene);
+  std::map<std::string, const Field*> by_key;
+  for (const auto& f : schema) by_key[f.key] = &f;
+  toml::table table;
+  try {
+    table = toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream where;
+    where << "line " << e.source().begin.line << ", column " << e.source().begin.column;
+    throw SceneError(file, "", "malformed TOML at " + where.str() + ": " + std::string(e.description()));
+  }
+  apply_table(table, "", by_key, file);
+  for (const auto& o : overrides) apply_override(o, by_key);
+  validate(scene, file);
+  return scene;
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& text, const std::string& file, const std::vector<std::string>& overrides) {
+  return parse_impl(text, file, overrides);
+}
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw SceneError(path, "", "cannot open the scene file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_impl(ss.str(), path, overrides);
+}
+
+std::string to_toml(const Scene& scene) {
+  Scene copy = scene;
+  std::ostringstream out;
+  std::string section;
+  for (const auto& f : fields(copy)) {
+    const auto dot = f.key.rfind('.');
+    const std::string sec = dot == std::string::npos ? "" : f.key.substr(0, dot);
+    const std::string name = dot == std::string::npos ? f.key : f.key.substr(dot + 1);
+    if (sec != section) {
+      out << "\n[" << sec << "]\n";
+      section = sec;
+    }
+    out << name << " = " << value_text(f.slot) << "\n";
+  }
+  return out.str();
+}
+
+std::string describe_keys() {
+  Scene defaults;
+  std::ostringstream out;
+  for (const auto& f : fields(defaults)) {
+    out << f.key << " (" << type_name(f.slot) << ", default " << value_text(f.slot) << ")\n    " << f.doc
+        << "\n";
+  }
+  return out.str();
+}
+
+namespace {
+void require(bool ok, const std::string& file, const std::string& key, const std::string& reason) {
+  if (!ok) throw SceneError(file, key, reason);
+}
+bool one_of(const std::string& v, std::initializer_list<const char*> options) {
+  for (const char* o : options)
+    if (v == o) return true;
+  return false;
+}
+}  // namespace
+
+void validate(const Scene& s, const std::string& file) {
+  require(s.seed >= 0, file, "seed", "must be >= 0");
+  require(s.box.length > 0, file, "box.length", "must be > 0");
+  require(s.box.width > 0, file, "box.width", "must be > 0");
+  require(s.gravity.angle >= 0 && s.gravity.angle < 90, file, "gravity.angle", "must lie in [0, 90) degrees");
+  require(s.gravity.magnitude >= 0, file, "gravity.magnitude", "must be >= 0");
+  require(s.grains.count >= 1 && s.grains.count <= 10'000'000, file, "grains.count", "must lie in [1, 1e7]");
+  require(s.grains.diameter > 0, file, "grains.diameter", "must be > 0");
+  require(s.grains.polydispersity >= 0 && s.grains.polydispersity < 0.5, file, "grains.polydispersity",
+          "must lie in [0, 0.5)");
+  require(s.grains.density > 0, file, "grains.density", "must be > 0");
+  require(one_of(s.grains.initial_packing, {"loose", "dense"}), file, "grains.initial_packing",
+          "must be \"loose\" or \"dense\", got \"" + s.grains.initial_packing + "\"");
+  require(s.grains.loose_fraction > 0 && s.grains.loose_fraction <= 0.35, file, "grains.loose_fraction",
+          "must lie in (0, 0.35]: random sequential placement jams near 0.38");
+  require(s.grains.dense_settle_time > 0, file, "grains.dense_settle_time", "must be > 0");
+  require(one_of(s.contact.normal, {"hooke", "hertz"}), file, "contact.normal",
+          "must be \"hooke\" or \"hertz\", got \"" + s.contact.normal + "\"");
+  require(one_of(s.contact.tangential, {"history", "none"}), file, "contact.tangential",
+          "must be \"history\" or \"none\", got \"" + s.contact.tangential + "\"");
+  require(s.contact.kn > 0, file, "contact.kn", "must be > 0");
+  require(s.contact.kt_over_kn >= 0, file, "contact.kt_over_kn", "must be >= 0");
+  require(s.contact.gamma_n >= 0, file, "contact.gamma_n", "must be >= 0");
+  require(s.contact.gamma_t >= 0, file, "contact.gamma_t", "must be >= 0");
+  require(s.contact.friction >= 0, file, "contact.friction", "must be >= 0");
+  require(one_of(s.contact.base_mass, {"frozen", "pair"}), file, "contact.base_mass",
+          "must be \"frozen\" or \"pair\", got \"" + s.contact.base_mass + "\"");
+  require(s.base.diameter > 0, file, "base.diameter", "must be > 0");
+  require(s.base.seed >= 0, file, "base.seed", "must be >= 0");
+  require(s.base.bed_count >= 1, file, "base.bed_count", "must be >= 1");
+  require(s.base.slab_thickness > s.base.diameter, file, "base.slab_thickness",
+          "must exceed base.diameter, or no grain lies wholly in the slab");
+  require(one_of(s.base.keep, {"whole", "centre"}), file, "base.keep",
+          "must be \"whole\" or \"centre\", got \"" + s.base.keep + "\"");
+  require(s.base.pour_dt > 0, file, "base.pour_dt", "must be > 0");
+  require(s.base.rest_speed > 0, file, "base.rest_speed", "must be > 0");
+  require(s.base.max_pour_time > 0, file, "base.max_pour_time", "must be > 0");
+  require(s.vibration.amplitude >= 0, file, "vibration.amplitude", "must be >= 0");
+  require(s.vibration.frequency >= 0, file, "vibration.frequency", "must be >= 0");
+  require(s.run.dt > 0, file, "run.dt", "must be > 0");
+  require(s.run.duration >= 0, file, "run.duration", "must be >= 0");
+  require(s.run.skin > 0, file, "run.skin", "must be > 0");
+  require(s.run.timeseries_interval > 0, file, "run.timeseries_interval", "must be > 0");
+  require(s.run.snapshot_interval >= 0, file, "run.snapshot_interval", "must be >= 0");
+  require(one_of(s.run.progress, {"auto", "on", "off"}), file, "run.progress", "must be auto, on or off");
+  const double cutoff = 2 * 0.5 * std::max(s.grains.diameter * (1 + s.grains.polydispersity), s.base.diameter);
+  require(s.box.length >= 3 * (cutoff + s.run.skin), file, "box.length",
+          "must be at least three neighbour cells (3 x (largest diameter + skin))");
+  require(s.box.width >= 3 * (cutoff + s.run.skin), file, "box.width",
+          "must be at least three neighbour cells (3 x (largest diameter + skin))");
+  const auto advice = advise_time_step(s);
+  if (s.run.dt > advice.stability_limit) {
+    std::ostringstream why;
+    why << "dt = " << s.run.dt << " exceeds the stability bound " << advice.stability_limit
+        << " (2/(sqrt(12) omega0), t_c = " << advice.collision_time << "); see `vibrochute check`";
+    throw SceneError(file, "run.dt", why.str());
+  }
+  if (s.base.pour_dt > advice.stability_limit) {
+    throw SceneError(file, "base.pour_dt", "exceeds the stability bound " + format_double(advice.stability_limit));
+  }
+}
+
+}  // namespace vibrochute

@@ -1,0 +1,87 @@
+#pragma once
+// The scene: every physical and numerical parameter of a run, in the paper's units
+// (lengths in d, time in sqrt(d/g), frequency in f_g = sqrt(g/d), mass in m_d, the mass of a grain
+// of diameter d, which is Silbert et al.'s (2001) unit and the one that gives e = 0.88).
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/box.hpp"
+
+namespace vibrochute {
+
+// An error in the scene: names the file (or "--set"), the key and the reason.
+class SceneError : public std::runtime_error {
+ public:
+  SceneError(const std::string& file, const std::string& key, const std::string& reason);
+  std::string file, key, reason;
+};
+
+struct Scene {
+  std::int64_t seed = 1;
+  Box box;
+  struct Gravity {
+    double angle = 26.0;     // theta, degrees from the -z axis towards +x ("fix gravity ... chute")
+    double magnitude = 1.0;  // g
+  } gravity;
+  struct GrainSpec {
+    std::int64_t count = 1000;
+    double diameter = 1.0;                 // mean diameter d
+    double polydispersity = 0.1;           // diameters uniform in d(1 +- p)
+    double density = 1.909859317102744;    // 6/pi, so that a grain of diameter d has unit mass
+    std::string initial_packing = "loose"; // loose | dense
+    double loose_fraction = 0.22;          // phi_i of the loose random placement
+    double dense_settle_time = 30.0;       // dense: settle under normal gravity at most this long
+  } grains;
+  struct ContactSpec {
+    std::string normal = "hooke";          // hooke (Silbert L3) | hertz (H3, LAMMPS gran/hertz/history)
+    std::string tangential = "history";    // history (spring with Coulomb cap) | none
+    double kn = 2.0e5;
+    double kt_over_kn = 2.0 / 7.0;
+    double gamma_n = 50.0;
+    double gamma_t = 0.0;
+    double friction = 0.5;                 // mu
+    std::string base_mass = "frozen";      // frozen: m_eff = m_flowing (fix freeze) | pair: m_i m_j/(m_i+m_j)
+  } contact;
+  struct BaseSpec {
+    std::string file;                      // bumpy base HDF5 (from `vibrochute base`); empty: build it here
+    std::int64_t seed = 1;                 // the base's own seed, so cases share one base
+    double diameter = 1.0;                 // monodisperse base grains
+    std::int64_t bed_count = 600;          // grains poured to make the bed the slab is cut from
+    double slab_thickness = 2.0;           // t_b
+    std::string keep = "whole";            // whole: grain lies wholly in the slab | centre: centre in slab
+    double pour_dt = 1.0e-4;
+    double rest_speed = 1.0e-2;            // at rest when every grain is slower than this (sqrt(g d))
+    double max_pour_time = 200.0;
+  } base;
+  struct VibrationSpec {
+    double amplitude = 0.0;  // A, units of d
+    double frequency = 0.0;  // f, units of f_g; omega = 2 pi f
+  } vibration;
+  struct RunSpec {
+    double dt = 5.0e-5;
+    double duration = 500.0;             // sqrt(d/g)
+    double skin = 0.3;                   // Verlet skin, d
+    double timeseries_interval = 0.1;    // sqrt(d/g)
+    double snapshot_interval = 0.0;      // 0: no snapshots
+    std::string progress = "auto";       // auto (when stderr is a terminal) | on | off
+  } run;
+
+  bool vibrated() const { return vibration.amplitude > 0.0 && vibration.frequency > 0.0; }
+  double omega() const;  // 2 pi f
+};
+
+// Loads a scene file, applies `key.path=value` overrides in order, validates. Throws SceneError.
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+// Parses scene text (file is used in messages only).
+Scene parse_scene(const std::string& text, const std::string& file,
+                  const std::vector<std::string>& overrides = {});
+// The fully resolved scene as TOML text: the run's identity and its provenance.
+std::string to_toml(const Scene& scene);
+// Every key with its type, default and meaning, for `vibrochute keys`.
+std::string describe_keys();
+// Checks ranges and consistency; throws SceneError naming the key.
+void validate(const Scene& scene, const std::string& file);
+
+}  // namespace vibrochute

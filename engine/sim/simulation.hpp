@@ -1,0 +1,82 @@
+#pragma once
+// One DEM simulation: grains, neighbours, the composed contact laws, gravity, base kinematics, and
+// the velocity-Verlet step. The laws are resolved once, at construction, into one instantiation of
+// the templated step: a scene runs no code for an effect it does not call for.
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "contact/contact_laws.hpp"
+#include "contact/pair_forces.hpp"
+#include "core/box.hpp"
+#include "core/grains.hpp"
+#include "neighbor/neighbor_list.hpp"
+#include "scene/scene.hpp"
+#include "sim/base_motion.hpp"
+
+namespace vibrochute {
+
+struct Physics {
+  Box box;
+  ContactParams contact;
+  std::string normal = "hooke";         // hooke | hertz
+  bool friction = true;                 // false: frictionless, no history, no rotation
+  double gravity_angle = 0;             // degrees
+  double gravity = 1;                   // g
+  BaseMotion motion;
+  double dt = 5e-5;
+  double skin = 0.3;
+  bool frozen_base = true;              // base m_eff rule: m_eff = m_flowing
+  bool floor = false;                   // a flat frictionless wall at z = 0 (used by the base pour)
+};
+
+// The physics a scene asks for.
+Physics physics_from_scene(const Scene& scene);
+
+class Simulation {
+ public:
+  Simulation(Grains grains, const Physics& physics);
+
+  // Initial forces at the current state, springs not advanced (LAMMPS's set-up evaluation).
+  void setup();
+  void step();
+  void run(std::int64_t steps) {
+    for (std::int64_t k = 0; k < steps; ++k) step();
+  }
+
+  double time() const { return static_cast<double>(steps_) * physics_.dt; }
+  std::int64_t steps() const { return steps_; }
+  Grains& grains() { return grains_; }
+  const Grains& grains() const { return grains_; }
+  const Physics& physics() const { return physics_; }
+  const ContactStats& stats() const { return stats_; }
+  NeighborList& neighbors() { return neighbors_; }
+  const NeighborList& neighbors() const { return neighbors_; }
+  // Sets the step count (restarts): the base phase follows from it.
+  void set_steps(std::int64_t steps);
+  // Which instantiation the scene resolved to, e.g. "hooke+history+vibrated".
+  const std::string& kernel_name() const { return kernel_name_; }
+  double gx() const { return gx_; }
+  double gz() const { return gz_; }
+
+  // Recomputes the forces of the current state without advancing springs or time (tests, export).
+  void compute_forces(bool update_history);
+
+ private:
+  template <class Normal, class Tangential, bool Moving>
+  static void step_impl(Simulation& s);
+  template <class Normal, class Tangential>
+  static void forces_impl(Simulation& s, bool update_history);
+
+  Grains grains_;
+  Physics physics_;
+  NeighborList neighbors_;
+  ContactStats stats_;
+  std::int64_t steps_ = 0;
+  double gx_ = 0, gz_ = 0;
+  void (*step_fn_)(Simulation&) = nullptr;
+  void (*forces_fn_)(Simulation&, bool) = nullptr;
+  std::string kernel_name_;
+};
+
+}  // namespace vibrochute
