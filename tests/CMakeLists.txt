@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # unit: fast, analytic answers; physics: short simulations with measured quantities.
-foreach(kind unit physics)
+foreach(kind unit physics cli)
   file(GLOB ${kind}_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${kind}/*.cpp)
   if(${kind}_SOURCES)
     add_executable(${kind}_tests ${${kind}_SOURCES})
@@ -14,3 +14,14 @@ foreach(kind unit physics)
     gtest_discover_tests(${kind}_tests PROPERTIES LABELS ${kind} DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
+
+# The README's first promise: the paper scene runs for 5 time units and h5py reads the file.
+find_program(DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME cli.paper_scene_short_run
+         COMMAND vibrochute run ${CMAKE_SOURCE_DIR}/campaigns/scenes/paper.toml --set run.duration=5
+                 --set run.progress=on --out ${CMAKE_CURRENT_BINARY_DIR}/paper_short.h5)
+set_tests_properties(cli.paper_scene_short_run PROPERTIES LABELS cli FIXTURES_SETUP paper_short
+                     PASS_REGULAR_EXPRESSION "run done: 100000 steps")
+add_test(NAME cli.h5py_reads_run_file
+         COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run_file.py ${CMAKE_CURRENT_BINARY_DIR}/paper_short.h5)
+set_tests_properties(cli.h5py_reads_run_file PROPERTIES LABELS cli FIXTURES_REQUIRED paper_short)

@@ -1,0 +1,100 @@
+#include "build/bumpy_base.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "build/random_packing.hpp"
+#include "core/rng.hpp"
+#include "sim/simulation.hpp"
+
+namespace vibrochute {
+
+BumpyBase slice_bed(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z,
+                    double radius, double slab_thickness, const std::string& keep) {
+  BumpyBase base;
+  base.keep = keep;
+  std::vector<double> sorted = z;
+  std::sort(sorted.begin(), sorted.end());
+  const std::size_t n = sorted.size();
+  base.slab_mid = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+  // "whole": the grain lies wholly inside the slab, so its centre lies in the middle t_b - d.
+  const double half = keep == "whole" ? 0.5 * slab_thickness - radius : 0.5 * slab_thickness;
+  for (std::size_t k = 0; k < z.size(); ++k) {
+    if (std::abs(z[k] - base.slab_mid) <= half) {
+      base.x.push_back(x[k]);
+      base.y.push_back(y[k]);
+      base.z.push_back(z[k]);
+      base.radius.push_back(radius);
+    }
+  }
+  if (base.size() == 0) throw std::runtime_error("base: the slab holds no grain");
+  const double bottom = *std::min_element(base.z.begin(), base.z.end()) - radius;
+  for (double& v : base.z) v -= bottom;
+  base.thickness = *std::max_element(base.z.begin(), base.z.end()) + radius;
+  return base;
+}
+
+SettledBed pour_bed(const Scene& scene, const PourProgress& progress) {
+  const auto& b = scene.base;
+  Rng rng(derive_seed(static_cast<std::uint64_t>(b.seed), 0xba5e));
+  std::vector<double> diameters(static_cast<std::size_t>(b.bed_count), b.diameter);
+  const double height = column_height(diameters, scene.box, 0.2);
+  Placement place;
+  if (!place_randomly(diameters, scene.box, 0.0, height, rng, place))
+    throw SceneError("base", "base.bed_count", "could not place the pour column without overlap");
+
+  const double radius = 0.5 * b.diameter;
+  const double mass = scene.grains.density * std::numbers::pi / 6.0 * b.diameter * b.diameter * b.diameter;
+  Grains g;
+  for (std::size_t k = 0; k < diameters.size(); ++k)
+    g.add(place.x[k], place.y[k], place.z[k], radius, mass, static_cast<std::int64_t>(k));
+  g.n_flowing = g.size();
+
+  Physics physics = physics_from_scene(scene);
+  physics.gravity_angle = 0;  // poured under vertical gravity
+  physics.motion = BaseMotion{};
+  physics.dt = b.pour_dt;
+  physics.floor = true;
+  Simulation sim(std::move(g), physics);
+  sim.setup();
+
+  const double fall_time = std::sqrt(2 * height / std::max(scene.gravity.magnitude, 1e-12));
+  const auto chunk = static_cast<std::int64_t>(std::ceil(0.25 / b.pour_dt));
+  double max_speed = 0;
+  while (true) {
+    sim.run(chunk);
+    const Grains& s = sim.grains();
+    max_speed = 0;
+    for (std::size_t k = 0; k < s.size(); ++k)
+      max_speed = std::max(max_speed, std::sqrt(s.vx[k] * s.vx[k] + s.vy[k] * s.vy[k] + s.vz[k] * s.vz[k]));
+    if (progress) progress(sim.time(), max_speed);
+    if (!std::isfinite(max_speed)) throw std::runtime_error("base: the pour became unstable (non-finite speed)");
+    if (sim.time() >= fall_time && max_speed < b.rest_speed) break;
+    if (sim.time() > b.max_pour_time)
+      throw SceneError("base", "base.max_pour_time",
+                       "the bed did not come to rest (max speed " + std::to_string(max_speed) + " > base.rest_speed)");
+  }
+  sim.neighbors().build(sim.grains());  // wraps x, y into the box
+  const Grains& s = sim.grains();
+  SettledBed bed;
+  bed.x = s.x;
+  bed.y = s.y;
+  bed.z = s.z;
+  bed.radius = radius;
+  bed.pour_time = sim.time();
+  bed.max_speed = max_speed;
+  return bed;
+}
+
+BumpyBase build_bumpy_base(const Scene& scene, const PourProgress& progress) {
+  const SettledBed bed = pour_bed(scene, progress);
+  BumpyBase base = slice_bed(bed.x, bed.y, bed.z, bed.radius, scene.base.slab_thickness, scene.base.keep);
+  base.bed_count = scene.base.bed_count;
+  base.pour_time = bed.pour_time;
+  base.max_speed_at_rest = bed.max_speed;
+  return base;
+}
+
+}  // namespace vibrochute

@@ -1,0 +1,83 @@
+// The binary's behaviour on bad input: exit code and a message naming file, key and reason.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sys/wait.h>
+
+namespace {
+
+struct Result {
+  int code;
+  std::string output;
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(VIBROCHUTE_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (pipe && fgets(buf.data(), buf.size(), pipe)) out += buf.data();
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+const std::string paper = VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml";
+
+std::string write_scene(const std::string& name, const std::string& text) {
+  const auto path = (std::filesystem::temp_directory_path() / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+void expect_refused(const Result& r, std::initializer_list<const char*> words) {
+  EXPECT_EQ(r.code, 2) << r.output;
+  for (const char* w : words) EXPECT_NE(r.output.find(w), std::string::npos) << "missing '" << w << "' in: " << r.output;
+}
+
+}  // namespace
+
+TEST(Cli, HelpOnEverySubcommand) {
+  for (const char* sub : {"", "run", "base", "check", "keys", "show"}) {
+    const auto r = run(std::string(sub) + " --help");
+    EXPECT_EQ(r.code, 0) << sub;
+    EXPECT_NE(r.output.find("Usage"), std::string::npos) << sub;
+  }
+}
+
+TEST(Cli, UnknownKeyInFile) {
+  const auto f = write_scene("vc_unknown.toml", "[gravity]\nangel = 23.0\n");
+  expect_refused(run("check " + f), {"vc_unknown.toml", "gravity.angel", "unknown key"});
+}
+
+TEST(Cli, WrongType) {
+  expect_refused(run("check " + paper + " --set grains.count=lots"), {"--set", "grains.count", "expected an integer"});
+}
+
+TEST(Cli, NegativeTimeStep) {
+  expect_refused(run("run " + paper + " --set run.dt=-5e-5"), {"paper.toml", "run.dt", "must be > 0"});
+}
+
+TEST(Cli, TimeStepAboveStabilityBound) {
+  expect_refused(run("run " + paper + " --set run.dt=1e-3"), {"run.dt", "stability bound"});
+}
+
+TEST(Cli, GrainCountThatDoesNotFit) {
+  expect_refused(run("run " + paper + " --set grains.count=0"), {"grains.count", "[1, 1e7]"});
+  expect_refused(run("run " + paper + " --set grains.count=100000000"), {"grains.count"});
+}
+
+TEST(Cli, MissingBaseFile) {
+  const auto out = (std::filesystem::temp_directory_path() / "vc_missing_base.h5").string();
+  const auto r = run("run " + paper + " --set base.file=/nonexistent/base.h5 --out " + out);
+  expect_refused(r, {"base.file", "/nonexistent/base.h5"});
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
+}
+
+TEST(Cli, MalformedScene) {
+  const auto f = write_scene("vc_malformed.toml", "[run\n");
+  expect_refused(run("check " + f), {"vc_malformed.toml", "malformed TOML", "line 1"});
+}
