@@ -30,7 +30,7 @@ add_custom_target(vibrochute_version ALL
   COMMENT "Stamping version and git hash")
 
 file(GLOB_RECURSE ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/engine/*.cpp)
-list(FILTER ENGINE_SOURCES EXCLUDE REGEX ".*/engine/cli/main\\.cpp$")
+list(FILTER ENGINE_SOURCES EXCLUDE REGEX ".*/engine/cli/.*")
 list(FILTER ENGINE_SOURCES EXCLUDE REGEX ".*/engine/bench/.*")
 add_library(vibrochute_engine STATIC ${ENGINE_SOURCES} ${VERSION_CPP})
 add_dependencies(vibrochute_engine vibrochute_version)
@@ -38,7 +38,8 @@ target_include_directories(vibrochute_engine PUBLIC ${CMAKE_SOURCE_DIR}/engine)
 target_include_directories(vibrochute_engine SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(vibrochute_engine PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus ${HDF5_C_LIBRARIES})
 
-add_executable(vibrochute engine/cli/main.cpp)
+file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/engine/cli/*.cpp)
+add_executable(vibrochute ${CLI_SOURCES})
 target_link_libraries(vibrochute PRIVATE vibrochute_engine CLI11::CLI11)
 
 if(VIBROCHUTE_TESTS)

@@ -18,7 +18,9 @@ std::string format_duration(double s) {
 
 ProgressLine::ProgressLine(const std::string& label, double total, const std::string& mode)
     : label_(label), total_(total), enabled_(mode == "on" || (mode == "auto" && isatty(STDERR_FILENO))),
-      start_(std::chrono::steady_clock::now()), last_(start_) {}
+      lines_(mode == "lines"), start_(std::chrono::steady_clock::now()), last_(start_) {
+  if (lines_) enabled_ = true;
+}
 
 ProgressLine::~ProgressLine() {
   if (drawn_) std::fputc('\n', stderr);
@@ -27,20 +29,22 @@ ProgressLine::~ProgressLine() {
 void ProgressLine::update(double done, double steps_per_s, bool force) {
   if (!enabled_) return;
   const auto now = std::chrono::steady_clock::now();
-  if (!force && std::chrono::duration<double>(now - last_).count() < 0.5) return;
+  const double every = lines_ ? 30.0 : 0.5;  // a log under make -j gets a line every 30 s
+  if (!force && std::chrono::duration<double>(now - last_).count() < every) return;
   last_ = now;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double frac = total_ > 0 ? done / total_ : 1.0;
   const double eta = frac > 0 ? elapsed * (1 - frac) / frac : NAN;
-  std::fprintf(stderr, "\r%s t = %.2f / %.2f [%5.1f%%]  %.0f steps/s  elapsed %s  ETA %s   ", label_.c_str(), done,
-               total_, 100 * frac, steps_per_s, format_duration(elapsed).c_str(), format_duration(eta).c_str());
+  std::fprintf(stderr, "%s%s t = %.2f / %.2f [%5.1f%%]  %.0f steps/s  elapsed %s  ETA %s   %s", lines_ ? "" : "\r",
+               label_.c_str(), done, total_, 100 * frac, steps_per_s, format_duration(elapsed).c_str(),
+               format_duration(eta).c_str(), lines_ ? "\n" : "");
   std::fflush(stderr);
-  drawn_ = true;
+  drawn_ = !lines_;
 }
 
 void ProgressLine::finish(const std::string& summary) {
   if (!enabled_) return;
-  std::fprintf(stderr, "\r%s %s\n", label_.c_str(), summary.c_str());
+  std::fprintf(stderr, "%s%s %s\n", lines_ ? "" : "\r", label_.c_str(), summary.c_str());
   drawn_ = false;
 }
 

@@ -7,7 +7,8 @@ namespace vibrochute {
 
 class ProgressLine {
  public:
-  // mode: "auto" (only when stderr is a terminal), "on", "off".
+  // mode: "auto" (only when stderr is a terminal), "on", "off", "lines" (a full line every 30 s,
+  // for logs and parallel campaigns).
   ProgressLine(const std::string& label, double total, const std::string& mode);
   ~ProgressLine();
   void update(double done, double steps_per_s, bool force = false);
@@ -19,6 +20,7 @@ class ProgressLine {
   double total_;
   bool enabled_;
   bool drawn_ = false;
+  bool lines_ = false;
   std::chrono::steady_clock::time_point start_, last_;
 };
 

@@ -84,7 +84,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   };
   observe();
 
-  ProgressLine line("run", scene.run.duration, scene.run.progress);
+  ProgressLine line(options.label, scene.run.duration, scene.run.progress);
   const auto start = std::chrono::steady_clock::now();
   std::int64_t done = 0;
   while (done < total) {

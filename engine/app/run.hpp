@@ -9,6 +9,7 @@ namespace vibrochute {
 struct RunOptions {
   std::string out = "run.h5";
   std::string command_line;
+  std::string label = "run";  // prefix of the progress line
 };
 
 struct RunSummary {

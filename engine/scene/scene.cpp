@@ -68,7 +68,7 @@ std::vector<Field> fields(Scene& s) {
       {"run.skin", &s.run.skin, "Verlet-list skin (d)"},
       {"run.timeseries_interval", &s.run.timeseries_interval, "time between time-series rows"},
       {"run.snapshot_interval", &s.run.snapshot_interval, "time between snapshots (0: none)"},
-      {"run.progress", &s.run.progress, "auto | on | off: progress line on stderr"},
+      {"run.progress", &s.run.progress, "auto | on | off | lines: progress on stderr"},
   };
 }
 
@@ -295,7 +295,7 @@ void validate(const Scene& s, const std::string& file) {
   require(s.run.skin > 0, file, "run.skin", "must be > 0");
   require(s.run.timeseries_interval > 0, file, "run.timeseries_interval", "must be > 0");
   require(s.run.snapshot_interval >= 0, file, "run.snapshot_interval", "must be >= 0");
-  require(one_of(s.run.progress, {"auto", "on", "off"}), file, "run.progress", "must be auto, on or off");
+  require(one_of(s.run.progress, {"auto", "on", "off", "lines"}), file, "run.progress", "must be auto, on, off or lines");
   const double cutoff = 2 * 0.5 * std::max(s.grains.diameter * (1 + s.grains.polydispersity), s.base.diameter);
   require(s.box.length >= 3 * (cutoff + s.run.skin), file, "box.length",
           "must be at least three neighbour cells (3 x (largest diameter + skin))");

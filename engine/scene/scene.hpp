@@ -65,7 +65,7 @@ struct Scene {
     double skin = 0.3;                   // Verlet skin, d
     double timeseries_interval = 0.1;    // sqrt(d/g)
     double snapshot_interval = 0.0;      // 0: no snapshots
-    std::string progress = "auto";       // auto (when stderr is a terminal) | on | off
+    std::string progress = "auto";       // auto (when stderr is a terminal) | on | off | lines
   } run;
 
   bool vibrated() const { return vibration.amplitude > 0.0 && vibration.frequency > 0.0; }

@@ -1,0 +1,146 @@
+#include "campaign/manifest.hpp"
+
+#include <charconv>
+#include <filesystem>
+#include <toml++/toml.h>
+
+namespace vibrochute {
+namespace {
+
+toml::table parse_file(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw SceneError(path, "", "no such file");
+  try {
+    return toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw SceneError(path, "", "malformed TOML at line " + std::to_string(e.source().begin.line) + ": " +
+                                   std::string(e.description()));
+  }
+}
+
+// A scalar as a TOML literal that parses back to the same value.
+std::string literal(const toml::node& n, const std::string& file, const std::string& key) {
+  if (auto v = n.as_floating_point()) {
+    char buf[64];
+    auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v->get());
+    std::string s(buf, end);
+    if (s.find_first_of(".eEni") == std::string::npos) s += ".0";
+    return s;
+  }
+  if (auto v = n.as_integer()) return std::to_string(v->get());
+  if (auto v = n.as_string()) return v->get();  // --set takes a bare string
+  if (auto v = n.as_boolean()) return v->get() ? "true" : "false";
+  throw SceneError(file, key, "values must be numbers or strings");
+}
+
+struct Column {
+  std::string key;
+  std::vector<std::string> values;
+};
+
+std::vector<Column> columns(const toml::table& t, const std::string& file, const std::string& where) {
+  std::vector<Column> out;
+  for (auto&& [k, node] : t) {
+    const std::string key(k.str());
+    const auto* arr = node.as_array();
+    if (!arr || arr->empty()) throw SceneError(file, where + "." + key, "must be a non-empty list of values");
+    Column c{key, {}};
+    for (const auto& v : *arr) c.values.push_back(literal(v, file, where + "." + key));
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+}  // namespace
+
+Manifest load_manifest(const std::string& path) {
+  const auto t = parse_file(path);
+  Manifest m;
+  m.path = path;
+  for (auto&& [k, node] : t) {
+    const std::string key(k.str());
+    if (key != "figure" && key != "description" && key != "scene" && key != "series" && key != "plot" &&
+        key != "notes")
+      throw SceneError(path, key, "unknown manifest key (figure, description, scene, series, plot, notes)");
+  }
+  m.figure = t["figure"].value_or(std::string());
+  if (m.figure.empty()) throw SceneError(path, "figure", "missing: name the figure, e.g. \"fig-4\"");
+  m.description = t["description"].value_or(std::string());
+  const std::string scene = t["scene"].value_or(std::string());
+  if (scene.empty()) throw SceneError(path, "scene", "missing: the scene file the cases override");
+  m.scene = (std::filesystem::path(path).parent_path() / scene).lexically_normal().string();
+  const auto* series = t["series"].as_array();
+  if (!series || series->empty()) throw SceneError(path, "series", "missing: at least one [[series]] of cases");
+  int index = 0;
+  for (const auto& s : *series) {
+    const auto* st = s.as_table();
+    const std::string where = "series[" + std::to_string(index++) + "]";
+    if (!st) throw SceneError(path, where, "must be a table ([[series]])");
+    for (auto&& [k, node] : *st) {
+      const std::string key(k.str());
+      if (key != "name" && key != "set" && key != "grid" && key != "zip")
+        throw SceneError(path, where + "." + key, "unknown series key (name, set, grid, zip)");
+    }
+    const std::string name = (*st)["name"].value_or(where);
+    std::vector<std::string> constant;
+    if (const auto* set = (*st)["set"].as_table())
+      for (auto&& [k, node] : *set) constant.push_back(std::string(k.str()) + "=" + literal(node, path, where + ".set"));
+    // Rows of the zip (parallel lists of equal length) ...
+    std::vector<std::vector<std::string>> rows{{}};
+    if (const auto* zip = (*st)["zip"].as_table()) {
+      const auto cols = columns(*zip, path, where + ".zip");
+      const std::size_t n = cols.front().values.size();
+      for (const auto& c : cols)
+        if (c.values.size() != n) throw SceneError(path, where + ".zip." + c.key, "zip lists must have equal lengths");
+      rows.assign(n, {});
+      for (std::size_t r = 0; r < n; ++r)
+        for (const auto& c : cols) rows[r].push_back(c.key + "=" + c.values[r]);
+    }
+    // ... times the cartesian product of the grid.
+    if (const auto* grid = (*st)["grid"].as_table()) {
+      for (const auto& c : columns(*grid, path, where + ".grid")) {
+        std::vector<std::vector<std::string>> next;
+        for (const auto& row : rows)
+          for (const auto& v : c.values) {
+            auto r = row;
+            r.push_back(c.key + "=" + v);
+            next.push_back(std::move(r));
+          }
+        rows = std::move(next);
+      }
+    }
+    for (const auto& row : rows) {
+      CaseSpec cs;
+      cs.series = name;
+      cs.sets = constant;
+      cs.sets.insert(cs.sets.end(), row.begin(), row.end());
+      for (const auto& r : row) {
+        if (!cs.label.empty()) cs.label.push_back(' ');
+        cs.label.append(r);
+      }
+      if (cs.label.empty()) cs.label = name;
+      m.cases.push_back(std::move(cs));
+    }
+  }
+  return m;
+}
+
+Tier load_tier(const std::string& tiers_path, const std::string& name) {
+  const auto t = parse_file(tiers_path);
+  const auto* tier = t[name].as_table();
+  if (!tier) {
+    std::string known;
+    for (auto&& [k, node] : t) {
+      if (!known.empty()) known.append(", ");
+      known.append(k.str());
+    }
+    throw SceneError(tiers_path, name, "no such tier (known: " + known + ")");
+  }
+  Tier out;
+  out.name = name;
+  out.description = (*tier)["description"].value_or(std::string());
+  if (const auto* set = (*tier)["set"].as_table())
+    for (auto&& [k, node] : *set) out.sets.push_back(std::string(k.str()) + "=" + literal(node, tiers_path, name + ".set"));
+  return out;
+}
+
+}  // namespace vibrochute

@@ -1,0 +1,35 @@
+#pragma once
+// A figure's campaign manifest (campaigns/<fig>.toml): the cases it needs, as overrides of a scene,
+// written as grids (cartesian products), zips (parallel lists) and constant sets; and the fidelity
+// tiers (campaigns/tiers.toml), each a set of overrides applied under every case's own.
+#include <string>
+#include <vector>
+
+#include "scene/scene.hpp"
+
+namespace vibrochute {
+
+struct CaseSpec {
+  std::string series;              // the [[series]] name
+  std::vector<std::string> sets;   // "key=value" overrides, TOML literals
+  std::string label;               // human-readable, e.g. "gravity.angle=23 vibration.frequency=3"
+};
+
+struct Manifest {
+  std::string path;         // the manifest file
+  std::string figure;       // e.g. "fig-4"
+  std::string description;
+  std::string scene;        // scene file, resolved against the manifest's folder
+  std::vector<CaseSpec> cases;
+};
+
+struct Tier {
+  std::string name, description;
+  std::vector<std::string> sets;
+};
+
+// Throws SceneError(file, key, reason) on a malformed manifest.
+Manifest load_manifest(const std::string& path);
+Tier load_tier(const std::string& tiers_path, const std::string& name);
+
+}  // namespace vibrochute

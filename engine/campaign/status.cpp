@@ -1,0 +1,76 @@
+#include "campaign/status.hpp"
+
+#include <signal.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "io/hdf5_file.hpp"
+
+namespace vibrochute {
+namespace fs = std::filesystem;
+
+CaseState case_state(const std::string& dir) {
+  if (fs::exists(run_file(dir))) return CaseState::done;
+  if (fs::exists(running_file(dir))) {
+    std::ifstream in(running_file(dir));
+    long pid = 0;
+    if (in >> pid && pid > 0 && kill(static_cast<pid_t>(pid), 0) == 0) return CaseState::running;
+  }
+  if (fs::exists(failed_file(dir))) return CaseState::failed;
+  return CaseState::missing;
+}
+
+const char* state_name(CaseState s) {
+  switch (s) {
+    case CaseState::done: return "done";
+    case CaseState::running: return "running";
+    case CaseState::failed: return "failed";
+    default: return "missing";
+  }
+}
+
+namespace {
+// Particle-steps a case needs: (flowing + base grains) x steps; the base count is estimated.
+double particle_steps(const Scene& s) {
+  return (static_cast<double>(s.grains.count) + 105.0) * std::ceil(s.run.duration / s.run.dt);
+}
+}  // namespace
+
+CampaignStatus campaign_status(const Plan& plan) {
+  CampaignStatus st;
+  st.figure = plan.manifest.figure;
+  st.tier = plan.tier.name;
+  double speed_sum = 0;
+  int speed_n = 0;
+  double work_left = 0;
+  std::map<std::string, bool> seen;
+  for (const auto& c : plan.cases) {
+    if (seen[c.dir]) continue;
+    seen[c.dir] = true;
+    const CaseState s = case_state(c.dir);
+    switch (s) {
+      case CaseState::done: {
+        ++st.done;
+        try {
+          auto f = H5File::open(run_file(c.dir));
+          st.wall_seconds_done += f.read_double_attr("/", "wall_seconds");
+          speed_sum += f.read_double_attr("/", "particle_steps_per_second");
+          ++speed_n;
+        } catch (const std::exception&) {
+        }
+        break;
+      }
+      case CaseState::running: ++st.running; work_left += 0.5 * particle_steps(c.scene); break;
+      case CaseState::failed: ++st.failed; work_left += particle_steps(c.scene); break;
+      case CaseState::missing: ++st.missing; work_left += particle_steps(c.scene); break;
+    }
+  }
+  if (speed_n > 0) st.seconds_left = work_left / (speed_sum / speed_n);
+  else if (work_left == 0) st.seconds_left = 0;
+  return st;
+}
+
+}  // namespace vibrochute
