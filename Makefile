@@ -7,14 +7,21 @@ BIN := build/$(PRESET)/vibrochute
 DEB_PACKAGES := cmake g++ make git pkg-config libeigen3-dev libhdf5-dev hdf5-tools libtomlplusplus-dev \
   libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3-h5py python3-numpy lammps
 
-.PHONY: help deps build test test-asan clean
+FIDELITY ?= quick
+FIGS := fig-1 fig-2 fig-3 fig-4 fig-5 fig-6 fig-7 fig-8 fig-A1 fig-A2
+CASE_JOBS ?= $(JOBS)
+
+.PHONY: help deps build test test-asan clean figures status $(FIGS)
 
 help:
 	@echo "make deps       install the Debian packages the project needs (when missing)"
 	@echo "make build      build the release preset: $(BIN)"
 	@echo "make test       deps + build + the whole test suite (ctest)"
 	@echo "make test-asan  unit tests under AddressSanitizer + UBSan"
-	@echo "make clean      remove build/"
+	@echo "make figures    every figure of the paper at FIDELITY=$(FIDELITY) (smoke | quick | paper)"
+	@echo "make fig-N      one figure: figures/out/fig-N.png (fig-1 ... fig-8, fig-A1, fig-A2)"
+	@echo "make status     cases done / running / failed / missing per figure, and the time left"
+	@echo "make clean      remove build/ (runs/ and figures/ keep their results)"
 
 deps:
 	@missing=$$(for p in $(DEB_PACKAGES); do dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'ok installed' || echo $$p; done); \
@@ -39,3 +46,22 @@ test-asan: deps build/asan/CMakeCache.txt
 
 clean:
 	rm -rf build
+
+# Figures: plan each figure's cases (case files + a Makefile fragment), then one make runs every
+# missing case ($(CASE_JOBS) at a time), reduces and plots. Runs shared by figures run once.
+define plan_figures
+	@mkdir -p build/plan
+	@for f in $(1); do $(BIN) campaign plan campaigns/$$f.toml --tier $(FIDELITY) --makefile build/plan/$$f.$(FIDELITY).mk || exit 1; done
+	@start=$$(date +%s); \
+	$(MAKE) --no-print-directory -j $(CASE_JOBS) -f campaigns/campaign.mk FIGS="$(1)" FIDELITY=$(FIDELITY) VIBROCHUTE=$(abspath $(BIN)) \
+	  && echo "[figures] $(1) at $(FIDELITY) fidelity: $$(( $$(date +%s) - start )) s"
+endef
+
+figures: build
+	$(call plan_figures,$(FIGS))
+
+$(FIGS): build
+	$(call plan_figures,$@)
+
+status: build
+	@$(BIN) campaign status $(foreach f,$(FIGS),campaigns/$(f).toml) --tier $(FIDELITY)

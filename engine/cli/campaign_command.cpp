@@ -10,6 +10,7 @@
 
 #include "app/progress.hpp"
 #include "app/run.hpp"
+#include "campaign/figure_data.hpp"
 #include "campaign/plan.hpp"
 #include "campaign/status.hpp"
 
@@ -114,11 +115,26 @@ void add_campaign_command(CLI::App& app) {
     });
   });
 
+  auto* data = camp->add_subcommand("data", "Write a figure's gnuplot tables from its finished runs");
+  data->add_option("manifest", args->manifests, "campaign manifest")->required()->check(CLI::ExistingFile);
+  data->add_option("--tier", args->tier, "fidelity tier")->capture_default_str();
+  data->add_option("--tiers", args->tiers, "tiers file")->capture_default_str();
+  data->add_option("--root", args->root, "folder of the run results")->capture_default_str();
+  data->add_option("--to", args->dir, "output folder")->required();
+  data->callback([args] {
+    guarded([&] { write_figure_data(make_plan(args->manifests.at(0), args->tiers, args->tier, args->root), args->dir); });
+  });
+
   auto* rc = camp->add_subcommand("run-case", "Run one planned case folder (what make calls); skip it if done");
   rc->add_option("dir", args->dir, "case folder holding case.toml")->required()->check(CLI::ExistingDirectory);
   rc->add_option("--label", args->label, "name in progress lines");
   rc->callback([args] {
-    if (args->label.empty()) args->label = args->dir;
+    if (args->label.empty()) {  // the first line of case.toml is "# <figure> <label>"
+      std::ifstream in(args->dir + "/case.toml");
+      std::getline(in, args->label);
+      if (args->label.rfind("# ", 0) == 0) args->label = args->label.substr(2);
+      else args->label = args->dir;
+    }
     guarded([&] { run_case(*args); });
   });
 }

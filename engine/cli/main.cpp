@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "app/run.hpp"
+#include "cli/campaign_command.hpp"
 #include "io/version.hpp"
 #include "scene/scene.hpp"
 #include "scene/time_step.hpp"
@@ -67,8 +68,12 @@ int main(int argc, char** argv) {
   show->add_option("scene", scene_path, "scene file (TOML)")->required()->check(CLI::ExistingFile);
   show->add_option("--set", sets, "override a scene key: --set key.path=value (repeatable)");
 
+
+  add_campaign_command(app);
+
   CLI11_PARSE(app, argc, argv);
   try {
+    if (app.got_subcommand("campaign")) return 0;  // ran in its callbacks
     if (keys->parsed()) {
       std::cout << describe_keys();
       return 0;

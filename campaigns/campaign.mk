@@ -1,0 +1,30 @@
+# Runs, reduces and plots figures. Called by the top Makefile (`make fig-N`, `make figures`) after
+# `vibrochute campaign plan` has written each figure's fragment: FIGS, FIDELITY and VIBROCHUTE are set.
+# A case's result runs/<tier>/<id>/run.h5 appears only when the run is complete (written as .partial,
+# renamed), so an interrupted campaign reruns only what is missing.
+.DEFAULT_GOAL := all
+.SECONDARY:
+PLAN := build/plan
+DATA := figures/data/$(FIDELITY)
+OUT := figures/out
+include $(foreach f,$(FIGS),$(PLAN)/$(f).$(FIDELITY).mk)
+
+.PHONY: all
+all: $(foreach f,$(FIGS),$(OUT)/$(FIDELITY)/$(f).png)
+	@for f in $(FIGS); do cp -f $(OUT)/$(FIDELITY)/$$f.png $(OUT)/$$f.png; cp -f $(OUT)/$(FIDELITY)/$$f.pdf $(OUT)/$$f.pdf; \
+	  echo "[figure] $(OUT)/$$f.png ($(FIDELITY))"; done
+
+runs/%/run.h5: runs/%/case.toml
+	@$(VIBROCHUTE) campaign run-case $(@D)
+
+runs/bases/%.h5: runs/bases/%.toml
+	@echo "[base] pouring $@"
+	@$(VIBROCHUTE) base $< --set run.progress=off --out $@
+
+.SECONDEXPANSION:
+$(DATA)/%/cases.dat: $$($$*_$(FIDELITY)_RUNS) campaigns/%.toml
+	@$(VIBROCHUTE) campaign data campaigns/$*.toml --tier $(FIDELITY) --to $(@D)
+
+$(OUT)/$(FIDELITY)/%.png: $(DATA)/%/cases.dat figures/%.gp figures/style.gp
+	@mkdir -p $(@D)
+	@gnuplot -e "data='$(DATA)/$*'; out='$(OUT)/$(FIDELITY)/$*'" figures/$*.gp
