@@ -95,9 +95,9 @@ void write_plan(const Plan& plan, const std::string& makefile) {
   // Recipes are pattern rules in the static campaign makefile; here only prerequisites, which may
   // repeat harmlessly when several figures' fragments are included together.
   for (const auto& c : plan.cases) {
-    std::ostringstream head;
-    head << "# " << plan.manifest.figure << " " << c.spec.label << "\n";
-    write_if_changed(c.dir + "/case.toml", head.str() + to_toml(c.scene));
+    // case.toml is the case's identity (a prerequisite of its run); the label is only for people.
+    write_if_changed(c.dir + "/case.toml", "# case " + c.id + "\n" + to_toml(c.scene));
+    if (!fs::exists(c.dir + "/label.txt")) std::ofstream(c.dir + "/label.txt") << plan.manifest.figure << " " << c.spec.label << "\n";
     mk << c.dir << "/run.h5: " << plan.root << "/bases/" << c.base_id << ".h5\n";
   }
   for (const auto& [id, scene] : plan.bases)

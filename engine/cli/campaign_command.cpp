@@ -129,11 +129,9 @@ void add_campaign_command(CLI::App& app) {
   rc->add_option("dir", args->dir, "case folder holding case.toml")->required()->check(CLI::ExistingDirectory);
   rc->add_option("--label", args->label, "name in progress lines");
   rc->callback([args] {
-    if (args->label.empty()) {  // the first line of case.toml is "# <figure> <label>"
-      std::ifstream in(args->dir + "/case.toml");
-      std::getline(in, args->label);
-      if (args->label.rfind("# ", 0) == 0) args->label = args->label.substr(2);
-      else args->label = args->dir;
+    if (args->label.empty()) {  // written by `campaign plan`
+      std::ifstream in(args->dir + "/label.txt");
+      if (!std::getline(in, args->label)) args->label = args->dir;
     }
     guarded([&] { run_case(*args); });
   });

@@ -135,6 +135,38 @@ void NeighborList::build(Grains& g) {
   ++builds_;
 }
 
+std::vector<NeighborList::OpenContact> NeighborList::open_contacts(const Grains& g) const {
+  std::vector<OpenContact> out;
+  for (std::size_t p = 0; p < pairs_.size(); ++p) {
+    if (pairs_.hx[p] == 0.0 && pairs_.hy[p] == 0.0 && pairs_.hz[p] == 0.0) continue;
+    const std::int64_t a = g.id[pairs_.i[p]], b = g.id[pairs_.j[p]];
+    const double s = a < b ? 1.0 : -1.0;
+    out.push_back({std::min(a, b), std::max(a, b), s * pairs_.hx[p], s * pairs_.hy[p], s * pairs_.hz[p]});
+  }
+  std::sort(out.begin(), out.end(), [](const OpenContact& u, const OpenContact& v) {
+    return u.a != v.a ? u.a < v.a : u.b < v.b;
+  });
+  return out;
+}
+
+void NeighborList::restore_contacts(const Grains& g, const std::vector<OpenContact>& contacts) {
+  std::size_t restored = 0;
+  for (std::size_t p = 0; p < pairs_.size(); ++p) {
+    const std::int64_t a = g.id[pairs_.i[p]], b = g.id[pairs_.j[p]];
+    const OpenContact key{std::min(a, b), std::max(a, b), 0, 0, 0};
+    auto it = std::lower_bound(contacts.begin(), contacts.end(), key, [](const OpenContact& u, const OpenContact& v) {
+      return u.a != v.a ? u.a < v.a : u.b < v.b;
+    });
+    if (it == contacts.end() || it->a != key.a || it->b != key.b) continue;
+    const double s = a < b ? 1.0 : -1.0;
+    pairs_.hx[p] = s * it->hx;
+    pairs_.hy[p] = s * it->hy;
+    pairs_.hz[p] = s * it->hz;
+    ++restored;
+  }
+  if (restored != contacts.size()) throw std::runtime_error("checkpoint: an open contact is not among the neighbour pairs");
+}
+
 PairList brute_force_pairs(const Grains& g, const Box& box, double skin) {
   PairList out;
   for (std::size_t a = 0; a < g.size(); ++a) {

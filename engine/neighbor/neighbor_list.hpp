@@ -20,6 +20,15 @@ class NeighborList {
   // Wraps positions into the box, rebuilds the pairs, carries every contact's history by grain id.
   void build(Grains& g);
 
+  // Open contacts by grain id (a < b, spring of a relative to b): to checkpoint and restore them.
+  struct OpenContact {
+    std::int64_t a, b;
+    double hx, hy, hz;
+  };
+  std::vector<OpenContact> open_contacts(const Grains& g) const;
+  // After build(): sets the springs of listed pairs from saved open contacts; throws if one is not listed.
+  void restore_contacts(const Grains& g, const std::vector<OpenContact>& contacts);
+
   PairList& pairs() { return pairs_; }
   const PairList& pairs() const { return pairs_; }
   std::size_t builds() const { return builds_; }

@@ -1,0 +1,54 @@
+#include "io/checkpoint.hpp"
+
+#include <stdexcept>
+
+namespace vibrochute {
+namespace {
+using Column = std::vector<double> Grains::*;
+const std::pair<const char*, Column> kColumns[] = {
+    {"x", &Grains::x},   {"y", &Grains::y},   {"z", &Grains::z},   {"vx", &Grains::vx}, {"vy", &Grains::vy},
+    {"vz", &Grains::vz}, {"wx", &Grains::wx}, {"wy", &Grains::wy}, {"wz", &Grains::wz}, {"fx", &Grains::fx},
+    {"fy", &Grains::fy}, {"fz", &Grains::fz}, {"tx", &Grains::tx}, {"ty", &Grains::ty}, {"tz", &Grains::tz},
+    {"radius", &Grains::radius}, {"mass", &Grains::mass}, {"z_rest", &Grains::z_rest}};
+}  // namespace
+
+void write_simulation_state(H5File& f, const std::string& group, const Simulation& sim) {
+  const Grains& g = sim.grains();
+  for (const auto& [name, col] : kColumns) f.write(group + "/grains/" + name, g.*col, {g.size()});
+  f.write(group + "/grains/id", g.id, {g.size()});
+  f.attr(group, "n_flowing", static_cast<std::int64_t>(g.n_flowing));
+  f.attr(group, "step", sim.steps());
+  f.attr(group, "time", sim.time());
+  f.attr(group, "neighbor_builds", static_cast<std::int64_t>(sim.neighbors().builds()));
+  const auto open = sim.neighbors().open_contacts(g);
+  std::vector<std::int64_t> ids;
+  std::vector<double> springs;
+  for (const auto& c : open) {
+    ids.insert(ids.end(), {c.a, c.b});
+    springs.insert(springs.end(), {c.hx, c.hy, c.hz});
+  }
+  f.write(group + "/contacts/ids", ids, {open.size(), 2});
+  f.write(group + "/contacts/spring", springs, {open.size(), 3}, "d");
+}
+
+void read_simulation_state(const H5File& f, const std::string& group, Simulation& sim) {
+  Grains& g = sim.grains();
+  const auto ids = f.read_ints(group + "/grains/id");
+  if (ids.size() != g.size() || ids != g.id)
+    throw std::runtime_error(f.path() + ": checkpoint grains do not match the scene's");
+  for (const auto& [name, col] : kColumns) {
+    auto v = f.read_doubles(group + "/grains/" + name);
+    if (v.size() != g.size()) throw std::runtime_error(f.path() + ": checkpoint column " + name + " has the wrong size");
+    g.*col = std::move(v);
+  }
+  sim.set_steps(static_cast<std::int64_t>(f.read_double_attr(group, "time") / sim.physics().dt + 0.5));
+  const auto cid = f.read_ints(group + "/contacts/ids");
+  const auto spring = f.read_doubles(group + "/contacts/spring");
+  std::vector<NeighborList::OpenContact> open(cid.size() / 2);
+  for (std::size_t k = 0; k < open.size(); ++k)
+    open[k] = {cid[2 * k], cid[2 * k + 1], spring[3 * k], spring[3 * k + 1], spring[3 * k + 2]};
+  sim.neighbors().build(g);
+  sim.neighbors().restore_contacts(g, open);
+}
+
+}  // namespace vibrochute

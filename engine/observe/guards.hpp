@@ -1,0 +1,32 @@
+#pragma once
+// Guards that stay on in every run: they stop a run that is going numerically wrong instead of
+// letting it write garbage. Cheap: one pass over the grains every check interval, and the largest
+// overlap the force loop already measures.
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "sim/simulation.hpp"
+
+namespace vibrochute {
+
+struct GuardLimits {
+  double max_overlap = 0.1;     // d: ~3x the overlap of the hardest paper impact (A w = 15.7 sqrt(gd))
+  double max_speed = 200.0;     // sqrt(gd): ~10x the fastest base (A w at A = 0.5 d, f = 5 f_g is 15.7)
+  double max_height = 1.0e4;    // d above z = 0: a grain higher than this has left the scene
+  double min_height = -2.0;     // d: a flowing centre below this has fallen through the base
+};
+
+struct GuardBreach {
+  std::string what;      // "overlap", "non-finite", "speed", "height"
+  std::int64_t step = 0;
+  double time = 0;
+  std::int64_t grain = -1, other = -1;  // grain ids (other: the second grain of an overlap)
+  double value = 0, limit = 0;
+  std::string message() const;
+};
+
+// The first breach in the current state, if any.
+std::optional<GuardBreach> check_guards(const Simulation& sim, const GuardLimits& limits);
+
+}  // namespace vibrochute

@@ -1,0 +1,48 @@
+// A run resumed from a checkpoint continues bit for bit as if it had never stopped.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "build/bumpy_base.hpp"
+#include "build/initial_packing.hpp"
+#include "io/checkpoint.hpp"
+#include "scene/scene.hpp"
+
+using namespace vibrochute;
+
+TEST(Checkpoint, ResumedRunIsBitIdenticalToAnUninterruptedOne) {
+  const Scene s = load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml",
+                             {"grains.count=300", "base.bed_count=250", "vibration.amplitude=0.1", "vibration.frequency=1"});
+  const BumpyBase base = build_bumpy_base(s);
+  const Grains start = make_initial_grains(s, base);
+  const std::int64_t total = 130000;
+
+  Simulation straight(start, physics_from_scene(s));
+  straight.setup();
+  straight.run(total);
+
+  Simulation first(start, physics_from_scene(s));
+  first.setup();
+  first.run(100000);
+  // Checkpoints are taken right after a neighbour rebuild.
+  const auto builds = first.neighbors().builds();
+  while (first.neighbors().builds() == builds) first.step();
+  ASSERT_LT(first.steps(), total);
+  const std::string path = (std::filesystem::temp_directory_path() / "vibrochute_checkpoint.h5").string();
+  {
+    auto f = H5File::create(path);
+    write_simulation_state(f, "/state", first);
+  }
+  ASSERT_GT(first.neighbors().open_contacts(first.grains()).size(), 10u) << "test needs open contacts";
+
+  Simulation resumed(start, physics_from_scene(s));  // a fresh process would build this from the scene
+  read_simulation_state(H5File::open(path), "/state", resumed);
+  EXPECT_EQ(resumed.steps(), first.steps());
+  resumed.run(total - resumed.steps());
+
+  const Grains& a = straight.grains();
+  const Grains& b = resumed.grains();
+  EXPECT_TRUE(a.x == b.x && a.y == b.y && a.z == b.z) << "positions differ";
+  EXPECT_TRUE(a.vx == b.vx && a.vy == b.vy && a.vz == b.vz) << "velocities differ";
+  EXPECT_TRUE(a.wx == b.wx && a.wy == b.wy && a.wz == b.wz) << "angular velocities differ";
+}
