@@ -6,6 +6,7 @@
 
 #include "app/run.hpp"
 #include "cli/campaign_command.hpp"
+#include "cli/export_lammps_command.hpp"
 #include "io/version.hpp"
 #include "scene/scene.hpp"
 #include "scene/time_step.hpp"
@@ -67,6 +68,7 @@ int main(int argc, char** argv) {
   auto* show = app.add_subcommand("show", "Print the fully resolved scene (defaults, file, overrides) as TOML");
   show->add_option("scene", scene_path, "scene file (TOML)")->required()->check(CLI::ExistingFile);
   show->add_option("--set", sets, "override a scene key: --set key.path=value (repeatable)");
+  ExportLammpsCommand export_lammps_command(app, scene_path, sets);  // tests/lammps/README.md
 
 
   add_campaign_command(app);
@@ -92,6 +94,7 @@ int main(int argc, char** argv) {
                    out.c_str(), sum.n_flowing, sum.n_base, static_cast<long long>(sum.steps),
                    sum.particle_steps_per_second, sum.kernel.c_str());
     }
+    if (export_lammps_command.parsed()) export_lammps_command.execute(scene, joined(argc, argv));
   } catch (const SceneError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
