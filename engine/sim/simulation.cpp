@@ -56,6 +56,7 @@ Simulation::Simulation(Grains grains, const Physics& physics)
     grains_.vx[k] = grains_.vy[k] = grains_.wx[k] = grains_.wy[k] = grains_.wz[k] = 0.0;
   }
   if (grains_.size() > 0xffffffffu) throw std::invalid_argument("too many grains");
+  factors_ = IntegrationFactors(grains_, physics.dt);
 
   // Resolve the composition once.
   const bool hertz = physics.normal == "hertz";
@@ -76,12 +77,14 @@ Simulation::Simulation(Grains grains, const Physics& physics)
 
 void Simulation::set_steps(std::int64_t steps) { steps_ = steps; }
 
+void Simulation::refresh_integration_factors() { factors_ = IntegrationFactors(grains_, physics_.dt); }
+
 template <class Normal, class Tangential>
 void Simulation::forces_impl(Simulation& s, bool update_history) {
   Grains& g = s.grains_;
   g.zero_forces();
   s.stats_ = add_pair_forces<Normal, Tangential>(g, s.neighbors_.pairs(), s.physics_.contact, s.physics_.dt,
-                                                 update_history);
+                                                 update_history, s.workspace_);
   for (std::size_t i = 0; i < g.n_flowing; ++i) {
     g.fx[i] += g.mass[i] * s.gx_;
     g.fz[i] += g.mass[i] * s.gz_;
@@ -93,12 +96,12 @@ template <class Normal, class Tangential, bool Moving>
 void Simulation::step_impl(Simulation& s) {
   constexpr bool rotation = Tangential::has_force;
   Grains& g = s.grains_;
-  initial_integrate<rotation>(g, s.physics_.dt);
+  initial_integrate<rotation>(g, s.factors_, s.physics_.dt);
   ++s.steps_;
   if constexpr (Moving) s.physics_.motion.apply(g, s.time());
   if (s.neighbors_.needs_rebuild(g)) s.neighbors_.build(g);
   forces_impl<Normal, Tangential>(s, true);
-  final_integrate<rotation>(g, s.physics_.dt);
+  final_integrate<rotation>(g, s.factors_);
 }
 
 void Simulation::setup() {

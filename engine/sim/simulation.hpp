@@ -10,6 +10,7 @@
 #include "contact/pair_forces.hpp"
 #include "core/box.hpp"
 #include "core/grains.hpp"
+#include "integrate/velocity_verlet.hpp"
 #include "neighbor/neighbor_list.hpp"
 #include "scene/scene.hpp"
 #include "sim/base_motion.hpp"
@@ -52,6 +53,8 @@ class Simulation {
   const ContactStats& stats() const { return stats_; }
   NeighborList& neighbors() { return neighbors_; }
   const NeighborList& neighbors() const { return neighbors_; }
+  // After grains' masses or radii change (restarts): recomputes the cached integration factors.
+  void refresh_integration_factors();
   // Sets the step count (restarts): the base phase follows from it.
   void set_steps(std::int64_t steps);
   // Which instantiation the scene resolved to, e.g. "hooke+history+vibrated".
@@ -72,6 +75,8 @@ class Simulation {
   Physics physics_;
   NeighborList neighbors_;
   ContactStats stats_;
+  ContactWorkspace workspace_;
+  IntegrationFactors factors_;
   std::int64_t steps_ = 0;
   double gx_ = 0, gz_ = 0;
   void (*step_fn_)(Simulation&) = nullptr;
