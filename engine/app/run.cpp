@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "app/flow_sampler.hpp"
 #include "app/progress.hpp"
 #include "build/bumpy_base.hpp"
 #include "build/initial_packing.hpp"
@@ -75,42 +76,48 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   const std::int64_t snap_every = scene.run.snapshot_interval > 0 ? steps_for(scene.run.snapshot_interval, scene.run.dt) : 0;
   TimeSeries series;
   Snapshots snaps;
+  FlowSampler sampler(scene);  // steady state, then the paper's snapshots of depth profiles
   const auto& motion = sim.physics().motion;
   auto observe = [&] {
     if (sim.steps() % ts_every == 0)
       series.record(sim.time(), sim.grains(), sim.stats(), motion.offset(sim.time()),
                     static_cast<std::int64_t>(sim.neighbors().builds()));
     if (snap_every && sim.steps() % snap_every == 0) snaps.record(sim.time(), sim.grains());
+    sampler.after_step(sim, series);
   };
   observe();
 
   ProgressLine line(options.label, scene.run.duration, scene.run.progress);
   const auto start = std::chrono::steady_clock::now();
   std::int64_t done = 0;
-  while (done < total) {
+  while (done < total && !sampler.finished()) {
     const std::int64_t chunk = std::min<std::int64_t>(total - done, std::min<std::int64_t>(ts_every, 2000));
-    for (std::int64_t k = 0; k < chunk; ++k) {
+    std::int64_t k = 0;
+    for (; k < chunk && !sampler.finished(); ++k) {
       sim.step();
       observe();
     }
-    done += chunk;
+    done += k;
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     line.update(sim.time(), el > 0 ? done / el : 0);
   }
   RunSummary sum;
   sum.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  sum.steps = total;
-  sum.steps_per_second = sum.wall_seconds > 0 ? total / sum.wall_seconds : 0;
+  sum.steps = done;
+  sum.steps_per_second = sum.wall_seconds > 0 ? static_cast<double>(done) / sum.wall_seconds : 0;
+  sum.steady = sampler.verdict();
+  sum.snapshots = sampler.samples().size();
   sum.n_flowing = sim.grains().n_flowing;
   sum.n_base = sim.grains().n_base();
   sum.particle_steps_per_second = sum.steps_per_second * static_cast<double>(sim.grains().size());
   sum.kernel = sim.kernel_name();
   {
     std::ostringstream s;
-    s << "done: " << total << " steps in " << format_duration(sum.wall_seconds) << ", "
+    s << "done: " << done << " steps in " << format_duration(sum.wall_seconds) << ", "
       << static_cast<long>(sum.steps_per_second) << " steps/s";
     line.finish(s.str());
   }
+  for (const auto& message : sampler.report()) std::fprintf(stderr, "%s\n", message.c_str());
 
   const std::string partial = options.out + ".partial";
   try {
@@ -129,6 +136,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     f.write("/timeseries/base_offset", series.base_offset, {series.size()}, "d");
     f.write("/timeseries/contacts", series.contacts, {series.size()}, "1");
     f.write("/timeseries/neighbor_builds", series.neighbor_builds, {series.size()}, "1");
+    sampler.write(f);
     write_base_group(f, base);
     const Grains& g = sim.grains();
     write_xyz(f, "/final/position", g, g.x, g.y, g.z, "d");

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <numbers>
 
+#include "app/reduce.hpp"
 #include "app/run.hpp"
 #include "cli/campaign_command.hpp"
 #include "cli/export_lammps_command.hpp"
@@ -73,8 +74,26 @@ int main(int argc, char** argv) {
 
   add_campaign_command(app);
 
+  // reduce: run files -> plot-ready .dat tables and /reduced (app/reduce.hpp)
+  std::vector<std::string> reduce_paths;
+  ReduceOptions reduce_options;
+  bool reduce_no_h5 = false;
+  auto* reduce = app.add_subcommand("reduce", "Run files to depth profiles, Q, fits: DIR/*.dat tables and /reduced");
+  reduce->add_option("runs", reduce_paths, "run files (HDF5)")->required()->check(CLI::ExistingFile);
+  reduce->add_option("--to", reduce_options.to, "folder for the .dat tables")->required();
+  reduce->add_option("--z-min", reduce_options.z_min, "lowest profile bin centre, d (paper: 1.75)")->default_val(1.75);
+  reduce->add_option("--se-rule", reduce_options.se_rule, "show a point when se <= rule |value| (paper: 0.02)")
+      ->default_val(0.02);
+  reduce->add_option("--batch-size", reduce_options.batch_size, "snapshots per batch (0: from tau_int)")->default_val(0);
+  reduce->add_flag("--no-h5", reduce_no_h5, "leave the run files unchanged (no /reduced)");
+
   CLI11_PARSE(app, argc, argv);
   try {
+    if (reduce->parsed()) {
+      reduce_options.write_h5 = !reduce_no_h5;
+      reduce_runs(reduce_paths, reduce_options);
+      return 0;
+    }
     if (app.got_subcommand("campaign")) return 0;  // ran in its callbacks
     if (keys->parsed()) {
       std::cout << describe_keys();

@@ -107,6 +107,19 @@ H5File H5File::open(const std::string& path) {
   return f;
 }
 
+H5File H5File::open_rw(const std::string& path) {
+  H5File f;
+  f.path_ = path;
+  f.file_ = H5Object(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+  if (f.file_.id() < 0) fail(path, "cannot open the file for writing (missing, read-only, or not HDF5)");
+  return f;
+}
+
+void H5File::remove(const std::string& object) {
+  if (!exists(object)) return;
+  if (H5Ldelete(id(), object.c_str(), H5P_DEFAULT) < 0) fail(path_, "cannot remove " + object);
+}
+
 bool H5File::exists(const std::string& object) const {
   // Check each link along the path, as H5Lexists requires.
   std::size_t pos = 0;
@@ -186,6 +199,21 @@ double H5File::read_double_attr(const std::string& object, const std::string& na
   double v = 0;
   if (H5Aread(a.id(), H5T_NATIVE_DOUBLE, &v) < 0) fail(path_, "cannot read attribute " + name);
   return v;
+}
+
+std::int64_t H5File::read_int_attr(const std::string& object, const std::string& name) const {
+  auto o = open_object(*this, object);
+  H5Object a(H5Aopen(o.id(), name.c_str(), H5P_DEFAULT), H5Aclose);
+  if (a.id() < 0) fail(path_, "no attribute " + object + "@" + name);
+  std::int64_t v = 0;
+  if (H5Aread(a.id(), H5T_NATIVE_INT64, &v) < 0) fail(path_, "cannot read attribute " + name);
+  return v;
+}
+
+bool H5File::has_attr(const std::string& object, const std::string& name) const {
+  if (!exists(object)) return false;
+  auto o = open_object(*this, object);
+  return H5Aexists(o.id(), name.c_str()) > 0;
 }
 
 }  // namespace vibrochute

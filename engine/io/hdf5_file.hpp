@@ -29,6 +29,7 @@ class H5File {
  public:
   static H5File create(const std::string& path);  // truncates
   static H5File open(const std::string& path);    // read-only
+  static H5File open_rw(const std::string& path); // read-write, the file must exist
   const std::string& path() const { return path_; }
   hid_t id() const { return file_.id(); }
 
@@ -41,11 +42,15 @@ class H5File {
   void attr(const std::string& object, const std::string& name, double value);
   void attr(const std::string& object, const std::string& name, std::int64_t value);
   void group(const std::string& path);
+  // Unlinks an object (a group with everything under it); nothing happens when it does not exist.
+  void remove(const std::string& object);
 
   std::vector<double> read_doubles(const std::string& dataset, std::vector<std::size_t>* dims = nullptr) const;
   std::vector<std::int64_t> read_ints(const std::string& dataset, std::vector<std::size_t>* dims = nullptr) const;
   std::string read_string_attr(const std::string& object, const std::string& name) const;
   double read_double_attr(const std::string& object, const std::string& name) const;
+  std::int64_t read_int_attr(const std::string& object, const std::string& name) const;
+  bool has_attr(const std::string& object, const std::string& name) const;
 
  private:
   std::string path_;

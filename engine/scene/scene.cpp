@@ -69,6 +69,22 @@ std::vector<Field> fields(Scene& s) {
       {"run.timeseries_interval", &s.run.timeseries_interval, "time between time-series rows"},
       {"run.snapshot_interval", &s.run.snapshot_interval, "time between snapshots (0: none)"},
       {"run.progress", &s.run.progress, "auto | on | off | lines: progress on stderr"},
+      {"sampling.snapshots", &s.sampling.snapshots, "snapshots averaged at steady state (paper: 4000)"},
+      {"sampling.interval_steps", &s.sampling.interval_steps, "fixed base: steps between snapshots (paper: 500)"},
+      {"sampling.phases", &s.sampling.phases,
+       "vibrated base: snapshots per cycle at equal phases (paper: 40); cycles = snapshots / phases"},
+      {"sampling.bin_width", &s.sampling.bin_width, "depth-bin thickness (d), bins fixed in the lab frame"},
+      {"sampling.z_top", &s.sampling.z_top, "top of the highest bin (d); bins start at z = 0"},
+      {"steady.mode", &s.steady.mode,
+       "detect (sample once steady) | fixed (sample from steady.start_time) | off (no sampling)"},
+      {"steady.start_time", &s.steady.start_time, "fixed: sampling start; detect: earliest verdict (sqrt(d/g))"},
+      {"steady.check_interval", &s.steady.check_interval, "detect: time between verdicts (sqrt(d/g))"},
+      {"steady.window", &s.steady.window, "detect: window of the stop and acceleration tests (sqrt(d/g))"},
+      {"steady.stop_speed", &s.steady.stop_speed, "detect: flow stopped when |mean v_x| < this (sqrt(g d))"},
+      {"steady.accel_threshold", &s.steady.accel_threshold, "detect: accelerating when dv_x/dt stays above (g)"},
+      {"steady.drift_tolerance", &s.steady.drift_tolerance, "detect: relative drift between halves still steady"},
+      {"steady.on_unsteady", &s.steady.on_unsteady,
+       "stopping or accelerating verdict: sample (anyway, flagged) | stop (end the run)"},
   };
 }
 
@@ -296,6 +312,27 @@ void validate(const Scene& s, const std::string& file) {
   require(s.run.timeseries_interval > 0, file, "run.timeseries_interval", "must be > 0");
   require(s.run.snapshot_interval >= 0, file, "run.snapshot_interval", "must be >= 0");
   require(one_of(s.run.progress, {"auto", "on", "off", "lines"}), file, "run.progress", "must be auto, on, off or lines");
+  require(s.sampling.snapshots >= 1, file, "sampling.snapshots", "must be >= 1");
+  require(s.sampling.interval_steps >= 1, file, "sampling.interval_steps", "must be >= 1");
+  require(s.sampling.phases >= 1, file, "sampling.phases", "must be >= 1");
+  require(s.sampling.bin_width > 0, file, "sampling.bin_width", "must be > 0");
+  require(s.sampling.z_top >= 2 * s.sampling.bin_width, file, "sampling.z_top", "must hold at least two bins");
+  require(one_of(s.steady.mode, {"detect", "fixed", "off"}), file, "steady.mode",
+          "must be \"detect\", \"fixed\" or \"off\", got \"" + s.steady.mode + "\"");
+  require(s.steady.start_time >= 0, file, "steady.start_time", "must be >= 0");
+  require(s.steady.check_interval > 0, file, "steady.check_interval", "must be > 0");
+  require(s.steady.window > 0, file, "steady.window", "must be > 0");
+  require(s.steady.stop_speed >= 0, file, "steady.stop_speed", "must be >= 0");
+  require(s.steady.accel_threshold > 0, file, "steady.accel_threshold", "must be > 0");
+  require(s.steady.drift_tolerance >= 0, file, "steady.drift_tolerance", "must be >= 0");
+  require(one_of(s.steady.on_unsteady, {"sample", "stop"}), file, "steady.on_unsteady",
+          "must be \"sample\" or \"stop\", got \"" + s.steady.on_unsteady + "\"");
+  if (s.vibrated() && s.steady.mode != "off") {
+    require(s.sampling.snapshots % s.sampling.phases == 0, file, "sampling.snapshots",
+            "must be a whole number of cycles: a multiple of sampling.phases");
+    require(1.0 / (s.vibration.frequency * static_cast<double>(s.sampling.phases)) >= s.run.dt, file,
+            "sampling.phases", "gives snapshots closer than one time step: 1 / (f phases) < run.dt");
+  }
   const double cutoff = 2 * 0.5 * std::max(s.grains.diameter * (1 + s.grains.polydispersity), s.base.diameter);
   require(s.box.length >= 3 * (cutoff + s.run.skin), file, "box.length",
           "must be at least three neighbour cells (3 x (largest diameter + skin))");

@@ -67,6 +67,23 @@ struct Scene {
     double snapshot_interval = 0.0;      // 0: no snapshots
     std::string progress = "auto";       // auto (when stderr is a terminal) | on | off | lines
   } run;
+  struct SamplingSpec {                   // depth profiles at steady state (paper Sec. II)
+    std::int64_t snapshots = 4000;        // snapshots averaged
+    std::int64_t interval_steps = 500;    // fixed base: steps between snapshots
+    std::int64_t phases = 40;             // vibrated base: snapshots per cycle, at equal phases
+    double bin_width = 0.5;               // bin thickness, d
+    double z_top = 40.0;                  // top of the highest bin, d (bins start at z = 0)
+  } sampling;
+  struct SteadySpec {                     // when sampling starts (observe/steady_state.hpp)
+    std::string mode = "detect";          // detect | fixed | off
+    double start_time = 20.0;             // fixed: sampling starts here; detect: earliest verdict
+    double check_interval = 5.0;          // detect: time between verdicts
+    double window = 25.0;                 // detect: window of the stop / acceleration tests
+    double stop_speed = 0.01;             // detect: stopped below this mean speed, sqrt(g d)
+    double accel_threshold = 0.01;        // detect: accelerating above this dv/dt, g
+    double drift_tolerance = 0.01;        // detect: relative drift still called steady
+    std::string on_unsteady = "sample";   // stopping/accelerating verdict: sample anyway | stop the run
+  } steady;
 
   bool vibrated() const { return vibration.amplitude > 0.0 && vibration.frequency > 0.0; }
   double omega() const;  // 2 pi f

@@ -1,0 +1,207 @@
+#include "app/flow_sampler.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "io/samples_file.hpp"
+
+namespace vibrochute {
+namespace {
+std::int64_t steps_of(double time, double dt) { return std::llround(time / dt); }
+}  // namespace
+
+FlowSampler::FlowSampler(const Scene& s)
+    : mode_(s.steady.mode), on_unsteady_(s.steady.on_unsteady), dt_(s.run.dt), duration_(s.run.duration),
+      vibrated_(s.vibrated()), snapshots_(static_cast<std::size_t>(s.sampling.snapshots)),
+      phases_(s.vibrated() ? static_cast<std::size_t>(s.sampling.phases) : 1),
+      interval_steps_(s.sampling.interval_steps) {
+  criteria_.start_time = s.steady.start_time;
+  criteria_.check_interval = s.steady.check_interval;
+  criteria_.window = s.steady.window;
+  criteria_.stop_speed = s.steady.stop_speed;
+  criteria_.accel_threshold = s.steady.accel_threshold;
+  criteria_.drift_tolerance = s.steady.drift_tolerance;
+  if (vibrated_) {
+    frequency_ = s.vibration.frequency;
+    amplitude_ = s.vibration.amplitude;
+    // Up to one period waiting for phase 0, then snapshots / phases cycles.
+    sampling_time_ = (static_cast<double>(snapshots_) / static_cast<double>(phases_) + 1.0) / frequency_;
+  } else {
+    sampling_time_ = static_cast<double>(snapshots_) * static_cast<double>(interval_steps_) * dt_;
+  }
+  bound_time_ = std::max(0.0, duration_ - sampling_time_);
+  check_every_ = std::max<std::int64_t>(1, steps_of(criteria_.check_interval, dt_));
+  bound_step_ = steps_of(bound_time_, dt_);
+  start_step_ = steps_of(criteria_.start_time, dt_);
+  samples_.bins = DepthBins(0.0, s.sampling.bin_width, s.sampling.z_top);
+  samples_.area = s.box.area();
+  samples_.phases = phases_;
+  if (mode_ == "off") {
+    verdict_ = "off";
+  } else if (mode_ == "fixed") {
+    next_event_ = start_step_;
+  } else {
+    // The first check at or after start_time (on the check grid), or the bound if it comes first.
+    const std::int64_t first_check = (start_step_ + check_every_ - 1) / check_every_ * check_every_;
+    next_event_ = std::min(first_check, bound_step_);
+  }
+}
+
+void FlowSampler::event(const Simulation& sim, const TimeSeries& series) {
+  const std::int64_t now = sim.steps();
+  if (stage_ == Stage::sampling) {
+    take(sim);
+    return;
+  }
+  if (stage_ != Stage::transient) return;
+  if (mode_ == "fixed") {
+    verdict_ = "fixed";
+    verdict_time_ = sim.time();
+    start_sampling(sim);
+    return;
+  }
+  // detect
+  if (now >= start_step_) {
+    last_ = classify_flow(series.t, series.mean_vx, criteria_);
+    have_verdict_ = true;
+    check_t_.push_back(sim.time());
+    check_state_.push_back(static_cast<std::int64_t>(last_.state));
+    check_truncation_.push_back(last_.truncation_time);
+    check_mean_.push_back(last_.mean);
+    check_drift_.push_back(last_.drift);
+    check_slope_.push_back(last_.slope);
+    if (last_.state != FlowState::transient) {
+      verdict_ = flow_state_name(last_.state);
+      verdict_time_ = sim.time();
+      if (last_.state != FlowState::steady && on_unsteady_ == "stop") {
+        stage_ = Stage::done;
+        next_event_ = std::numeric_limits<std::int64_t>::max();
+      } else {
+        start_sampling(sim);
+      }
+      return;
+    }
+  }
+  if (now >= bound_step_) {
+    verdict_ = "bound";
+    verdict_time_ = sim.time();
+    start_sampling(sim);
+    return;
+  }
+  // Here start_step_ <= now < bound_step_ (events fall on the check grid from start_time, or the bound).
+  next_event_ = std::min((now / check_every_ + 1) * check_every_, bound_step_);
+}
+
+std::int64_t FlowSampler::sample_step(std::size_t k) const {
+  if (!vibrated_) return first_step_ + static_cast<std::int64_t>(k) * interval_steps_;
+  // Absolute targets, so phases never drift: t_k = (c0 + k / phases) / f.
+  const double t = (static_cast<double>(first_cycle_) + static_cast<double>(k) / static_cast<double>(phases_)) /
+                   frequency_;
+  return steps_of(t, dt_);
+}
+
+void FlowSampler::start_sampling(const Simulation& sim) {
+  stage_ = Stage::sampling;
+  samples_.reserve(snapshots_);
+  first_step_ = sim.steps();
+  if (vibrated_) {
+    first_cycle_ = static_cast<std::int64_t>(std::ceil(sim.time() * frequency_ - 1e-9));
+    while (sample_step(0) < sim.steps()) ++first_cycle_;
+  }
+  next_event_ = sample_step(0);
+  if (next_event_ == sim.steps()) take(sim);
+}
+
+void FlowSampler::take(const Simulation& sim) {
+  const std::size_t k = samples_.size();
+  const double t = sim.time();
+  const double phase = vibrated_ ? std::fmod(t * frequency_, 1.0) : 0.0;
+  samples_.record(sim.grains(), t, sim.steps(), static_cast<std::int64_t>(k % phases_), phase,
+                  sim.physics().motion.offset(t));
+  if (samples_.size() >= snapshots_) {
+    stage_ = Stage::done;
+    next_event_ = std::numeric_limits<std::int64_t>::max();
+  } else {
+    next_event_ = sample_step(samples_.size());
+  }
+}
+
+std::vector<std::string> FlowSampler::report() const {
+  std::vector<std::string> out;
+  if (mode_ == "off") return out;
+  std::ostringstream s;
+  if (verdict_ == "transient") {
+    s << "warning: steady state: the run ended (run.duration = " << duration_ << ") before sampling began";
+  } else if (verdict_ == "bound") {
+    s << "warning: steady state not reached by the bound t = " << bound_time_ << " (run.duration " << duration_
+      << " minus the sampling time " << sampling_time_ << "); sampled from t = " << verdict_time_
+      << " anyway, flagged in /steady";
+    if (have_verdict_) s << "; last check: " << last_.reason;
+  } else if (verdict_ == "fixed") {
+    s << "steady state: sampling from the fixed time t = " << verdict_time_;
+  } else {
+    s << (verdict_ == "steady" ? "" : "warning: ") << "steady state: " << verdict_ << " at t = " << verdict_time_
+      << " (" << last_.reason << ")";
+    if (verdict_ != "steady") s << (on_unsteady_ == "stop" ? "; run stopped" : "; sampled anyway");
+  }
+  out.push_back(s.str());
+  if (stage_ != Stage::transient && !(verdict_ != "steady" && on_unsteady_ == "stop" && samples_.size() == 0)) {
+    std::ostringstream m;
+    const bool complete = samples_.size() >= snapshots_;
+    m << (complete ? "" : "warning: ") << "sampling: " << samples_.size() << " of " << snapshots_ << " snapshots";
+    if (vibrated_) m << " at " << phases_ << " phases per cycle";
+    else m << " every " << interval_steps_ << " steps";
+    if (!complete) m << " (cut short by run.duration)";
+    out.push_back(m.str());
+  }
+  return out;
+}
+
+void FlowSampler::write(H5File& f) const {
+  f.group("/steady");
+  f.attr("/steady", "mode", mode_);
+  f.attr("/steady", "verdict", verdict_);
+  f.attr("/steady", "verdict_time", verdict_time_);
+  f.attr("/steady", "bound_time", bound_time_);
+  f.attr("/steady", "sampling_time", sampling_time_);
+  f.attr("/steady", "on_unsteady", on_unsteady_);
+  f.attr("/steady", "criterion",
+         std::string("stopping: |mean v_x| < stop_speed over a window; accelerating: slope > accel_threshold "
+                     "(3 se) on 3 windows, not decaying by half; steady: MSER-5 truncation in the first half "
+                     "and no drift between the halves after it (3 se or drift_tolerance)"));
+  f.attr("/steady", "start_time", criteria_.start_time);
+  f.attr("/steady", "check_interval", criteria_.check_interval);
+  f.attr("/steady", "window", criteria_.window);
+  f.attr("/steady", "stop_speed", criteria_.stop_speed);
+  f.attr("/steady", "accel_threshold", criteria_.accel_threshold);
+  f.attr("/steady", "drift_tolerance", criteria_.drift_tolerance);
+  if (have_verdict_) {
+    f.attr("/steady", "reason", last_.reason);
+    f.attr("/steady", "truncation_time", last_.truncation_time);
+    f.attr("/steady", "mean_vx", last_.mean);
+    f.attr("/steady", "mean_vx_se", last_.se);
+    f.attr("/steady", "tau_int", last_.tau);
+    f.attr("/steady", "drift", last_.drift);
+    f.attr("/steady", "drift_se", last_.drift_se);
+    f.attr("/steady", "slope", last_.slope);
+    f.attr("/steady", "slope_se", last_.slope_se);
+  }
+  const std::size_t nc = check_t_.size();
+  f.write("/steady/checks/t", check_t_, {nc}, "sqrt(d/g)");
+  f.write("/steady/checks/state", check_state_, {nc}, "0 transient, 1 steady, 2 stopping, 3 accelerating");
+  f.write("/steady/checks/truncation_time", check_truncation_, {nc}, "sqrt(d/g)");
+  f.write("/steady/checks/mean_vx", check_mean_, {nc}, "sqrt(g d)");
+  f.write("/steady/checks/drift", check_drift_, {nc}, "sqrt(g d)");
+  f.write("/steady/checks/slope", check_slope_, {nc}, "g");
+  if (mode_ == "off") return;
+  write_samples(f, samples_);
+  f.attr("/samples", "requested", static_cast<std::int64_t>(snapshots_));
+  f.attr("/samples", "complete", static_cast<std::int64_t>(samples_.size() >= snapshots_ ? 1 : 0));
+  f.attr("/samples", "interval_steps", vibrated_ ? std::int64_t{0} : interval_steps_);
+  f.attr("/samples", "frequency", frequency_);
+  f.attr("/samples", "amplitude", amplitude_);
+  f.attr("/samples", "verdict", verdict_);
+}
+
+}  // namespace vibrochute

@@ -1,0 +1,78 @@
+#pragma once
+// The run's sampling of the paper's observables (paper Sec. II; issue 4). Before sampling it waits:
+//   steady.mode = detect: until the steady-state detector (observe/steady_state.hpp) gives a
+//                 verdict, checked every steady.check_interval from steady.start_time, or until
+//                 the bound: the latest time that still fits every snapshot into run.duration;
+//   steady.mode = fixed:  until steady.start_time;
+//   steady.mode = off:    forever (no profiles; the run lasts run.duration, as before).
+// Then it takes sampling.snapshots snapshots of the flowing grains' bin sums: on a fixed base every
+// sampling.interval_steps steps; on a vibrated base at sampling.phases equal phases of every cycle
+// (the step nearest to omega t = 2 pi (c + k / phases), starting at the next cycle's phase 0), so the
+// interval follows f. The run ends with the last snapshot (or at run.duration, whichever is first).
+// Everything happens in after_step, which costs one comparison on the steps in between.
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "io/hdf5_file.hpp"
+#include "observe/depth_profile.hpp"
+#include "observe/steady_state.hpp"
+#include "observe/time_series.hpp"
+#include "scene/scene.hpp"
+#include "sim/simulation.hpp"
+
+namespace vibrochute {
+
+class FlowSampler {
+ public:
+  explicit FlowSampler(const Scene& scene);
+
+  void after_step(const Simulation& sim, const TimeSeries& series) {
+    if (sim.steps() >= next_event_) event(sim, series);
+  }
+  // Sampling complete, or the run was told to stop at an unsteady verdict.
+  bool finished() const { return stage_ == Stage::done; }
+  bool sampling() const { return stage_ == Stage::sampling; }
+
+  // "steady" | "stopping" | "accelerating" (detector verdicts), "bound" (no verdict by the bound),
+  // "fixed" (steady.mode = fixed), "off", or "transient" while still waiting.
+  const std::string& verdict() const { return verdict_; }
+  const ProfileSamples& samples() const { return samples_; }
+  // Lines for the log: the verdict and any warning (bound hit, sampling cut short).
+  std::vector<std::string> report() const;
+  // /steady and /samples (docs/hdf5-layout.md).
+  void write(H5File& f) const;
+
+ private:
+  enum class Stage { transient, sampling, done };
+  void event(const Simulation& sim, const TimeSeries& series);
+  void start_sampling(const Simulation& sim);
+  void take(const Simulation& sim);
+  std::int64_t sample_step(std::size_t k) const;
+
+  // Scene
+  std::string mode_, on_unsteady_;
+  SteadyCriteria criteria_;
+  double dt_, duration_, frequency_ = 0, amplitude_ = 0;
+  bool vibrated_;
+  std::size_t snapshots_, phases_;
+  std::int64_t interval_steps_;
+  double sampling_time_, bound_time_;
+  std::int64_t check_every_, bound_step_, start_step_;
+
+  Stage stage_ = Stage::transient;
+  std::int64_t next_event_ = std::numeric_limits<std::int64_t>::max();
+  std::string verdict_ = "transient";
+  SteadyVerdict last_;
+  bool have_verdict_ = false;
+  double verdict_time_ = std::numeric_limits<double>::quiet_NaN();
+  // Sampling schedule: fixed base, first_step_ + k interval; vibrated, cycle first_cycle_ onwards.
+  std::int64_t first_step_ = 0, first_cycle_ = 0;
+  ProfileSamples samples_;
+  // The detector's checks, for the run file.
+  std::vector<double> check_t_, check_truncation_, check_mean_, check_drift_, check_slope_;
+  std::vector<std::int64_t> check_state_;
+};
+
+}  // namespace vibrochute

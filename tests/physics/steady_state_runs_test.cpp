@@ -1,0 +1,70 @@
+// The steady-state detector on real runs of the fixed base at theta = 20, 26 and 32 degrees: below,
+// inside and above the flow range (paper Sec. III: the flow stops below 23 deg and accelerates above
+// 29 deg). Fast test fidelity, so each run takes seconds on two cores: a 5 x 5 d^2 box with N = 250
+// (the paper's 10 d static layer on a quarter of its area) and dt = 8e-5 (just under t_c / 50).
+// At the paper's fidelity (L = W = 10 d, N = 1000, dt = 5e-5) the same detector gives: 20 deg
+// stopping at t = 50, 26 deg steady at t = 160 (MSER truncation at t = 80), 32 deg accelerating at
+// t = 95 (dv_x/dt = 0.033 g); see the report of issue 4.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "app/run.hpp"
+#include "io/hdf5_file.hpp"
+#include "scene/scene.hpp"
+
+using namespace vibrochute;
+
+namespace {
+
+struct Outcome {
+  std::string verdict;
+  double verdict_time = 0, mean_vx = 0;
+  std::size_t snapshots = 0;
+};
+
+Outcome run_at(double theta) {
+  const std::string out =
+      (std::filesystem::temp_directory_path() / ("vibrochute_steady_" + std::to_string(int(theta)) + ".h5")).string();
+  const Scene s = load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml",
+                             {"box.length=5", "box.width=5", "grains.count=250", "base.bed_count=150", "run.dt=8e-5",
+                              "run.duration=400", "sampling.snapshots=100", "sampling.interval_steps=100",
+                              "steady.on_unsteady=stop", "run.progress=off", "gravity.angle=" + std::to_string(theta)});
+  const RunSummary sum = run_scene(s, RunOptions{out, "test"});
+  auto f = H5File::open(out);
+  Outcome o;
+  o.verdict = f.read_string_attr("/steady", "verdict");
+  o.verdict_time = f.read_double_attr("/steady", "verdict_time");
+  o.mean_vx = f.has_attr("/steady", "mean_vx") ? f.read_double_attr("/steady", "mean_vx") : 0.0;
+  o.snapshots = static_cast<std::size_t>(f.read_int_attr("/samples", "snapshots"));
+  EXPECT_EQ(sum.steady, o.verdict);
+  EXPECT_EQ(sum.snapshots, o.snapshots);
+  testing::Test::RecordProperty("verdict", o.verdict);
+  testing::Test::RecordProperty("verdict_time", std::to_string(o.verdict_time));
+  std::filesystem::remove(out);
+  return o;
+}
+
+}  // namespace
+
+TEST(SteadyStateRuns, TwentyDegreesStops) {
+  const Outcome o = run_at(20);
+  EXPECT_EQ(o.verdict, "stopping");
+  EXPECT_LT(o.verdict_time, 150.0);
+  EXPECT_EQ(o.snapshots, 0u) << "on_unsteady = stop: no sampling";
+}
+
+TEST(SteadyStateRuns, TwentySixDegreesIsSteadyAndSampled) {
+  const Outcome o = run_at(26);
+  EXPECT_EQ(o.verdict, "steady");
+  EXPECT_LT(o.verdict_time, 390.0);
+  EXPECT_GT(o.mean_vx, 0.5);
+  EXPECT_LT(o.mean_vx, 3.0);
+  EXPECT_EQ(o.snapshots, 100u);
+}
+
+TEST(SteadyStateRuns, ThirtyTwoDegreesAccelerates) {
+  const Outcome o = run_at(32);
+  EXPECT_EQ(o.verdict, "accelerating");
+  EXPECT_LT(o.verdict_time, 200.0);
+}
