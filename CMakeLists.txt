@@ -46,3 +46,12 @@ if(VIBROCHUTE_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Benchmarks (`make bench`): Google Benchmark cases of the engine, and the LAMMPS comparison.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/engine/bench/*.cpp)
+  add_executable(vibrochute_bench ${BENCH_SOURCES})
+  target_link_libraries(vibrochute_bench PRIVATE vibrochute_engine benchmark::benchmark)
+  target_compile_definitions(vibrochute_bench PRIVATE VIBROCHUTE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()

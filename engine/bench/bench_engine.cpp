@@ -1,0 +1,64 @@
+// Google Benchmark cases of the engine on the paper's scene in steady flow: the cost of each effect
+// and of the unoptimised path. Counters: ns per particle-step.
+#include <benchmark/benchmark.h>
+
+#include "bench/flow_state.hpp"
+#include "contact/pair_forces.hpp"
+
+using namespace vibrochute;
+
+namespace {
+
+const std::vector<std::string> kFixed = {"gravity.angle=26"};
+const std::vector<std::string> kVibrated = {"gravity.angle=26", "vibration.amplitude=0.5", "vibration.frequency=5"};
+const std::vector<std::string> kFrictionless = {"gravity.angle=26", "contact.friction=0"};
+
+void report(benchmark::State& state, const Simulation& sim) {
+  // Reported as a rate: particle-steps per second (1e9 / rate = ns per particle-step).
+  state.counters["particle_steps"] =
+      benchmark::Counter(static_cast<double>(sim.grains().size()), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["contacts"] = static_cast<double>(sim.stats().contacts);
+}
+
+void step_scene(benchmark::State& state, const std::vector<std::string>& sets) {
+  auto sim = bench::flowing_state(VIBROCHUTE_SOURCE_DIR, sets);
+  for (auto _ : state) sim->step();
+  report(state, *sim);
+}
+
+void BM_StepFixed(benchmark::State& s) { step_scene(s, kFixed); }
+void BM_StepVibrated(benchmark::State& s) { step_scene(s, kVibrated); }
+void BM_StepFrictionless(benchmark::State& s) { step_scene(s, kFrictionless); }
+
+// Force evaluation alone: the production loop against the reference (unoptimised) loop, and a
+// frictionless scene run through the friction kernel (what an engine without composition pays).
+template <class Normal, class Tangential, bool Reference>
+void forces(benchmark::State& state, const std::vector<std::string>& sets) {
+  auto sim = bench::flowing_state(VIBROCHUTE_SOURCE_DIR, sets);
+  ContactWorkspace ws;
+  Grains& g = sim->grains();
+  const ContactParams c = sim->physics().contact;
+  for (auto _ : state) {
+    g.zero_forces();
+    ContactStats st;
+    if constexpr (Reference) st = add_pair_forces_reference<Normal, Tangential>(g, sim->neighbors().pairs(), c, 5e-5, false);
+    else st = add_pair_forces<Normal, Tangential>(g, sim->neighbors().pairs(), c, 5e-5, false, ws);
+    benchmark::DoNotOptimize(st);
+  }
+  report(state, *sim);
+}
+void BM_ForcesProduction(benchmark::State& s) { forces<HookeNormal, HistoryTangential, false>(s, kFixed); }
+void BM_ForcesReference(benchmark::State& s) { forces<HookeNormal, HistoryTangential, true>(s, kFixed); }
+void BM_ForcesFrictionlessComposed(benchmark::State& s) { forces<HookeNormal, NoTangential, false>(s, kFrictionless); }
+void BM_ForcesFrictionlessGeneric(benchmark::State& s) { forces<HookeNormal, HistoryTangential, false>(s, kFrictionless); }
+
+}  // namespace
+
+BENCHMARK(BM_StepFixed)->MinTime(2.0);
+BENCHMARK(BM_StepVibrated)->MinTime(2.0);
+BENCHMARK(BM_StepFrictionless)->MinTime(2.0);
+BENCHMARK(BM_ForcesProduction)->MinTime(1.0);
+BENCHMARK(BM_ForcesReference)->MinTime(1.0);
+BENCHMARK(BM_ForcesFrictionlessComposed)->MinTime(1.0);
+BENCHMARK(BM_ForcesFrictionlessGeneric)->MinTime(1.0);
+BENCHMARK_MAIN();

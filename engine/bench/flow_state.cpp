@@ -1,0 +1,38 @@
+#include "bench/flow_state.hpp"
+
+#include <cstdio>
+#include <filesystem>
+
+#include "build/bumpy_base.hpp"
+#include "build/initial_packing.hpp"
+#include "campaign/plan.hpp"
+#include "io/checkpoint.hpp"
+#include "scene/scene.hpp"
+
+namespace vibrochute::bench {
+
+std::unique_ptr<Simulation> flowing_state(const std::string& source_dir, const std::vector<std::string>& sets,
+                                          double settle) {
+  const Scene scene = load_scene(source_dir + "/campaigns/scenes/paper.toml", sets);
+  const BumpyBase base = build_bumpy_base(scene);
+  auto sim = std::make_unique<Simulation>(make_initial_grains(scene, base), physics_from_scene(scene));
+  const std::string cache = "build/bench/flow-" + hash_hex(to_toml(scene) + std::to_string(settle)) + ".h5";
+  if (std::filesystem::exists(cache)) {
+    read_simulation_state(H5File::open(cache), "/state", *sim);
+    return sim;
+  }
+  std::fprintf(stderr, "bench: preparing a flowing state (%g time units), cached in %s\n", settle, cache.c_str());
+  sim->setup();
+  sim->run(static_cast<std::int64_t>(settle / scene.run.dt));
+  const auto builds = sim->neighbors().builds();
+  while (sim->neighbors().builds() == builds) sim->step();  // checkpoints sit just after a rebuild
+  std::filesystem::create_directories("build/bench");
+  {
+    auto f = H5File::create(cache + ".partial");
+    write_simulation_state(f, "/state", *sim);
+  }
+  std::filesystem::rename(cache + ".partial", cache);
+  return sim;
+}
+
+}  // namespace vibrochute::bench
