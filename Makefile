@@ -65,3 +65,10 @@ $(FIGS): build
 
 status: build
 	@$(BIN) campaign status $(foreach f,$(FIGS),campaigns/$(f).toml) --tier $(FIDELITY)
+
+# LAMMPS validation (tests/lammps/README.md): the steady-flow comparison with a real `lmp` at the
+# paper's dt = 5e-5, fixed and vibrated base; prints the table (quantity, vibrochute, LAMMPS,
+# combined error, verdict). Opt-in, about 25 minutes on two cores. `make test` runs the short one.
+.PHONY: validate
+validate: build
+	build/$(PRESET)/tests/lammps/lammps_validate

@@ -25,3 +25,6 @@ set_tests_properties(cli.paper_scene_short_run PROPERTIES LABELS cli FIXTURES_SE
 add_test(NAME cli.h5py_reads_run_file
          COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run_file.py ${CMAKE_CURRENT_BINARY_DIR}/paper_short.h5)
 set_tests_properties(cli.h5py_reads_run_file PROPERTIES LABELS cli FIXTURES_REQUIRED paper_short)
+
+# LAMMPS parity checks (tests/lammps/CMakeLists.txt), label `lammps`.
+add_subdirectory(lammps)

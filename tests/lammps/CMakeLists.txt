@@ -1,0 +1,41 @@
+# LAMMPS parity (tests/lammps/README.md): the engine against a real `lmp` on the paper's scene.
+# Label `lammps`. The tests skip loudly, and only when no `lmp` exists.
+set(LAMMPS_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
+file(MAKE_DIRECTORY ${LAMMPS_WORK})
+# The vibrated case: A = 0.1 d, f = 1 f_g (Gamma = 3.9), in the paper's ranges; its flow is steady
+# by t ~ 110 from the loose start, the fixed base's by t ~ 60.
+set(LAMMPS_AMPLITUDE 0.1)
+set(LAMMPS_FREQUENCY 1.0)
+
+add_library(lammps_harness STATIC lammps_harness.cpp steady_flow.cpp)
+target_link_libraries(lammps_harness PUBLIC vibrochute_engine)
+target_compile_definitions(lammps_harness PUBLIC
+  VIBROCHUTE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  VIBROCHUTE_LAMMPS_WORK="${LAMMPS_WORK}"
+  VIBROCHUTE_LAMMPS_AMPLITUDE=${LAMMPS_AMPLITUDE}
+  VIBROCHUTE_LAMMPS_FREQUENCY=${LAMMPS_FREQUENCY})
+
+add_executable(lammps_tests parity_test.cpp)
+target_link_libraries(lammps_tests PRIVATE lammps_harness GTest::gtest_main)
+add_dependencies(lammps_tests vibrochute)
+
+# The mid-flow states the checks start from: the paper scene (theta = 26 deg, loose start) run to
+# steady flow at dt = 2e-4 by `vibrochute export-lammps`, which also writes the LAMMPS files of the
+# same state (the steady-flow checks run those) and the engine's side (--save-state).
+set(SPINUP vibrochute export-lammps ${CMAKE_SOURCE_DIR}/campaigns/scenes/paper.toml
+           --set run.dt=2e-4 --set run.progress=off)
+add_test(NAME lammps.spinup_fixed
+         COMMAND ${SPINUP} --time 80 --save-state ${LAMMPS_WORK}/spinup_fixed.h5 --dir ${LAMMPS_WORK}/spinup_fixed)
+add_test(NAME lammps.spinup_vibrated
+         COMMAND ${SPINUP} --set vibration.amplitude=${LAMMPS_AMPLITUDE} --set vibration.frequency=${LAMMPS_FREQUENCY}
+                 --time 120 --save-state ${LAMMPS_WORK}/spinup_vibrated.h5 --dir ${LAMMPS_WORK}/spinup_vibrated)
+set_tests_properties(lammps.spinup_fixed lammps.spinup_vibrated PROPERTIES
+                     LABELS lammps FIXTURES_SETUP lammps_spinup TIMEOUT 300)
+
+gtest_discover_tests(lammps_tests TEST_PREFIX "lammps."
+                     PROPERTIES LABELS lammps FIXTURES_REQUIRED lammps_spinup TIMEOUT 600
+                     DISCOVERY_TIMEOUT 60)
+
+# `make validate`: the long comparison at the paper's dt (not part of ctest).
+add_executable(lammps_validate validate.cpp)
+target_link_libraries(lammps_validate PRIVATE lammps_harness)
