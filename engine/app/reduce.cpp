@@ -90,7 +90,8 @@ std::vector<std::string> run_preamble(const ReducedRun& r, const std::string& wh
   c << "snapshots " << r.flow.snapshots << (r.complete ? "" : " (INCOMPLETE)") << ", batch means: " << r.flow.batches
     << " batches of " << r.flow.batch_size << " snapshots; tau_int(Q) = " << num(r.flow.tau_Q)
     << ", tau_int(mean v_x) = " << num(r.flow.tau_mean_vx) << " snapshots"
-    << (r.flow.tau_reliable ? "" : " (window criterion not met: tau_int unreliable)");
+    << (r.flow.tau_reliable ? "" : " (window criterion not met: tau_int unreliable)")
+    << (r.flow.batches_long_enough ? "" : "; batches shorter than 10 tau_int: se may be underestimated");
   std::vector<std::string> out{a.str(), b.str(), c.str()};
   std::ostringstream d;
   d << "display rule: <q>_ok = 1 where se(q) <= " << o.se_rule << " |q| (paper Sec. III); rows from z = " << o.z_min
@@ -131,8 +132,9 @@ std::pair<std::size_t, std::size_t> row_range(const DepthProfile& p, double z_mi
 
 std::string gnuplot_hint(const Table& t) {
   std::ostringstream s;
-  s << "gnuplot, v_x(z) with the display rule: plot FILE using ($" << t.number("vx_ok") << " ? $" << t.number("vx")
-    << " : NaN):$" << t.number("z") << ":($" << t.number("vx_ok") << " ? $" << t.number("vx_se") << " : NaN) with xerrorbars";
+  const std::size_t ok = t.number("vx_ok");
+  s << "gnuplot, v_x(z) with the display rule: plot FILE using ($" << ok << " > 0 ? $" << t.number("vx")
+    << " : NaN):" << t.number("z") << ":($" << ok << " > 0 ? $" << t.number("vx_se") << " : NaN) with xerrorbars";
   return s.str();
 }
 
@@ -248,8 +250,6 @@ struct SummaryColumn {
 };
 
 std::vector<SummaryColumn> summary_columns() {
-  auto d = [](double ReducedRun::*) { return 0; };
-  (void)d;
   return {
       {"label", "-", "run label (file stem or case folder)", [](const ReducedRun& r) { return r.label; }},
       {"theta", "deg", "inclination", [](const ReducedRun& r) { return num(r.scene.gravity.angle); }},
@@ -288,6 +288,8 @@ std::vector<SummaryColumn> summary_columns() {
       {"fit_H", "d", "H - z_min used by the H-measured fits", [](const ReducedRun& r) { return num(r.plain.H); }},
       {"free_H", "d", "H (above z_min) of the generalised fit with H fitted", [](const ReducedRun& r) { return num(r.general_free.H); }},
       {"free_rms", "sqrt(g d)", "its rms residual", [](const ReducedRun& r) { return num(r.general_free.rms); }},
+      {"se_ok", "1", "1 when batches span >= 10 tau_int and tau_int was estimated reliably",
+       [](const ReducedRun& r) { return std::string(r.flow.batches_long_enough && r.flow.tau_reliable ? "1" : "0"); }},
       {"verdict", "-", "steady-state verdict of the run", [](const ReducedRun& r) { return r.verdict; }},
   };
 }
@@ -516,9 +518,10 @@ std::vector<ReducedRun> reduce_runs(const std::vector<std::string>& paths, const
     if (r.phases.phases > 1) write_phase_table(r, stem + ".phase.dat", o);
     write_bagnold_table(r, stem + ".bagnold.dat", o);
     if (!o.quiet)
-      std::fprintf(stderr, "%s: %s, Q = %.5g +- %.2g, H = %.3g d, v_s = %.4g, %zu snapshots (%zu batches of %zu)\n",
+      std::fprintf(stderr, "%s: %s, Q = %.5g +- %.2g, H = %.3g d, v_s = %.4g, %zu snapshots (%zu batches of %zu%s)\n",
                    r.label.c_str(), r.verdict.c_str(), r.flow.Q, r.flow.Q_se, r.flow.H, r.flow.slip,
-                   r.flow.snapshots, r.flow.batches, r.flow.batch_size);
+                   r.flow.snapshots, r.flow.batches, r.flow.batch_size,
+                   r.flow.batches_long_enough ? "" : "; shorter than 10 tau_int: se may be low");
   }
   write_summary(runs, o.to + "/summary.dat", o);
   return runs;

@@ -71,6 +71,7 @@ FlowSummary summarise_flow(const ProfileSamples& s, const std::vector<std::size_
   out.tau_mean_vx = tv.tau;
   out.tau_reliable = tq.reliable && tv.reliable;
   out.batch_size = batch_size ? batch_size : choose_batch_size(subset.size(), std::max(tq.tau, tv.tau));
+  out.batches_long_enough = static_cast<double>(out.batch_size) >= 10.0 * std::max(tq.tau, tv.tau);
   const auto bq = batch_means(q, out.batch_size), bv = batch_means(v, out.batch_size);
   out.batches = bq.batches;
   out.Q = bq.mean;

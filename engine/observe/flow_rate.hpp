@@ -38,6 +38,7 @@ struct FlowSummary {
   std::size_t snapshots = 0, batch_size = 0, batches = 0;
   double tau_Q = 1, tau_mean_vx = 1;  // tau_int of the per-snapshot Q and v̄_x series (snapshots)
   bool tau_reliable = true;
+  bool batches_long_enough = true;    // batch_size >= 10 tau_int; otherwise se may be underestimated
   double Q = 0, Q_se = 0;             // mass flow rate, rho d^3 sqrt(g/d)
   double Q_paper = 0, Q_paper_se = 0; // the paper's product A_b phi <c_x> summed over bins
   double mean_vx = 0, mean_vx_se = 0; // v̄_x over all flowing grains, sqrt(g d)

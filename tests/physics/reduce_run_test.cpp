@@ -151,3 +151,17 @@ TEST(ReduceRun, VibratedSnapshotsSitAtEqualPhasesAndPairWithTheFixedBase) {
   ASSERT_EQ(dims.size(), 2u);
   EXPECT_EQ(dims[0], 40u);
 }
+
+TEST(ReduceRun, RunWithoutSamplingGivesTheTimeSeriesOnly) {
+  const std::string path = small_run("off", {"steady.mode=off", "run.duration=2"});
+  ReduceOptions o;
+  o.to = temp("off_out");
+  o.quiet = true;
+  const auto runs = reduce_runs({path}, o);
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_FALSE(runs[0].has_samples);
+  EXPECT_EQ(runs[0].verdict, "off");
+  EXPECT_EQ(rows_of(o.to + "/off.timeseries.dat").size(), 21u);  // t = 0, 0.1, ..., 2
+  EXPECT_FALSE(std::filesystem::exists(o.to + "/off.profile.dat"));
+  EXPECT_EQ(rows_of(o.to + "/summary.dat").size(), 1u);
+}

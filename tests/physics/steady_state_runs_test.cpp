@@ -68,3 +68,24 @@ TEST(SteadyStateRuns, ThirtyTwoDegreesAccelerates) {
   EXPECT_EQ(o.verdict, "accelerating");
   EXPECT_LT(o.verdict_time, 200.0);
 }
+
+TEST(SteadyStateRuns, BoundIsReportedAndTheSnapshotsStillFit) {
+  // run.duration = 3 leaves no time to reach steady state: sampling starts at the bound, t = 3 minus
+  // the sampling time (40 x 50 steps x 8e-5 = 0.16), flagged "bound", and all snapshots fit.
+  const std::string out = (std::filesystem::temp_directory_path() / "vibrochute_steady_bound.h5").string();
+  const Scene s = load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml",
+                             {"box.length=5", "box.width=5", "grains.count=250", "base.bed_count=150", "run.dt=8e-5",
+                              "run.duration=3", "sampling.snapshots=40", "sampling.interval_steps=50",
+                              "run.progress=off"});
+  const RunSummary sum = run_scene(s, RunOptions{out, "test"});
+  EXPECT_EQ(sum.steady, "bound");
+  EXPECT_EQ(sum.snapshots, 40u);
+  auto f = H5File::open(out);
+  EXPECT_NEAR(f.read_double_attr("/steady", "bound_time"), 3.0 - 0.16, 1e-9);
+  EXPECT_NEAR(f.read_double_attr("/steady", "verdict_time"), 2.84, 1e-3);
+  EXPECT_EQ(f.read_int_attr("/samples", "complete"), 1);
+  const auto t = f.read_doubles("/samples/t");
+  EXPECT_LE(t.back(), 3.0 + 1e-9);
+  EXPECT_EQ(f.read_string_attr("/steady", "verdict"), "bound");
+  std::filesystem::remove(out);
+}
