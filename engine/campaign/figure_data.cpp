@@ -7,6 +7,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "app/reduce.hpp"
 #include "campaign/status.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/version.hpp"
@@ -51,23 +52,46 @@ void write_snapshot(const H5File& f, const std::string& path, const Plan& plan, 
 
 void write_figure_data(const Plan& plan, const std::string& dir) {
   fs::create_directories(dir);
-  std::map<std::string, int> index_in_series;
-  auto cases = open_table(dir + "/cases.dat", plan.manifest.description, plan);
-  cases << "# series k theta[deg] A[d] f[f_g] S Gamma file_stem case_id\n";
-  bool first = true;
+  std::vector<std::string> paths;
   for (const auto& c : plan.cases) {
-    const int k = ++index_in_series[c.spec.series];
-    const std::string stem = c.spec.series + "-" + std::to_string(k);
     if (case_state(c.dir) != CaseState::done)
       throw std::runtime_error(c.dir + ": run not finished (" + state_name(case_state(c.dir)) + ")");
+    paths.push_back(run_file(c.dir));
+  }
+  // Reduce every run of the figure in one call (so vibrated runs find their fixed-base partner for
+  // Q_n), into a scratch folder named by case id; run files stay untouched (they are Make targets).
+  ReduceOptions ro;
+  ro.to = dir + "/by-id";
+  ro.write_h5 = false;
+  ro.quiet = true;
+  const auto reduced = reduce_runs(paths, ro);
+
+  std::map<std::string, int> index_in_series;
+  auto cases = open_table(dir + "/cases.dat", plan.manifest.description, plan);
+  cases << "# one row per case; file stems <series>-<k>.{ts,profile,phase,bagnold}.dat\n"
+        << "# units: theta deg, A d, f f_g, Q and Q_se rho d^3 sqrt(g/d), v_s sqrt(gd), H d\n"
+        << "# series k theta A f S Gamma Q Q_se Q_n Q_n_se v_s v_s_se H H_se mean_vx mean_vx_se verdict stem case_id\n";
+  bool first = true;
+  for (std::size_t n = 0; n < plan.cases.size(); ++n) {
+    const auto& c = plan.cases[n];
+    const auto& r = reduced[n];
+    const int k = ++index_in_series[c.spec.series];
+    const std::string stem = c.spec.series + "-" + std::to_string(k);
     const auto f = H5File::open(run_file(c.dir));
     write_timeseries(f, dir + "/" + stem + ".ts.dat", plan, c);
     if (first) write_snapshot(f, dir + "/snapshot.dat", plan, c);
     first = false;
-    const double A = c.scene.vibration.amplitude, w = c.scene.omega(), g = c.scene.gravity.magnitude;
-    const double S = c.scene.vibrated() ? A * A * w * w / g : 0, Gamma = c.scene.vibrated() ? A * w * w / g : 0;
-    cases << c.spec.series << " " << k << " " << c.scene.gravity.angle << " " << A << " " << c.scene.vibration.frequency
-          << " " << S << " " << Gamma << " " << stem << " " << c.id << "\n";
+    for (const char* ext : {"profile", "phase", "bagnold"}) {
+      const std::string from = ro.to + "/" + r.label + "." + ext + ".dat";
+      if (fs::exists(from)) fs::copy_file(from, dir + "/" + stem + "." + ext + ".dat", fs::copy_options::overwrite_existing);
+    }
+    const double S = vibration_energy_ratio(c.scene), Gamma = vibration_acceleration_ratio(c.scene);
+    const auto& q = r.flow;
+    cases << c.spec.series << " " << k << " " << c.scene.gravity.angle << " " << c.scene.vibration.amplitude << " "
+          << c.scene.vibration.frequency << " " << S << " " << Gamma << " " << q.Q << " " << q.Q_se << " " << r.Q_n
+          << " " << r.Q_n_se << " " << q.slip << " " << q.slip_se << " " << q.H << " " << q.H_se << " " << q.mean_vx
+          << " " << q.mean_vx_se << " " << (r.verdict.empty() ? "none" : r.verdict) << " " << stem << " " << c.id
+          << "\n";
   }
   std::ofstream gp(dir + "/figure.gp");
   gp << "# generated: variables for figures/" << plan.manifest.figure << ".gp\n";
