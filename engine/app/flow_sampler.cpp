@@ -205,3 +205,63 @@ void FlowSampler::write(H5File& f) const {
 }
 
 }  // namespace vibrochute
+
+namespace vibrochute {
+
+void FlowSampler::save(H5File& f, const std::string& g) const {
+  f.group(g);
+  f.attr(g, "stage", static_cast<std::int64_t>(stage_));
+  f.attr(g, "next_event", next_event_);
+  f.attr(g, "verdict", verdict_);
+  f.attr(g, "have_verdict", static_cast<std::int64_t>(have_verdict_));
+  f.attr(g, "verdict_time", verdict_time_);
+  f.attr(g, "first_step", first_step_);
+  f.attr(g, "first_cycle", first_cycle_);
+  f.attr(g, "last_state", static_cast<std::int64_t>(last_.state));
+  f.attr(g, "last_reason", last_.reason);
+  const std::vector<double> last{last_.time, last_.truncation_time, last_.mean, last_.se, last_.tau,
+                                 last_.drift, last_.drift_se, last_.slope, last_.slope_se};
+  f.write(g + "/last", last, {last.size()});
+  const std::size_t nc = check_t_.size();
+  f.write(g + "/checks/t", check_t_, {nc});
+  f.write(g + "/checks/state", check_state_, {nc});
+  f.write(g + "/checks/truncation_time", check_truncation_, {nc});
+  f.write(g + "/checks/mean_vx", check_mean_, {nc});
+  f.write(g + "/checks/drift", check_drift_, {nc});
+  f.write(g + "/checks/slope", check_slope_, {nc});
+  write_samples(f, samples_, g + "/samples");
+}
+
+void FlowSampler::load(const H5File& f, const std::string& g) {
+  stage_ = static_cast<Stage>(f.read_int_attr(g, "stage"));
+  next_event_ = f.read_int_attr(g, "next_event");
+  verdict_ = f.read_string_attr(g, "verdict");
+  have_verdict_ = f.read_int_attr(g, "have_verdict") != 0;
+  verdict_time_ = f.read_double_attr(g, "verdict_time");
+  first_step_ = f.read_int_attr(g, "first_step");
+  first_cycle_ = f.read_int_attr(g, "first_cycle");
+  last_.state = static_cast<FlowState>(f.read_int_attr(g, "last_state"));
+  last_.reason = f.read_string_attr(g, "last_reason");
+  const auto last = f.read_doubles(g + "/last");
+  last_.time = last[0];
+  last_.truncation_time = last[1];
+  last_.mean = last[2];
+  last_.se = last[3];
+  last_.tau = last[4];
+  last_.drift = last[5];
+  last_.drift_se = last[6];
+  last_.slope = last[7];
+  last_.slope_se = last[8];
+  check_t_ = f.read_doubles(g + "/checks/t");
+  check_state_ = f.read_ints(g + "/checks/state");
+  check_truncation_ = f.read_doubles(g + "/checks/truncation_time");
+  check_mean_ = f.read_doubles(g + "/checks/mean_vx");
+  check_drift_ = f.read_doubles(g + "/checks/drift");
+  check_slope_ = f.read_doubles(g + "/checks/slope");
+  const auto bins = samples_.bins;
+  samples_ = read_samples(f, g + "/samples");
+  samples_.bins = bins;
+  samples_.reserve(snapshots_);
+}
+
+}  // namespace vibrochute

@@ -43,6 +43,9 @@ class FlowSampler {
   std::vector<std::string> report() const;
   // /steady and /samples (docs/hdf5-layout.md).
   void write(H5File& f) const;
+  // The sampler's progress, for checkpoints (the scene-derived settings come from the constructor).
+  void save(H5File& f, const std::string& group) const;
+  void load(const H5File& f, const std::string& group);
 
  private:
   enum class Stage { transient, sampling, done };

@@ -1,6 +1,7 @@
 #include "app/run.hpp"
 
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -11,7 +12,9 @@
 #include "build/bumpy_base.hpp"
 #include "build/initial_packing.hpp"
 #include "io/base_file.hpp"
+#include "io/checkpoint.hpp"
 #include "io/hdf5_file.hpp"
+#include "observe/guards.hpp"
 #include "io/provenance.hpp"
 #include "observe/time_series.hpp"
 #include "scene/time_step.hpp"
@@ -42,6 +45,16 @@ void write_xyz(H5File& f, const std::string& name, const Grains& g, const std::v
 
 struct Snapshots {
   std::vector<double> t, position, velocity;
+  void save(H5File& f, const std::string& g) const {
+    f.write(g + "/t", t, {t.size()});
+    f.write(g + "/position", position, {position.size()});
+    f.write(g + "/velocity", velocity, {velocity.size()});
+  }
+  void load(const H5File& f, const std::string& g) {
+    t = f.read_doubles(g + "/t");
+    position = f.read_doubles(g + "/position");
+    velocity = f.read_doubles(g + "/velocity");
+  }
   void record(double time, const Grains& g) {
     t.push_back(time);
     for (std::size_t k = 0; k < g.n_flowing; ++k) {
@@ -50,6 +63,87 @@ struct Snapshots {
     }
   }
 };
+
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_stop_signal(int) { g_stop = 1; }
+bool stop_requested() { return g_stop != 0; }
+
+// SIGTERM (Slurm's time limit, `scancel`), SIGINT and SIGUSR1 ask the run to checkpoint and stop.
+struct ScopedStopSignals {
+  struct sigaction old_term {}, old_int{}, old_usr1{};
+  ScopedStopSignals() {
+    g_stop = 0;
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGTERM, &sa, &old_term);
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGUSR1, &sa, &old_usr1);
+  }
+  ~ScopedStopSignals() {
+    sigaction(SIGTERM, &old_term, nullptr);
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGUSR1, &old_usr1, nullptr);
+  }
+};
+
+void save_series(H5File& f, const std::string& g, TimeSeries series) {
+  series.for_each_column([&](const char* name, auto& v, const char* unit) { f.write(g + "/" + name, v, {v.size()}, unit); });
+}
+
+void load_series(const H5File& f, const std::string& g, TimeSeries& series) {
+  series.for_each_column([&](const char* name, auto& v, const char*) {
+    using T = typename std::decay_t<decltype(v)>::value_type;
+    if constexpr (std::is_same_v<T, double>) v = f.read_doubles(g + "/" + name);
+    else v = f.read_ints(g + "/" + name);
+  });
+}
+
+void write_checkpoint(const std::string& path, const std::string& scene_text, double wall_seconds, const Simulation& sim,
+                      const TimeSeries& series, const FlowSampler& sampler, const Snapshots& snaps) {
+  const std::string partial = path + ".partial";
+  {
+    auto f = H5File::create(partial);
+    f.attr("/", "format", std::string("vibrochute-checkpoint-1"));
+    f.attr("/", "scene", scene_text);
+    f.attr("/", "wall_seconds", wall_seconds);
+    write_simulation_state(f, "/state", sim);
+    save_series(f, "/timeseries", series);
+    sampler.save(f, "/sampler");
+    snaps.save(f, "/snapshots");
+  }
+  std::filesystem::rename(partial, path);  // a checkpoint is replaced only by a complete one
+}
+
+void read_checkpoint(const H5File& f, Simulation& sim, TimeSeries& series, FlowSampler& sampler, Snapshots& snaps) {
+  read_simulation_state(f, "/state", sim);
+  load_series(f, "/timeseries", series);
+  sampler.load(f, "/sampler");
+  snaps.load(f, "/snapshots");
+}
+
+void write_breach(const std::string& path, const Scene& scene, const RunOptions& options, const Grains& good,
+                  std::int64_t good_step, const Simulation& sim, const GuardBreach& breach) {
+  auto f = H5File::create(path);
+  write_provenance(f, scene, Provenance{options.command_line, "breach"});
+  f.attr("/", "breach", breach.message());
+  auto columns = [&](const std::string& g, const Grains& s, std::int64_t step) {
+    const std::size_t n = s.size();
+    std::vector<double> pos(3 * n), vel(3 * n);
+    for (std::size_t k = 0; k < n; ++k) {
+      pos[3 * k] = s.x[k], pos[3 * k + 1] = s.y[k], pos[3 * k + 2] = s.z[k];
+      vel[3 * k] = s.vx[k], vel[3 * k + 1] = s.vy[k], vel[3 * k + 2] = s.vz[k];
+    }
+    f.write(g + "/position", pos, {n, 3}, "d");
+    f.write(g + "/velocity", vel, {n, 3}, "sqrt(g d)");
+    f.write(g + "/radius", s.radius, {n}, "d");
+    f.write(g + "/id", s.id, {n}, "1");
+    f.attr(g, "step", step);
+    f.attr(g, "n_flowing", static_cast<std::int64_t>(s.n_flowing));
+  };
+  columns("/before", good, good_step);
+  columns("/at", sim.grains(), sim.steps());
+}
 
 std::int64_t steps_for(double interval, double dt) {
   return std::max<std::int64_t>(1, std::llround(interval / dt));
@@ -69,7 +163,6 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     grains = make_initial_grains(scene, base, [&](double t) { line.update(t, 0); });
   }
   Simulation sim(std::move(grains), physics_from_scene(scene));
-  sim.setup();
 
   const std::int64_t total = std::llround(scene.run.duration / scene.run.dt);
   const std::int64_t ts_every = steps_for(scene.run.timeseries_interval, scene.run.dt);
@@ -85,24 +178,77 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     if (snap_every && sim.steps() % snap_every == 0) snaps.record(sim.time(), sim.grains());
     sampler.after_step(sim, series);
   };
-  observe();
 
+  // Resume from this run's checkpoint if it holds the same scene; otherwise start at t = 0.
+  const std::string checkpoint = options.out + ".checkpoint";
+  const std::string scene_text = to_toml(scene);
+  double wall_before = 0;
+  bool resumed = false;
+  if (options.checkpoint_seconds > 0 && std::filesystem::exists(checkpoint)) {
+    try {
+      auto f = H5File::open(checkpoint);
+      if (f.read_string_attr("/", "scene") == scene_text) {
+        read_checkpoint(f, sim, series, sampler, snaps);
+        wall_before = f.read_double_attr("/", "wall_seconds");
+        resumed = true;
+        std::fprintf(stderr, "resuming %s from its checkpoint at t = %g (step %lld)\n", options.out.c_str(), sim.time(),
+                     static_cast<long long>(sim.steps()));
+      } else {
+        std::fprintf(stderr, "warning: %s belongs to another scene: starting over\n", checkpoint.c_str());
+      }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "warning: unreadable checkpoint %s (%s): starting over\n", checkpoint.c_str(), e.what());
+    }
+  }
+  if (!resumed) {
+    sim.setup();
+    observe();
+  }
+
+  const GuardLimits limits{scene.guard.max_overlap, scene.guard.max_speed, scene.guard.max_height,
+                           scene.guard.min_height};
+  Grains last_good = sim.grains();
+  std::int64_t last_good_step = sim.steps();
+  ScopedStopSignals signals;
   ProgressLine line(options.label, scene.run.duration, scene.run.progress);
   const auto start = std::chrono::steady_clock::now();
-  std::int64_t done = 0;
-  while (done < total && !sampler.finished()) {
-    const std::int64_t chunk = std::min<std::int64_t>(total - done, std::min<std::int64_t>(ts_every, 2000));
-    std::int64_t k = 0;
-    for (; k < chunk && !sampler.finished(); ++k) {
-      sim.step();
-      observe();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  double last_checkpoint = 0;
+  std::size_t builds = sim.neighbors().builds();
+  const std::int64_t first = sim.steps();
+  while (sim.steps() < total && !sampler.finished()) {
+    sim.step();
+    observe();
+    if (sim.steps() % scene.guard.check_interval == 0) {
+      if (auto breach = check_guards(sim, limits)) {
+        const std::string path = options.out + ".breach.h5";
+        write_breach(path, scene, options, last_good, last_good_step, sim, *breach);
+        throw GuardError(breach->message() + "; the states before and at the breach are in " + path);
+      }
+      last_good = sim.grains();
+      last_good_step = sim.steps();
     }
-    done += k;
-    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    line.update(sim.time(), el > 0 ? done / el : 0);
+    // Checkpoints go right after a neighbour rebuild (io/checkpoint.hpp): on schedule, or when a
+    // stop signal (SIGTERM from Slurm, SIGINT) asks for one.
+    const bool rebuilt = sim.neighbors().builds() != builds;
+    builds = sim.neighbors().builds();
+    const bool stop = stop_requested();
+    if (rebuilt && options.checkpoint_seconds > 0 &&
+        (stop || elapsed() - last_checkpoint >= options.checkpoint_seconds)) {
+      write_checkpoint(checkpoint, scene_text, wall_before + elapsed(), sim, series, sampler, snaps);
+      last_checkpoint = elapsed();
+      if (stop) throw RunInterrupted("stopped by a signal at t = " + std::to_string(sim.time()) +
+                                     "; the checkpoint " + checkpoint + " resumes it");
+    }
+    if (stop && options.checkpoint_seconds <= 0) throw RunInterrupted("stopped by a signal (no checkpoint)");
+    if (sim.steps() % 2000 == 0) {
+      const double el = elapsed();
+      line.update(sim.time(), el > 0 ? static_cast<double>(sim.steps() - first) / el : 0);
+    }
   }
+  const std::int64_t done = sim.steps() - first;
   RunSummary sum;
-  sum.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  sum.wall_seconds = elapsed();
   sum.steps = done;
   sum.steps_per_second = sum.wall_seconds > 0 ? static_cast<double>(done) / sum.wall_seconds : 0;
   sum.steady = sampler.verdict();
@@ -124,7 +270,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     auto f = H5File::create(partial);
     write_provenance(f, scene, Provenance{options.command_line, "run"});
     f.attr("/", "kernel", sum.kernel);
-    f.attr("/", "wall_seconds", sum.wall_seconds);
+    f.attr("/", "wall_seconds", wall_before + sum.wall_seconds);
     f.attr("/", "steps_per_second", sum.steps_per_second);
     f.attr("/", "particle_steps_per_second", sum.particle_steps_per_second);
     f.attr("/", "collision_time", advice.collision_time);
@@ -158,6 +304,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     throw;
   }
   std::filesystem::rename(partial, options.out);
+  std::filesystem::remove(checkpoint);  // the run file now holds everything
   return sum;
 }
 

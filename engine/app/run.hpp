@@ -1,5 +1,6 @@
 #pragma once
 // `vibrochute run`: base, initial packing, the flow, observers, and the run file.
+#include <stdexcept>
 #include <string>
 
 #include "scene/scene.hpp"
@@ -10,6 +11,16 @@ struct RunOptions {
   std::string out = "run.h5";
   std::string command_line;
   std::string label = "run";  // prefix of the progress line
+  double checkpoint_seconds = 300;  // wall time between checkpoints (OUT.checkpoint); 0: none
+};
+
+// A guard tripped (observe/guards.hpp): the run stopped, OUT was not written.
+struct GuardError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+// A stop signal arrived: the checkpoint was written, the same command resumes the run.
+struct RunInterrupted : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 struct RunSummary {

@@ -31,6 +31,12 @@ void guarded(F&& f) {
   } catch (const SceneError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     throw CLI::RuntimeError(2);
+  } catch (const RunInterrupted& e) {
+    std::fprintf(stderr, "interrupted: %s\n", e.what());
+    throw CLI::RuntimeError(75);
+  } catch (const GuardError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    throw CLI::RuntimeError(3);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     throw CLI::RuntimeError(1);
@@ -53,6 +59,10 @@ void run_case(const Args& a) {
   try {
     const Scene scene = load_scene(dir + "/case.toml", {"run.progress=lines"});
     run_scene(scene, RunOptions{run_file(dir), "vibrochute campaign run-case " + dir, "[run] " + a.label});
+  } catch (const RunInterrupted&) {
+    fs::remove(running_file(dir));
+    std::fprintf(stderr, "[interrupted] %s: resumes from its checkpoint next time\n", a.label.c_str());
+    throw;
   } catch (const std::exception& e) {
     std::ofstream(failed_file(dir)) << e.what() << "\n";
     fs::remove(running_file(dir));

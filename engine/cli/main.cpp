@@ -55,6 +55,13 @@ int main(int argc, char** argv) {
   run->add_option("scene", scene_path, "scene file (TOML)")->required()->check(CLI::ExistingFile);
   run->add_option("--set", sets, "override a scene key: --set key.path=value (repeatable)");
   run->add_option("--out", out, "run file to write (default run.h5)")->default_val("run.h5");
+  double checkpoint_every = 300;
+  run->add_option("--checkpoint-every", checkpoint_every,
+                  "wall seconds between checkpoints OUT.checkpoint (0: none); an interrupted run "
+                  "(SIGTERM, SIGINT, a crash) is resumed by the same command")
+      ->capture_default_str();
+  run->footer("Exit codes: 0 done, 1 runtime error, 2 bad input (file, key, reason), 3 a guard tripped "
+              "(OUT.breach.h5 holds the states), 75 stopped by a signal after writing the checkpoint.");
 
   auto* base = app.add_subcommand("base", "Build the bumpy base of a scene (pour, settle, slice) into HDF5");
   base->add_option("scene", scene_path, "scene file (TOML)")->required()->check(CLI::ExistingFile);
@@ -108,7 +115,9 @@ int main(int argc, char** argv) {
       build_base_file(scene, out, joined(argc, argv));
       std::fprintf(stderr, "wrote %s\n", out.c_str());
     } else if (run->parsed()) {
-      const auto sum = run_scene(scene, RunOptions{out, joined(argc, argv)});
+      RunOptions options{out, joined(argc, argv)};
+      options.checkpoint_seconds = checkpoint_every;
+      const auto sum = run_scene(scene, options);
       std::fprintf(stderr, "wrote %s: %zu flowing + %zu base grains, %lld steps, %.3g particle-steps/s (%s)\n",
                    out.c_str(), sum.n_flowing, sum.n_base, static_cast<long long>(sum.steps),
                    sum.particle_steps_per_second, sum.kernel.c_str());
@@ -117,6 +126,12 @@ int main(int argc, char** argv) {
   } catch (const SceneError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
+  } catch (const GuardError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 3;
+  } catch (const RunInterrupted& e) {
+    std::fprintf(stderr, "interrupted: %s\n", e.what());
+    return 75;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

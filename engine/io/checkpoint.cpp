@@ -41,7 +41,7 @@ void read_simulation_state(const H5File& f, const std::string& group, Simulation
     if (v.size() != g.size()) throw std::runtime_error(f.path() + ": checkpoint column " + name + " has the wrong size");
     g.*col = std::move(v);
   }
-  sim.set_steps(static_cast<std::int64_t>(f.read_double_attr(group, "time") / sim.physics().dt + 0.5));
+  sim.set_steps(f.read_int_attr(group, "step"));
   const auto cid = f.read_ints(group + "/contacts/ids");
   const auto spring = f.read_doubles(group + "/contacts/spring");
   std::vector<NeighborList::OpenContact> open(cid.size() / 2);
@@ -49,6 +49,8 @@ void read_simulation_state(const H5File& f, const std::string& group, Simulation
     open[k] = {cid[2 * k], cid[2 * k + 1], spring[3 * k], spring[3 * k + 1], spring[3 * k + 2]};
   sim.neighbors().build(g);
   sim.neighbors().restore_contacts(g, open);
+  sim.neighbors().set_builds(static_cast<std::size_t>(f.read_int_attr(group, "neighbor_builds")));
+  sim.refresh_integration_factors();
 }
 
 }  // namespace vibrochute

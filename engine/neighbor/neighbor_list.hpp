@@ -32,6 +32,7 @@ class NeighborList {
   PairList& pairs() { return pairs_; }
   const PairList& pairs() const { return pairs_; }
   std::size_t builds() const { return builds_; }
+  void set_builds(std::size_t n) { builds_ = n; }  // restarts: the count continues, not the list
   double skin() const { return skin_; }
 
  private:

@@ -14,6 +14,18 @@ struct TimeSeries {
 
   void record(double time, const Grains& g, const ContactStats& stats, double base_z, std::int64_t builds);
   std::size_t size() const { return t.size(); }
+  // Every column by name, for the run file and checkpoints.
+  template <class F>
+  void for_each_column(F&& f) {
+    f("t", t, "sqrt(d/g)");
+    f("mean_vx", mean_vx, "sqrt(g d)");
+    f("kinetic_energy", kinetic_energy, "m_d g d");
+    f("rotational_energy", rotational_energy, "m_d g d");
+    f("max_overlap", max_overlap, "d");
+    f("base_offset", base_offset, "d");
+    f("contacts", contacts, "1");
+    f("neighbor_builds", neighbor_builds, "1");
+  }
 };
 
 // Mean velocity along x of the flowing grains: v̄_x(t) of the paper's Sec. III.

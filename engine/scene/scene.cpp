@@ -69,6 +69,11 @@ std::vector<Field> fields(Scene& s) {
       {"run.timeseries_interval", &s.run.timeseries_interval, "time between time-series rows"},
       {"run.snapshot_interval", &s.run.snapshot_interval, "time between snapshots (0: none)"},
       {"run.progress", &s.run.progress, "auto | on | off | lines: progress on stderr"},
+      {"guard.max_overlap", &s.guard.max_overlap, "stop when a contact overlap exceeds this (d)"},
+      {"guard.max_speed", &s.guard.max_speed, "stop when a grain is faster than this (sqrt(g d))"},
+      {"guard.max_height", &s.guard.max_height, "stop when a grain rises above this (d)"},
+      {"guard.min_height", &s.guard.min_height, "stop when a flowing grain sinks below this (d)"},
+      {"guard.check_interval", &s.guard.check_interval, "steps between guard checks"},
       {"sampling.snapshots", &s.sampling.snapshots, "snapshots averaged at steady state (paper: 4000)"},
       {"sampling.interval_steps", &s.sampling.interval_steps, "fixed base: steps between snapshots (paper: 500)"},
       {"sampling.phases", &s.sampling.phases,
@@ -311,6 +316,10 @@ void validate(const Scene& s, const std::string& file) {
   require(s.run.skin > 0, file, "run.skin", "must be > 0");
   require(s.run.timeseries_interval > 0, file, "run.timeseries_interval", "must be > 0");
   require(s.run.snapshot_interval >= 0, file, "run.snapshot_interval", "must be >= 0");
+  require(s.guard.max_overlap > 0, file, "guard.max_overlap", "must be > 0");
+  require(s.guard.max_speed > 0, file, "guard.max_speed", "must be > 0");
+  require(s.guard.max_height > s.guard.min_height, file, "guard.max_height", "must exceed guard.min_height");
+  require(s.guard.check_interval >= 1, file, "guard.check_interval", "must be >= 1");
   require(one_of(s.run.progress, {"auto", "on", "off", "lines"}), file, "run.progress", "must be auto, on, off or lines");
   require(s.sampling.snapshots >= 1, file, "sampling.snapshots", "must be >= 1");
   require(s.sampling.interval_steps >= 1, file, "sampling.interval_steps", "must be >= 1");

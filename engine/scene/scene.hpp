@@ -85,6 +85,14 @@ struct Scene {
     std::string on_unsteady = "sample";   // stopping/accelerating verdict: sample anyway | stop the run
   } steady;
 
+  struct GuardSpec {              // observe/guards.hpp: a breach stops the run with a clear message
+    double max_overlap = 0.1;     // d
+    double max_speed = 200.0;     // sqrt(g d)
+    double max_height = 1.0e4;    // d
+    double min_height = -2.0;     // d: a flowing centre below has fallen through the base
+    std::int64_t check_interval = 100;  // steps between checks
+  } guard;
+
   bool vibrated() const { return vibration.amplitude > 0.0 && vibration.frequency > 0.0; }
   double omega() const;  // 2 pi f
 };

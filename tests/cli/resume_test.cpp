@@ -1,0 +1,114 @@
+// A killed run resumes from its checkpoint and ends with the same run file, bit for bit, as a run
+// that was never interrupted; a stop signal checkpoints and exits 75; finished results survive.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "io/hdf5_file.hpp"
+
+extern char** environ;
+namespace fs = std::filesystem;
+using vibrochute::H5File;
+
+namespace {
+
+const std::string kTmp = (fs::temp_directory_path() / "vibrochute_resume").string();
+
+std::vector<std::string> run_args(const std::string& out, double every) {
+  return {VIBROCHUTE_BINARY, "run", VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml", "--out", out,
+          "--checkpoint-every", std::to_string(every), "--set", "base.file=" + kTmp + "/base.h5",
+          "--set", "grains.count=300", "--set", "run.duration=14", "--set", "steady.mode=fixed",
+          "--set", "steady.start_time=2", "--set", "sampling.snapshots=400", "--set", "sampling.interval_steps=500",
+          "--set", "run.progress=off"};
+}
+
+pid_t spawn(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  EXPECT_EQ(posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ), 0);
+  return pid;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+bool wait_for(const std::string& path, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    if (fs::exists(path)) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
+void expect_same_run(const std::string& a, const std::string& b) {
+  const auto fa = H5File::open(a), fb = H5File::open(b);
+  for (const char* d : {"/final/position", "/final/velocity", "/final/angular_velocity", "/timeseries/t",
+                        "/timeseries/mean_vx", "/timeseries/kinetic_energy", "/samples/bins/sum_vx",
+                        "/samples/bins/volume", "/samples/t"})
+    EXPECT_TRUE(fa.read_doubles(d) == fb.read_doubles(d)) << d << " differs";
+  EXPECT_TRUE(fa.read_ints("/timeseries/neighbor_builds") == fb.read_ints("/timeseries/neighbor_builds"));
+}
+
+class Resume : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    fs::create_directories(kTmp);
+    if (!fs::exists(kTmp + "/base.h5")) {
+      const auto pid = spawn({VIBROCHUTE_BINARY, "base", VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml",
+                              "--set", "base.bed_count=250", "--out", kTmp + "/base.h5"});
+      ASSERT_EQ(wait_exit(pid), 0);
+    }
+    fs::remove(kTmp + "/straight.h5");
+    ASSERT_EQ(wait_exit(spawn(run_args(kTmp + "/straight.h5", 0))), 0);
+  }
+};
+
+}  // namespace
+
+TEST_F(Resume, KilledRunResumesBitForBit) {
+  const std::string out = kTmp + "/killed.h5";
+  fs::remove(out);
+  fs::remove(out + ".checkpoint");
+  const pid_t pid = spawn(run_args(out, 0.3));
+  ASSERT_TRUE(wait_for(out + ".checkpoint", 60)) << "no checkpoint appeared";
+  kill(pid, SIGKILL);  // a crash: nothing gets to clean up
+  wait_exit(pid);
+  ASSERT_FALSE(fs::exists(out)) << "the run finished before it could be killed: make it longer";
+  EXPECT_EQ(wait_exit(spawn(run_args(out, 0.3))), 0);
+  EXPECT_FALSE(fs::exists(out + ".checkpoint")) << "a finished run removes its checkpoint";
+  expect_same_run(kTmp + "/straight.h5", out);
+}
+
+TEST_F(Resume, StopSignalCheckpointsAndExits75) {
+  const std::string out = kTmp + "/stopped.h5";
+  fs::remove(out);
+  fs::remove(out + ".checkpoint");
+  const pid_t pid = spawn(run_args(out, 1000));  // no scheduled checkpoint before the signal
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  kill(pid, SIGTERM);
+  EXPECT_EQ(wait_exit(pid), 75);
+  EXPECT_TRUE(fs::exists(out + ".checkpoint"));
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(wait_exit(spawn(run_args(out, 1000))), 0);
+  expect_same_run(kTmp + "/straight.h5", out);
+}
+
+TEST_F(Resume, ACheckpointOfAnotherSceneIsNotUsed) {
+  const std::string out = kTmp + "/other.h5";
+  fs::remove(out);
+  fs::copy_file(kTmp + "/straight.h5", out + ".checkpoint", fs::copy_options::overwrite_existing);  // not a checkpoint
+  EXPECT_EQ(wait_exit(spawn(run_args(out, 0))), 0) << "an unreadable checkpoint must not stop the run";
+  expect_same_run(kTmp + "/straight.h5", out);
+}
