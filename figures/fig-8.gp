@@ -23,6 +23,7 @@ se_or_0(x) = valid(c_Qn_se) ? column(c_Qn_se) : 0
 undefine STATS_*
 stats cases u ((vibrated(0) && column(c_Qn) > 0) ? column(c_Qn) : NaN) nooutput
 logy = exists('STATS_max') && STATS_min > 0 && STATS_max / STATS_min > 10
+if (logy) { qlo = (STATS_min < 1 ? STATS_min : 1) / 1.4; qhi = 1.6 * STATS_max }
 # The S clusters of the extra cases: their distinct S (within 10 %), shaded in panel (a).
 nclu = 0
 array CL[20]
@@ -36,7 +37,7 @@ do for [k=1:n_extra] {
   }
 }
 plot_cmd = "set multiplot layout 1,2 margins 0.075,0.985,0.13,0.95 spacing 0.075,0; \
-  set logscale x; set format x '10^{%T}'; if (logy) { set logscale y } else { unset logscale y }; \
+  set logscale x; set format x '10^{%T}'; if (logy) { set logscale y; set yrange [qlo:qhi] } else { unset logscale y; set yrange [*:*] }; \
   set ylabel 'Q_n = Q_{υ} / Q_f'; set key top left reverse Left samplen 1.5 spacing 1.1; \
   do for [c=1:nclu] { \
     set object c+10 rect from first CL[c]/1.15, graph 0 to first CL[c]*1.15, graph 1 behind \
@@ -47,15 +48,15 @@ plot_cmd = "set multiplot layout 1,2 margins 0.075,0.985,0.13,0.95 spacing 0.075
   plot for [t=1:n_fixed] cases u ((strcol(1) eq 'sweep' && column(c_theta) == TH[t]) ? column(c_S) : NaN):(column(c_Qn)):(se_or_0(0)) \
          w yerrorbars ls t+1 title sprintf('θ = %g°', TH[t]), \
        for [t=1:n_fixed] '' u ((strcol(1) eq 'extra' && column(c_theta) == TH[t]) ? column(c_S) : NaN):(column(c_Qn)):(se_or_0(0)) \
-         w yerrorbars ls t+1 pt PT[t+1]-1 notitle, \
-       NaN w p ls 1 pt 6 title 'extra cases', NaN w l dt 2 lc rgb '#888888' lw 1 title 'fixed base'; \
+         w yerrorbars ls t+1 pt PT[t+1]-1 lw 1 ps 1.2 notitle, \
+       NaN w p ls 1 pt 6 lw 1 ps 1.2 title 'extra cases', NaN w l dt 2 lc rgb '#888888' lw 1 title 'fixed base'; \
   do for [c=1:nclu] { unset object c+10; unset label c+10 }; set key off; \
   set xlabel 'Γ = Aω^2/g'; set label 1 '(b)'; \
   set label 99 corner at screen 0.99,0.02 right font ',8' tc rgb '#777777'; \
   plot for [t=1:n_fixed] cases u ((strcol(1) eq 'sweep' && column(c_theta) == TH[t]) ? column(c_Gamma) : NaN):(column(c_Qn)):(se_or_0(0)) \
          w yerrorbars ls t+1 notitle, \
        for [t=1:n_fixed] '' u ((strcol(1) eq 'extra' && column(c_theta) == TH[t]) ? column(c_Gamma) : NaN):(column(c_Qn)):(se_or_0(0)) \
-         w yerrorbars ls t+1 pt PT[t+1]-1 notitle; \
+         w yerrorbars ls t+1 pt PT[t+1]-1 lw 1 ps 1.2 notitle; \
   unset multiplot; unset label; unset arrow; unset logscale"
 eval render_png
 eval render_pdf
