@@ -11,7 +11,7 @@ FIDELITY ?= quick
 FIGS := fig-1 fig-2 fig-3 fig-4 fig-5 fig-6 fig-7 fig-8 fig-A1 fig-A2
 CASE_JOBS ?= $(JOBS)
 
-.PHONY: help deps build test test-asan clean figures status $(FIGS)
+.PHONY: help deps build test test-asan clean figures status references $(FIGS)
 
 help:
 	@echo "make deps       install the Debian packages the project needs (when missing)"
@@ -20,6 +20,7 @@ help:
 	@echo "make test-asan  unit tests under AddressSanitizer + UBSan"
 	@echo "make figures    every figure of the paper at FIDELITY=$(FIDELITY) (smoke | quick | paper)"
 	@echo "make fig-N      one figure: figures/out/fig-N.png (fig-1 ... fig-8, fig-A1, fig-A2)"
+	@echo "make references regenerate the CI reference curves (figures/reference/)"
 	@echo "make status     cases done / running / failed / missing per figure, and the time left"
 	@echo "make clean      remove build/ (runs/ and figures/ keep their results)"
 
@@ -62,6 +63,10 @@ figures: build
 
 $(FIGS): build
 	$(call plan_figures,$@)
+
+# Regenerates the stored CI reference curves (figures/reference/regression/); commit the result.
+references: build
+	tests/regression/run_regression.sh $(abspath $(BIN)) $(CURDIR) $(CURDIR)/build/references store
 
 status: build
 	@$(BIN) campaign status $(foreach f,$(FIGS),campaigns/$(f).toml) --tier $(FIDELITY)

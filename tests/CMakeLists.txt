@@ -28,3 +28,9 @@ set_tests_properties(cli.h5py_reads_run_file PROPERTIES LABELS cli FIXTURES_REQU
 
 # LAMMPS parity checks (tests/lammps/CMakeLists.txt), label `lammps`.
 add_subdirectory(lammps)
+
+# CI regression: the ci tier of campaigns/regression.toml against figures/reference/regression/.
+add_test(NAME regression.curves
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/regression/run_regression.sh $<TARGET_FILE:vibrochute>
+                 ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/regression compare)
+set_tests_properties(regression.curves PROPERTIES LABELS regression TIMEOUT 1200)

@@ -46,7 +46,7 @@ void write_if_changed(const std::string& path, const std::string& text) {
     old << in.rdbuf();
     if (old.str() == text) return;
   }
-  fs::create_directories(fs::path(path).parent_path());
+  if (const auto dir = fs::path(path).parent_path(); !dir.empty()) fs::create_directories(dir);
   const std::string tmp = path + ".partial";
   std::ofstream(tmp) << text;
   fs::rename(tmp, path);
