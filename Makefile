@@ -11,7 +11,7 @@ FIDELITY ?= quick
 FIGS := fig-1 fig-2 fig-3 fig-4 fig-5 fig-6 fig-7 fig-8 fig-A1 fig-A2
 CASE_JOBS ?= $(JOBS)
 
-.PHONY: help deps build test test-asan clean figures status references $(FIGS)
+.PHONY: help deps build test test-asan clean figures status references bench $(FIGS)
 
 help:
 	@echo "make deps       install the Debian packages the project needs (when missing)"
@@ -20,6 +20,8 @@ help:
 	@echo "make test-asan  unit tests under AddressSanitizer + UBSan"
 	@echo "make figures    every figure of the paper at FIDELITY=$(FIDELITY) (smoke | quick | paper)"
 	@echo "make fig-N      one figure: figures/out/fig-N.png (fig-1 ... fig-8, fig-A1, fig-A2)"
+	@echo "make bench      engine benchmarks: ns per particle-step per scene and per effect"
+	@echo "make validate   the long LAMMPS steady-flow comparison (tests/lammps/README.md)"
 	@echo "make references regenerate the CI reference curves (figures/reference/)"
 	@echo "make status     cases done / running / failed / missing per figure, and the time left"
 	@echo "make clean      remove build/ (runs/ and figures/ keep their results)"
@@ -63,6 +65,10 @@ figures: build
 
 $(FIGS): build
 	$(call plan_figures,$@)
+
+# Google Benchmark cases of the engine (engine/bench/): a flowing state is prepared once and cached.
+bench: build
+	build/$(PRESET)/vibrochute_bench
 
 # Regenerates the stored CI reference curves (figures/reference/regression/); commit the result.
 references: build

@@ -81,3 +81,22 @@ TEST(Cli, MalformedScene) {
   const auto f = write_scene("vc_malformed.toml", "[run\n");
   expect_refused(run("check " + f), {"vc_malformed.toml", "malformed TOML", "line 1"});
 }
+
+TEST(Cli, TrippedGuardStopsWithExit3AndLeavesFinishedResultsIntact) {
+  const auto dir = std::filesystem::temp_directory_path() / "vc_guard";
+  std::filesystem::create_directories(dir);
+  const std::string out = (dir / "run.h5").string();
+  std::ofstream(out) << "a finished result";
+  std::filesystem::remove(out + ".breach.h5");
+  // The loose column falls faster than 0.5 sqrt(gd) within a time unit: the speed guard trips.
+  const auto r = run("run " + paper + " --set grains.count=200 --set base.bed_count=150 --set guard.max_speed=0.5 "
+                     "--set run.duration=5 --checkpoint-every 0 --out " + out);
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("guard 'speed' tripped at step"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("guard.max_speed = 0.5"), std::string::npos) << r.output;
+  std::ifstream in(out);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "a finished result") << "the earlier result must survive a failed run";
+  EXPECT_TRUE(std::filesystem::exists(out + ".breach.h5"));
+  EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
+}
