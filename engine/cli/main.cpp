@@ -38,6 +38,16 @@ void print_check(const Scene& s) {
     std::printf("  vibration: A = %g d, f = %g f_g, base speed A omega = %.4g sqrt(gd), S = %.4g, Gamma = %.4g\n", A,
                 s.vibration.frequency, A * w, A * A * w * w / g, A * w * w / g);
   }
+  // Largest impact: a grain launched by the base at A omega falls back at A omega (plus a fall of
+  // one flowing layer, ~10 d) onto the base rising at A omega. Its overlap against a frozen base
+  // grain (m_eff = m of the smallest grain, undamped bound) is v / sqrt(kn / m).
+  const double A = s.vibrated() ? s.vibration.amplitude : 0.0, w = s.omega();
+  const double fall = std::sqrt(2 * g * 10.0 * s.grains.diameter);
+  const double v_impact = 2 * A * w + fall;
+  const double m_small = 2 * a.m_eff_min;
+  const double overlap = v_impact / std::sqrt(s.contact.kn / m_small);
+  std::printf("  expected largest impact speed ~ 2 A omega + sqrt(2 g 10 d) = %.4g sqrt(gd): overlap ~ %.3g d"
+              " (guard.max_overlap = %g d)\n", v_impact, overlap, s.guard.max_overlap);
 }
 
 }  // namespace

@@ -11,7 +11,7 @@
 namespace vibrochute {
 
 struct GuardLimits {
-  double max_overlap = 0.1;     // d: ~3x the overlap of the hardest paper impact (A w = 15.7 sqrt(gd))
+  double max_overlap = 0.25;    // d: ~3.5x the worst impact overlap of the paper's cases (0.07 d at A = 0.5 d, f = 5 f_g)
   double max_speed = 200.0;     // sqrt(gd): ~10x the fastest base (A w at A = 0.5 d, f = 5 f_g is 15.7)
   double max_height = 1.0e4;    // d above z = 0: a grain higher than this has left the scene
   double min_height = -2.0;     // d: a flowing centre below this has fallen through the base

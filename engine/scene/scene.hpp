@@ -86,7 +86,7 @@ struct Scene {
   } steady;
 
   struct GuardSpec {              // observe/guards.hpp: a breach stops the run with a clear message
-    double max_overlap = 0.1;     // d
+    double max_overlap = 0.25;    // d: ~3.5x the worst impact of the paper's cases (`vibrochute check`)
     double max_speed = 200.0;     // sqrt(g d)
     double max_height = 1.0e4;    // d
     double min_height = -2.0;     // d: a flowing centre below has fallen through the base
