@@ -18,7 +18,8 @@ using vibrochute::H5File;
 
 namespace {
 
-const std::string kTmp = (fs::temp_directory_path() / "vibrochute_resume").string();
+// One folder per process: ctest runs each test in its own process, in parallel.
+const std::string kTmp = (fs::temp_directory_path() / ("vibrochute_resume_" + std::to_string(getpid()))).string();
 
 std::vector<std::string> run_args(const std::string& out, double every) {
   return {VIBROCHUTE_BINARY, "run", VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml", "--out", out,
@@ -73,6 +74,7 @@ class Resume : public ::testing::Test {
     fs::remove(kTmp + "/straight.h5");
     ASSERT_EQ(wait_exit(spawn(run_args(kTmp + "/straight.h5", 0))), 0);
   }
+  static void TearDownTestSuite() { fs::remove_all(kTmp); }
 };
 
 }  // namespace
