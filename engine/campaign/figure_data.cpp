@@ -17,6 +17,15 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Non-finite values as NaN, as every other table of the project writes them.
+struct Num {
+  double v;
+};
+std::ostream& operator<<(std::ostream& o, Num n) {
+  if (std::isfinite(n.v)) return o << n.v;
+  return o << (std::isnan(n.v) ? "NaN" : (n.v > 0 ? "Inf" : "-Inf"));
+}
+
 std::ofstream open_table(const std::string& path, const std::string& title, const Plan& plan) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot write");
@@ -88,9 +97,10 @@ void write_figure_data(const Plan& plan, const std::string& dir) {
     const double S = vibration_energy_ratio(c.scene), Gamma = vibration_acceleration_ratio(c.scene);
     const auto& q = r.flow;
     cases << c.spec.series << " " << k << " " << c.scene.gravity.angle << " " << c.scene.vibration.amplitude << " "
-          << c.scene.vibration.frequency << " " << S << " " << Gamma << " " << q.Q << " " << q.Q_se << " " << r.Q_n
-          << " " << r.Q_n_se << " " << q.slip << " " << q.slip_se << " " << q.H << " " << q.H_se << " " << q.mean_vx
-          << " " << q.mean_vx_se << " " << (r.verdict.empty() ? "none" : r.verdict) << " " << stem << " " << c.id
+          << c.scene.vibration.frequency << " " << Num{S} << " " << Num{Gamma} << " " << Num{q.Q} << " " << Num{q.Q_se}
+          << " " << Num{r.Q_n} << " " << Num{r.Q_n_se} << " " << Num{q.slip} << " " << Num{q.slip_se} << " "
+          << Num{q.H} << " " << Num{q.H_se} << " " << Num{q.mean_vx} << " " << Num{q.mean_vx_se} << " "
+          << (r.verdict.empty() ? "none" : r.verdict) << " " << stem << " " << c.id
           << "\n";
   }
   std::ofstream gp(dir + "/figure.gp");
