@@ -15,9 +15,14 @@ target_compile_definitions(lammps_harness PUBLIC
   VIBROCHUTE_LAMMPS_AMPLITUDE=${LAMMPS_AMPLITUDE}
   VIBROCHUTE_LAMMPS_FREQUENCY=${LAMMPS_FREQUENCY})
 
+# (1) forces, (2) trajectories, CLI files: seconds. (3) steady flow: minutes, LAMMPS and the engine
+# at once, so CTest books two processors for each of its tests.
 add_executable(lammps_tests parity_test.cpp)
-target_link_libraries(lammps_tests PRIVATE lammps_harness GTest::gtest_main)
-add_dependencies(lammps_tests vibrochute)
+add_executable(lammps_steady_tests steady_flow_test.cpp)
+foreach(t lammps_tests lammps_steady_tests)
+  target_link_libraries(${t} PRIVATE lammps_harness GTest::gtest_main)
+  add_dependencies(${t} vibrochute)
+endforeach()
 
 # The mid-flow states the checks start from: the paper scene (theta = 26 deg, loose start) run to
 # steady flow at dt = 2e-4 by `vibrochute export-lammps`, which also writes the LAMMPS files of the
@@ -33,7 +38,10 @@ set_tests_properties(lammps.spinup_fixed lammps.spinup_vibrated PROPERTIES
                      LABELS lammps FIXTURES_SETUP lammps_spinup TIMEOUT 300)
 
 gtest_discover_tests(lammps_tests TEST_PREFIX "lammps."
-                     PROPERTIES LABELS lammps FIXTURES_REQUIRED lammps_spinup TIMEOUT 600
+                     PROPERTIES LABELS lammps FIXTURES_REQUIRED lammps_spinup TIMEOUT 300
+                     DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(lammps_steady_tests TEST_PREFIX "lammps."
+                     PROPERTIES LABELS lammps FIXTURES_REQUIRED lammps_spinup TIMEOUT 900 PROCESSORS 2
                      DISCOVERY_TIMEOUT 60)
 
 # `make validate`: the long comparison at the paper's dt (not part of ctest).

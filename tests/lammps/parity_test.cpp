@@ -1,5 +1,5 @@
 // Parity with LAMMPS (pair gran/hooke/history, the engine the paper used) on the paper's own
-// scene: (1) forces and torques, (2) trajectories, (3) steady-flow statistics.
+// scene: (1) forces and torques, (2) trajectories (steady_flow_test.cpp: (3) statistics).
 // tests/lammps/README.md derives every tolerance used here.
 #include <gtest/gtest.h>
 
@@ -12,47 +12,16 @@
 #include <tuple>
 
 #include "app/export_lammps.hpp"
+#include "cases.hpp"
 #include "io/lammps_export.hpp"
 #include "lammps_harness.hpp"
 #include "scene/scene.hpp"
 #include "scene/time_step.hpp"
-#include "steady_flow.hpp"
 
 using namespace vibrochute;
 using namespace vibrochute::lammps_test;
 
 namespace {
-
-// Skips loudly, and only when there is no LAMMPS binary at all.
-#define REQUIRE_LMP(var)                                                                                   \
-  const std::string var = find_lmp();                                                                      \
-  if (var.empty()) {                                                                                       \
-    std::fprintf(stderr, "\n*** LAMMPS PARITY NOT CHECKED: no `lmp` on PATH (install Debian's `lammps`, " \
-                         "or set VIBROCHUTE_LMP) ***\n\n");                                                \
-    GTEST_SKIP() << "LAMMPS (lmp) is not installed: the LAMMPS parity check did NOT run";                  \
-  }
-
-const std::vector<std::string> kFixed = {};
-// The vibrated case, one definition for the tests and the fixture (tests/lammps/CMakeLists.txt).
-const std::vector<std::string> kVibrated = {"vibration.amplitude=" + std::to_string(VIBROCHUTE_LAMMPS_AMPLITUDE),
-                                            "vibration.frequency=" + std::to_string(VIBROCHUTE_LAMMPS_FREQUENCY)};
-
-Scene scene_with(const std::vector<std::string>& case_sets, double dt) {
-  auto sets = case_sets;
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "run.dt=%.17g", dt);
-  sets.push_back(buf);
-  sets.push_back("run.progress=off");
-  return load_scene(std::string(VIBROCHUTE_SOURCE_DIR) + "/campaigns/scenes/paper.toml", sets);
-}
-
-// The steady-flow state of a case, made by the CTest fixture lammps.spinup_<name>.
-std::string spinup_file(const std::string& name) {
-  const auto path = std::filesystem::path(VIBROCHUTE_LAMMPS_WORK) / ("spinup_" + name + ".h5");
-  if (!std::filesystem::exists(path))
-    throw std::runtime_error(path.string() + " is missing: the CTest fixture lammps.spinup_" + name + " makes it");
-  return path.string();
-}
 
 struct HistoryCensus {
   std::size_t contacts = 0, with_history = 0, near_cap = 0;
@@ -224,26 +193,6 @@ void cli_export_parity(const std::string& lmp, const std::string& name, const st
   EXPECT_LE(e.l2_rel, 1e-9);
 }
 
-// (3) Steady flow from the same state: window means agree within z_max = 3 combined batch-means
-// standard errors (README.md). The integrated autocorrelation time of mean v_x is 13-21 sqrt(d/g)
-// in this scene, so an honest error needs batches of >= 3 of them: 5 batches of 60 after 20 of
-// re-equilibration. To keep that within CI minutes the time step is dt = 4e-4 (t_c / 10.6, stable,
-// the same in both engines: the check compares implementations of one discrete model); `make
-// validate` runs the paper's dt = 5e-5.
-void steady_flow_parity(const std::string& lmp, const std::string& name, const std::vector<std::string>& sets) {
-  const Scene scene = scene_with(sets, 4e-4);
-  const Simulation start = state_from_run_file(scene, spinup_file(name));
-  SteadyFlowSpec spec;
-  spec.name = name;
-  spec.skip = 20;
-  spec.window = 300;
-  spec.sample_interval = 0.02;
-  spec.batches = 5;
-  const auto result = compare_steady_flow(lmp, start, spec);
-  print_table("steady flow, " + name + " base, theta = 26 deg, dt = 4e-4 (CI length)", spec, result);
-  for (const auto& r : result.rows) EXPECT_TRUE(r.agrees) << r.quantity << ": z = " << r.z;
-}
-
 }  // namespace
 
 TEST(LammpsParity, ForcesAndTorquesFixedBase) {
@@ -269,16 +218,6 @@ TEST(LammpsParity, TrajectoriesFixedBase) {
 TEST(LammpsParity, TrajectoriesVibratedBase) {
   REQUIRE_LMP(lmp);
   trajectory_parity(lmp, "vibrated", kVibrated);
-}
-
-TEST(LammpsParity, SteadyFlowFixedBase) {
-  REQUIRE_LMP(lmp);
-  steady_flow_parity(lmp, "fixed", kFixed);
-}
-
-TEST(LammpsParity, SteadyFlowVibratedBase) {
-  REQUIRE_LMP(lmp);
-  steady_flow_parity(lmp, "vibrated", kVibrated);
 }
 
 TEST(LammpsParity, CliExportFixedBase) {
