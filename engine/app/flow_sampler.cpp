@@ -168,8 +168,9 @@ void FlowSampler::write(H5File& f) const {
   f.attr("/steady", "on_unsteady", on_unsteady_);
   f.attr("/steady", "criterion",
          std::string("stopping: |mean v_x| < stop_speed over a window; accelerating: slope > accel_threshold "
-                     "(3 se) on 3 windows, not decaying by half; steady: MSER-5 truncation in the first half "
-                     "and no drift between the halves after it (3 se or drift_tolerance)"));
+                     "(3 se) on 3 windows, the last at least 0.7 of the first; steady: MSER-5 truncation in the "
+                     "first half, at least two windows after it, no drift between its halves and no trend (3 se "
+                     "or drift_tolerance)"));
   f.attr("/steady", "start_time", criteria_.start_time);
   f.attr("/steady", "check_interval", criteria_.check_interval);
   f.attr("/steady", "window", criteria_.window);

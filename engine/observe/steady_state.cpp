@@ -128,7 +128,7 @@ SteadyVerdict classify_flow(const std::vector<double>& t, const std::vector<doub
       if (w == 3) first_slope = s.slope;
       if (!(s.slope > c.accel_threshold + 3 * s.se)) rising = false;
     }
-    if (rising && last_slope.slope >= 0.5 * first_slope) {
+    if (rising && last_slope.slope >= c.accel_persistence * first_slope) {
       out.state = FlowState::accelerating;
       out.mean = last_mean;
       why << "dv_x/dt = " << last_slope.slope << " +- " << last_slope.se << " g on the last window (first of three: "

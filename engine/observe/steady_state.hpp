@@ -6,8 +6,12 @@
 //                 (a flow at theta below the flow range stops).
 //   accelerating  v̄_x rises without settling: on each of the last three windows the fitted slope
 //                 dv̄_x/dt exceeds accel_threshold (g) by three standard errors, and the last slope
-//                 is at least half the first (a relaxation towards a steady value decays faster:
-//                 it would need a time constant above 3 windows / ln 2 to pass).
+//                 is at least accel_persistence (0.7) of the first. Above the flow range the
+//                 acceleration tends to a constant (ratio ~1); a relaxation towards a steady value
+//                 has ratio exp(-2 window / tau) and passes only for tau > 2 window / ln(1/0.7)
+//                 = 140 time units. (A vibrated base at 26 deg, A = 0.1 d, f = 3 f_g relaxes with
+//                 ratios 0.3-0.6 over t = 40-175 and settles near t = 450; 0.5 would have called it
+//                 accelerating at t = 115.)
 //   steady        MSER-5 (White 1997; White, Cobb & Spratt 2000): batch the series in means of 5
 //                 values, pick the truncation d* that minimises the marginal standard error
 //                 MSER(d) = sum_{i>d} (y_i - ybar_d)^2 / (k - d)^2 over d <= k - (one window), and
@@ -33,6 +37,7 @@ struct SteadyCriteria {
   double window = 25.0;             // sqrt(d/g)
   double stop_speed = 0.01;         // sqrt(g d)
   double accel_threshold = 0.01;    // g
+  double accel_persistence = 0.7;   // last / first slope of the three windows
   double drift_tolerance = 0.01;    // relative
   std::size_t mser_batch = 5;       // values per MSER batch
 };

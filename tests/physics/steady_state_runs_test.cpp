@@ -4,7 +4,8 @@
 // (the paper's 10 d static layer on a quarter of its area) and dt = 8e-5 (just under t_c / 50).
 // At the paper's fidelity (L = W = 10 d, N = 1000, dt = 5e-5) the same detector gives: 20 deg
 // stopping at t = 50, 26 deg steady at t = 160 (MSER truncation at t = 80), 32 deg accelerating at
-// t = 95 (dv_x/dt = 0.033 g); see the report of issue 4.
+// t = 105 (dv_x/dt = 0.032 g); a vibrated base at 26 deg (A = 0.1 d, f = 3 f_g) relaxes until
+// t ~ 450 and is still transient at t = 600 (MSER wants the record twice its transient).
 #include <gtest/gtest.h>
 
 #include <filesystem>

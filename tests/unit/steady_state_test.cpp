@@ -92,10 +92,12 @@ TEST(SteadyState, AcceleratingFlowIsAccelerating) {
 }
 
 TEST(SteadyState, SlowRelaxationIsNotAcceleration) {
-  // tau = 60: slopes of 0.05 at first, decaying by e^{-25/60} per window: a transient, then steady.
-  const auto s = make(800, [](double t) { return 3.0 * (1 - std::exp(-t / 60)); }, 0.03, 4);
+  // tau = 100, amplitude 5: slopes of 0.05 falling below accel_threshold only at t = 160, decaying by
+  // e^{-50/100} = 0.61 over three windows (the vibrated base at 26 deg looks like this): a transient,
+  // then steady, never accelerating.
+  const auto s = make(1200, [](double t) { return 5.0 * (1 - std::exp(-t / 100)); }, 0.03, 4);
   const auto v = first_verdict(s);
-  EXPECT_EQ(v.state, FlowState::steady) << v.reason;
+  EXPECT_EQ(v.state, FlowState::steady) << v.reason << " at t = " << v.time;
 }
 
 TEST(SteadyState, NothingBeforeTheStartTime) {
