@@ -2,10 +2,10 @@
 # Display rule (paper Sec. III): a point is drawn only where its standard error is at most 2 % of
 # the value (the `_ok` column), from z = 1.75 d up. Error bars are left out as in the paper: the rule
 # keeps them within 2 % of the value. At the smoke tier almost nothing passes the rule, so every bin is
-# also traced by a thin dotted line (`guides`, on by default only there; -e "guides=1" forces it).
+# also traced by a thin dotted line (`guides`, on by default below the paper tier; -e "guides=1" forces it).
 load 'figures/style.gp'
 W = 1200; H = 540
-if (!exists("guides")) { guides = (tier eq 'smoke') }
+if (!exists("guides")) { guides = (tier ne 'paper') }
 prof(k) = data.sprintf('/fixed-%d.profile.dat', k)
 # Columns of <stem>.profile.dat (docs/hdf5-layout.md): value c, its se c+1, its display flag c+2.
 c_z = 1; c_phi = 5; c_vx = 11; c_Qx = 35

@@ -9,7 +9,7 @@ load 'figures/style.gp'
 # A filled pentagon for the sixth curve (style.gp's open square is kept for "open" meanings here).
 set style line 6 lc rgb '#ff7f0e' lw 2 pt 15 ps 0.9
 W = 1000; H = 880
-if (!exists("guides")) { guides = (tier eq 'smoke') }
+if (!exists("guides")) { guides = (tier ne 'paper') }
 # Columns of <stem>.profile.dat (docs/hdf5-layout.md): value c, its se c+1, its display flag c+2.
 c_z = 1; c_phi = 5; c_vx = 11; c_Qx = 35
 # Columns of cases.dat.

@@ -8,7 +8,7 @@
 load 'figures/style.gp'
 set style line 6 lc rgb '#ff7f0e' lw 2 pt 15 ps 0.9
 W = 1100; H = 640
-if (!exists("guides")) { guides = (tier eq 'smoke') }
+if (!exists("guides")) { guides = (tier ne 'paper') }
 c_z = 1; c_Qx = 35
 c_theta = 3; c_A = 4; c_f = 5; c_Q = 8; c_Q_se = 9
 prof(s, k) = data.sprintf('/%s-%d.profile.dat', s, k)

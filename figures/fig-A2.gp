@@ -7,7 +7,7 @@
 # is also traced by a thin dotted line (`guides`; -e "guides=1" forces it at any tier).
 load 'figures/style.gp'
 W = 1200; H = 820
-if (!exists("guides")) { guides = (tier eq 'smoke') }
+if (!exists("guides")) { guides = (tier ne 'paper') }
 c_z = 1; c_vx = 11
 c_theta = 3; c_A = 4; c_f = 5
 is(s, k) = strcol(1) eq s && column(2) == k
