@@ -74,6 +74,14 @@ void run_case(const Args& a) {
   std::fprintf(stderr, "[done] %s in %s\n", a.label.c_str(), format_duration(s).c_str());
 }
 
+// The options every manifest-reading subcommand takes.
+void manifest_options(CLI::App* sub, Args& a, const char* what) {
+  sub->add_option("manifest", a.manifests, what)->required()->check(CLI::ExistingFile);
+  sub->add_option("--tier", a.tier, "fidelity tier in the tiers file")->capture_default_str();
+  sub->add_option("--tiers", a.tiers, "tiers file")->capture_default_str();
+  sub->add_option("--root", a.root, "folder of the run results")->capture_default_str();
+}
+
 }  // namespace
 
 void add_campaign_command(CLI::App& app) {
@@ -82,10 +90,7 @@ void add_campaign_command(CLI::App& app) {
   camp->require_subcommand(1);
 
   auto* plan = camp->add_subcommand("plan", "Resolve a manifest's cases at a tier; write case files and a Makefile fragment");
-  plan->add_option("manifest", args->manifests, "campaign manifest (campaigns/<fig>.toml)")->required()->check(CLI::ExistingFile);
-  plan->add_option("--tier", args->tier, "fidelity tier in the tiers file")->capture_default_str();
-  plan->add_option("--tiers", args->tiers, "tiers file")->capture_default_str();
-  plan->add_option("--root", args->root, "folder of the run results")->capture_default_str();
+  manifest_options(plan, *args, "campaign manifest (campaigns/<fig>.toml)");
   plan->add_option("--makefile", args->makefile, "Makefile fragment to write")->required();
   plan->callback([args] {
     guarded([&] {
@@ -95,10 +100,7 @@ void add_campaign_command(CLI::App& app) {
   });
 
   auto* list = camp->add_subcommand("list", "Print each case of a manifest at a tier: id, state, folder, label");
-  list->add_option("manifest", args->manifests, "campaign manifest")->required()->check(CLI::ExistingFile);
-  list->add_option("--tier", args->tier, "fidelity tier")->capture_default_str();
-  list->add_option("--tiers", args->tiers, "tiers file")->capture_default_str();
-  list->add_option("--root", args->root, "folder of the run results")->capture_default_str();
+  manifest_options(list, *args, "campaign manifest");
   list->callback([args] {
     guarded([&] {
       const Plan p = make_plan(args->manifests.at(0), args->tiers, args->tier, args->root);
@@ -108,10 +110,7 @@ void add_campaign_command(CLI::App& app) {
   });
 
   auto* status = camp->add_subcommand("status", "Per figure: cases done, running, failed, missing; time left");
-  status->add_option("manifests", args->manifests, "campaign manifests")->required()->check(CLI::ExistingFile);
-  status->add_option("--tier", args->tier, "fidelity tier")->capture_default_str();
-  status->add_option("--tiers", args->tiers, "tiers file")->capture_default_str();
-  status->add_option("--root", args->root, "folder of the run results")->capture_default_str();
+  manifest_options(status, *args, "campaign manifests");
   status->callback([args] {
     guarded([&] {
       std::printf("%-8s %-6s %5s %7s %6s %7s %10s %10s\n", "figure", "tier", "done", "running", "failed", "missing",
@@ -126,10 +125,7 @@ void add_campaign_command(CLI::App& app) {
   });
 
   auto* data = camp->add_subcommand("data", "Write a figure's gnuplot tables from its finished runs");
-  data->add_option("manifest", args->manifests, "campaign manifest")->required()->check(CLI::ExistingFile);
-  data->add_option("--tier", args->tier, "fidelity tier")->capture_default_str();
-  data->add_option("--tiers", args->tiers, "tiers file")->capture_default_str();
-  data->add_option("--root", args->root, "folder of the run results")->capture_default_str();
+  manifest_options(data, *args, "campaign manifest");
   data->add_option("--to", args->dir, "output folder")->required();
   data->callback([args] {
     guarded([&] { write_figure_data(make_plan(args->manifests.at(0), args->tiers, args->tier, args->root), args->dir); });

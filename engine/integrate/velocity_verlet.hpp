@@ -22,17 +22,14 @@ struct IntegrationFactors {
   }
 };
 
+// Half kick: v += dt/2 F/m and, with rotation, w += dt/2 T/I.
 template <bool Rotation>
-void initial_integrate(Grains& g, const IntegrationFactors& k, double dt) {
+void half_kick(Grains& g, const IntegrationFactors& k) {
   const double* __restrict hm = k.half_dt_over_mass.data();
-  const double* __restrict hi = k.half_dt_over_inertia.data();
   const std::size_t n = g.n_flowing;
   double* __restrict vx = g.vx.data();
   double* __restrict vy = g.vy.data();
   double* __restrict vz = g.vz.data();
-  double* __restrict x = g.x.data();
-  double* __restrict y = g.y.data();
-  double* __restrict z = g.z.data();
   const double* __restrict fx = g.fx.data();
   const double* __restrict fy = g.fy.data();
   const double* __restrict fz = g.fz.data();
@@ -40,11 +37,9 @@ void initial_integrate(Grains& g, const IntegrationFactors& k, double dt) {
     vx[i] += hm[i] * fx[i];
     vy[i] += hm[i] * fy[i];
     vz[i] += hm[i] * fz[i];
-    x[i] += dt * vx[i];
-    y[i] += dt * vy[i];
-    z[i] += dt * vz[i];
   }
   if constexpr (Rotation) {
+    const double* __restrict hi = k.half_dt_over_inertia.data();
     double* __restrict wx = g.wx.data();
     double* __restrict wy = g.wy.data();
     double* __restrict wz = g.wz.data();
@@ -59,35 +54,22 @@ void initial_integrate(Grains& g, const IntegrationFactors& k, double dt) {
   }
 }
 
+// Each grain's updates are independent, so kicking all grains and then drifting them gives the
+// same numbers as nve/sphere's per-grain order.
+template <bool Rotation>
+void initial_integrate(Grains& g, const IntegrationFactors& k, double dt) {
+  half_kick<Rotation>(g, k);
+  const std::size_t n = g.n_flowing;
+  for (std::size_t i = 0; i < n; ++i) {
+    g.x[i] += dt * g.vx[i];
+    g.y[i] += dt * g.vy[i];
+    g.z[i] += dt * g.vz[i];
+  }
+}
+
 template <bool Rotation>
 void final_integrate(Grains& g, const IntegrationFactors& k) {
-  const double* __restrict hm = k.half_dt_over_mass.data();
-  const double* __restrict hi = k.half_dt_over_inertia.data();
-  const std::size_t n = g.n_flowing;
-  double* __restrict vx = g.vx.data();
-  double* __restrict vy = g.vy.data();
-  double* __restrict vz = g.vz.data();
-  const double* __restrict fx = g.fx.data();
-  const double* __restrict fy = g.fy.data();
-  const double* __restrict fz = g.fz.data();
-  for (std::size_t i = 0; i < n; ++i) {
-    vx[i] += hm[i] * fx[i];
-    vy[i] += hm[i] * fy[i];
-    vz[i] += hm[i] * fz[i];
-  }
-  if constexpr (Rotation) {
-    double* __restrict wx = g.wx.data();
-    double* __restrict wy = g.wy.data();
-    double* __restrict wz = g.wz.data();
-    const double* __restrict tx = g.tx.data();
-    const double* __restrict ty = g.ty.data();
-    const double* __restrict tz = g.tz.data();
-    for (std::size_t i = 0; i < n; ++i) {
-      wx[i] += hi[i] * tx[i];
-      wy[i] += hi[i] * ty[i];
-      wz[i] += hi[i] * tz[i];
-    }
-  }
+  half_kick<Rotation>(g, k);
 }
 
 }  // namespace vibrochute
