@@ -16,7 +16,7 @@ CASE_JOBS ?= $(JOBS)
 help:
 	@echo "make deps       install the Debian packages the project needs (when missing)"
 	@echo "make build      build the release preset: $(BIN)"
-	@echo "make test       deps + build + the whole test suite (ctest)"
+	@echo "make test       deps + build + the whole test suite (ctest), then the unit tests under ASan + UBSan"
 	@echo "make test-asan  unit tests under AddressSanitizer + UBSan"
 	@echo "make figures    every figure of the paper at FIDELITY=$(FIDELITY) (smoke | quick | paper)"
 	@echo "make fig-N      one figure: figures/out/fig-N.png (fig-1 ... fig-8, fig-A1, fig-A2)"
@@ -40,8 +40,10 @@ build/%/CMakeCache.txt:
 build: deps build/$(PRESET)/CMakeCache.txt
 	cmake --build --preset $(PRESET) -j $(JOBS)
 
+# The whole suite: every test of the release build, then the unit tests under ASan + UBSan.
 test: build
 	ctest --preset $(PRESET) -j $(JOBS)
+	$(MAKE) --no-print-directory test-asan
 
 test-asan: deps build/asan/CMakeCache.txt
 	cmake --build --preset asan -j $(JOBS)

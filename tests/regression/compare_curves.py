@@ -1,7 +1,9 @@
 """Compares a figure-data folder's profiles with the stored reference curves.
 
-For each curve (v_x, phi, Q_x of each case) and each bin shown in both (display rule ok = 1), the
-deviation in units of the combined standard error, z = (new - ref) / sqrt(se_new^2 + se_ref^2).
+For each curve (v_x, phi, Q_x of each case) and each bin that both runs populate (at least 2 grains
+on average, a finite positive error: the paper's 2 % display rule is not used here, because bins near
+its threshold would flip in and out between machines), the deviation in units of the combined
+standard error, z = (new - ref) / sqrt(se_new^2 + se_ref^2).
 A curve passes when mean(z^2) <= 4 (chi^2 per point; batch-means errors of a short record are
 themselves uncertain, so 1 is not expected exactly) and max |z| <= 6. Prints the worst deviation per
 curve. Exit 1 on a failing curve or a missing file.
@@ -31,10 +33,10 @@ def compare(ref, new, quantity):
     at = {z: i for i, z in enumerate(new["z"])}
     for i, z in enumerate(ref["z"]):
         j = at.get(z)
-        if j is None or ref[quantity + "_ok"][i] != 1 or new[quantity + "_ok"][j] != 1:
+        if j is None or ref["n"][i] < 2 or new["n"][j] < 2:
             continue
         se = math.hypot(ref[quantity + "_se"][i], new[quantity + "_se"][j])
-        if se > 0:
+        if se > 0 and math.isfinite(se) and math.isfinite(ref[quantity][i]) and math.isfinite(new[quantity][j]):
             zs.append(((new[quantity][j] - ref[quantity][i]) / se, z))
     return zs
 
@@ -43,6 +45,7 @@ def main(ref_dir, new_dir):
     failed = False
     curves = 0
     for ref_file in sorted(Path(ref_dir).glob("*.profile.dat")):
+        curves += 1
         new_file = Path(new_dir) / ref_file.name
         if not new_file.exists():
             print(f"FAIL {ref_file.name}: no new curve {new_file}")
@@ -51,7 +54,6 @@ def main(ref_dir, new_dir):
         ref, new = table(ref_file), table(new_file)
         for q in ("vx", "phi", "Qx"):
             zs = compare(ref, new, q)
-            curves += 1
             if len(zs) < 3:
                 print(f"FAIL {ref_file.stem} {q}: only {len(zs)} comparable points")
                 failed = True
