@@ -3,7 +3,11 @@
 #include <benchmark/benchmark.h>
 
 #include "bench/flow_state.hpp"
+#include "app/export_lammps.hpp"
 #include "contact/pair_forces.hpp"
+#include "scene/scene.hpp"
+
+#include <cstdlib>
 
 using namespace vibrochute;
 
@@ -52,8 +56,24 @@ void BM_ForcesReference(benchmark::State& s) { forces<HookeNormal, HistoryTangen
 void BM_ForcesFrictionlessComposed(benchmark::State& s) { forces<HookeNormal, NoTangential, false>(s, kFrictionless); }
 void BM_ForcesFrictionlessGeneric(benchmark::State& s) { forces<HookeNormal, HistoryTangential, false>(s, kFrictionless); }
 
+// The state of a run file (e.g. the one `vibrochute export-lammps --save-state` wrote for LAMMPS), so
+// the engine is timed on exactly the grains `lmp` is timed on: VIBROCHUTE_BENCH_STATE=run.h5.
+void BM_StepRunFileState(benchmark::State& state) {
+  const char* path = std::getenv("VIBROCHUTE_BENCH_STATE");
+  if (!path) {
+    state.SkipWithError("set VIBROCHUTE_BENCH_STATE to a run file");
+    return;
+  }
+  const Scene scene = load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml", {"run.dt=5e-5"});
+  Simulation sim = state_from_run_file(scene, path);
+  sim.setup();
+  for (auto _ : state) sim.step();
+  report(state, sim);
+}
+
 }  // namespace
 
+BENCHMARK(BM_StepRunFileState)->MinTime(2.0);
 BENCHMARK(BM_StepFixed)->MinTime(2.0);
 BENCHMARK(BM_StepVibrated)->MinTime(2.0);
 BENCHMARK(BM_StepFrictionless)->MinTime(2.0);
