@@ -87,12 +87,14 @@ struct ScopedStopSignals {
   }
 };
 
-void save_series(H5File& f, const std::string& g, TimeSeries series) {
-  series.for_each_column([&](const char* name, auto& v, const char* unit) { f.write(g + "/" + name, v, {v.size()}, unit); });
+void save_series(H5File& f, const std::string& g, const TimeSeries& series) {
+  TimeSeries::for_each_column(series, [&](const char* name, const auto& v, const char* unit) {
+    f.write(g + "/" + name, v, {v.size()}, unit);
+  });
 }
 
 void load_series(const H5File& f, const std::string& g, TimeSeries& series) {
-  series.for_each_column([&](const char* name, auto& v, const char*) {
+  TimeSeries::for_each_column(series, [&](const char* name, auto& v, const char*) {
     using T = typename std::decay_t<decltype(v)>::value_type;
     if constexpr (std::is_same_v<T, double>) v = f.read_doubles(g + "/" + name);
     else v = f.read_ints(g + "/" + name);
@@ -274,14 +276,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     f.attr("/", "steps_per_second", sum.steps_per_second);
     f.attr("/", "particle_steps_per_second", sum.particle_steps_per_second);
     f.attr("/", "collision_time", advice.collision_time);
-    f.write("/timeseries/t", series.t, {series.size()}, "sqrt(d/g)");
-    f.write("/timeseries/mean_vx", series.mean_vx, {series.size()}, "sqrt(g d)");
-    f.write("/timeseries/kinetic_energy", series.kinetic_energy, {series.size()}, "m_d g d");
-    f.write("/timeseries/rotational_energy", series.rotational_energy, {series.size()}, "m_d g d");
-    f.write("/timeseries/max_overlap", series.max_overlap, {series.size()}, "d");
-    f.write("/timeseries/base_offset", series.base_offset, {series.size()}, "d");
-    f.write("/timeseries/contacts", series.contacts, {series.size()}, "1");
-    f.write("/timeseries/neighbor_builds", series.neighbor_builds, {series.size()}, "1");
+    save_series(f, "/timeseries", series);
     sampler.write(f);
     write_base_group(f, base);
     const Grains& g = sim.grains();

@@ -14,17 +14,17 @@ struct TimeSeries {
 
   void record(double time, const Grains& g, const ContactStats& stats, double base_z, std::int64_t builds);
   std::size_t size() const { return t.size(); }
-  // Every column by name, for the run file and checkpoints.
-  template <class F>
-  void for_each_column(F&& f) {
-    f("t", t, "sqrt(d/g)");
-    f("mean_vx", mean_vx, "sqrt(g d)");
-    f("kinetic_energy", kinetic_energy, "m_d g d");
-    f("rotational_energy", rotational_energy, "m_d g d");
-    f("max_overlap", max_overlap, "d");
-    f("base_offset", base_offset, "d");
-    f("contacts", contacts, "1");
-    f("neighbor_builds", neighbor_builds, "1");
+  // Every column by name and unit, for the run file and checkpoints (const or not).
+  template <class Self, class F>
+  static void for_each_column(Self& s, F&& f) {
+    f("t", s.t, "sqrt(d/g)");
+    f("mean_vx", s.mean_vx, "sqrt(g d)");
+    f("kinetic_energy", s.kinetic_energy, "m_d g d");
+    f("rotational_energy", s.rotational_energy, "m_d g d");
+    f("max_overlap", s.max_overlap, "d");
+    f("base_offset", s.base_offset, "d");
+    f("contacts", s.contacts, "1");
+    f("neighbor_builds", s.neighbor_builds, "1");
   }
 };
 
