@@ -8,10 +8,18 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(VIBROCHUTE_WERROR "Treat warnings as errors" ON)
 option(VIBROCHUTE_TESTS "Build the test suite" ON)
+# The release preset turns this on: the engine is built where it runs. With FMA contraction off,
+# wider vectors change no result (IEEE +, -, *, /, sqrt are exact-rounded lane by lane).
+option(VIBROCHUTE_NATIVE "Compile for this machine's instruction set (-march=native)" OFF)
 
 # No FMA contraction: the same source gives the same trajectory bit for bit whatever -march is,
-# and the physics stays comparable with LAMMPS built without it.
-add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+# and the physics stays comparable with LAMMPS built without it. No errno from sqrt: the results are
+# the same, and the force loop needs no branch to a library call.
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno)
+if(VIBROCHUTE_NATIVE)
+  # GCC 12 reports maybe-uninitialized inside its own AVX-512 headers (a known false positive).
+  add_compile_options(-march=native -Wno-maybe-uninitialized)
+endif()
 if(VIBROCHUTE_WERROR)
   add_compile_options(-Werror)
 endif()

@@ -22,6 +22,7 @@ void report(benchmark::State& state, const Simulation& sim) {
   state.counters["particle_steps"] =
       benchmark::Counter(static_cast<double>(sim.grains().size()), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["contacts"] = static_cast<double>(sim.stats().contacts);
+  state.counters["candidates"] = static_cast<double>(sim.neighbors().pairs().size());
 }
 
 void step_scene(benchmark::State& state, const std::vector<std::string>& sets) {
@@ -51,6 +52,12 @@ void forces(benchmark::State& state, const std::vector<std::string>& sets) {
   }
   report(state, *sim);
 }
+void BM_SelectContacts(benchmark::State& state) {
+  auto sim = bench::flowing_state(VIBROCHUTE_SOURCE_DIR, kFixed);
+  ContactWorkspace ws;
+  for (auto _ : state) benchmark::DoNotOptimize(detail::select_contacts(sim->grains(), sim->neighbors().pairs(), ws));
+  report(state, *sim);
+}
 void BM_ForcesProduction(benchmark::State& s) { forces<HookeNormal, HistoryTangential, false>(s, kFixed); }
 void BM_ForcesReference(benchmark::State& s) { forces<HookeNormal, HistoryTangential, true>(s, kFixed); }
 void BM_ForcesFrictionlessComposed(benchmark::State& s) { forces<HookeNormal, NoTangential, false>(s, kFrictionless); }
@@ -77,6 +84,7 @@ BENCHMARK(BM_StepRunFileState)->MinTime(2.0);
 BENCHMARK(BM_StepFixed)->MinTime(2.0);
 BENCHMARK(BM_StepVibrated)->MinTime(2.0);
 BENCHMARK(BM_StepFrictionless)->MinTime(2.0);
+BENCHMARK(BM_SelectContacts)->MinTime(1.0);
 BENCHMARK(BM_ForcesProduction)->MinTime(1.0);
 BENCHMARK(BM_ForcesReference)->MinTime(1.0);
 BENCHMARK(BM_ForcesFrictionlessComposed)->MinTime(1.0);

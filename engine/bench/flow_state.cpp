@@ -6,6 +6,7 @@
 #include "build/bumpy_base.hpp"
 #include "build/initial_packing.hpp"
 #include "campaign/plan.hpp"
+#include "io/base_file.hpp"
 #include "io/checkpoint.hpp"
 #include "scene/scene.hpp"
 
@@ -14,7 +15,14 @@ namespace vibrochute::bench {
 std::unique_ptr<Simulation> flowing_state(const std::string& source_dir, const std::vector<std::string>& sets,
                                           double settle) {
   const Scene scene = load_scene(source_dir + "/campaigns/scenes/paper.toml", sets);
-  const BumpyBase base = build_bumpy_base(scene);
+  // The base pour takes tens of seconds: cached too, keyed by the scene's base section.
+  std::filesystem::create_directories("build/bench");
+  const std::string base_cache = "build/bench/base-" + hash_hex(to_toml(scene)) + ".h5";
+  if (!std::filesystem::exists(base_cache)) {
+    write_base_file(base_cache + ".partial", build_bumpy_base(scene), scene, Provenance{"vibrochute_bench", "base"});
+    std::filesystem::rename(base_cache + ".partial", base_cache);
+  }
+  const BumpyBase base = read_base_file(base_cache);
   auto sim = std::make_unique<Simulation>(make_initial_grains(scene, base), physics_from_scene(scene));
   const std::string cache = "build/bench/flow-" + hash_hex(to_toml(scene) + std::to_string(settle)) + ".h5";
   if (std::filesystem::exists(cache)) {
@@ -26,7 +34,6 @@ std::unique_ptr<Simulation> flowing_state(const std::string& source_dir, const s
   sim->run(static_cast<std::int64_t>(settle / scene.run.dt));
   const auto builds = sim->neighbors().builds();
   while (sim->neighbors().builds() == builds) sim->step();  // checkpoints sit just after a rebuild
-  std::filesystem::create_directories("build/bench");
   {
     auto f = H5File::create(cache + ".partial");
     write_simulation_state(f, "/state", *sim);

@@ -22,35 +22,25 @@ struct IntegrationFactors {
   }
 };
 
+namespace detail {
+// The loops as functions of restrict-qualified arguments, so the compiler vectorises them without
+// aliasing checks (restrict on locals is lost when the caller is inlined).
+void kick(double* __restrict v, const double* __restrict f, const double* __restrict h, std::size_t n);
+// The three components in one pass (one read of h instead of three).
+void kick3(double* __restrict vx, double* __restrict vy, double* __restrict vz, const double* __restrict fx,
+           const double* __restrict fy, const double* __restrict fz, const double* __restrict h, std::size_t n);
+void drift(double* __restrict x, const double* __restrict v, double dt, std::size_t n);
+}  // namespace detail
+
 // Half kick: v += dt/2 F/m and, with rotation, w += dt/2 T/I.
 template <bool Rotation>
 void half_kick(Grains& g, const IntegrationFactors& k) {
-  const double* __restrict hm = k.half_dt_over_mass.data();
   const std::size_t n = g.n_flowing;
-  double* __restrict vx = g.vx.data();
-  double* __restrict vy = g.vy.data();
-  double* __restrict vz = g.vz.data();
-  const double* __restrict fx = g.fx.data();
-  const double* __restrict fy = g.fy.data();
-  const double* __restrict fz = g.fz.data();
-  for (std::size_t i = 0; i < n; ++i) {
-    vx[i] += hm[i] * fx[i];
-    vy[i] += hm[i] * fy[i];
-    vz[i] += hm[i] * fz[i];
-  }
+  const double* hm = k.half_dt_over_mass.data();
+  detail::kick3(g.vx.data(), g.vy.data(), g.vz.data(), g.fx.data(), g.fy.data(), g.fz.data(), hm, n);
   if constexpr (Rotation) {
-    const double* __restrict hi = k.half_dt_over_inertia.data();
-    double* __restrict wx = g.wx.data();
-    double* __restrict wy = g.wy.data();
-    double* __restrict wz = g.wz.data();
-    const double* __restrict tx = g.tx.data();
-    const double* __restrict ty = g.ty.data();
-    const double* __restrict tz = g.tz.data();
-    for (std::size_t i = 0; i < n; ++i) {
-      wx[i] += hi[i] * tx[i];
-      wy[i] += hi[i] * ty[i];
-      wz[i] += hi[i] * tz[i];
-    }
+    const double* hi = k.half_dt_over_inertia.data();
+    detail::kick3(g.wx.data(), g.wy.data(), g.wz.data(), g.tx.data(), g.ty.data(), g.tz.data(), hi, n);
   }
 }
 
@@ -60,11 +50,9 @@ template <bool Rotation>
 void initial_integrate(Grains& g, const IntegrationFactors& k, double dt) {
   half_kick<Rotation>(g, k);
   const std::size_t n = g.n_flowing;
-  for (std::size_t i = 0; i < n; ++i) {
-    g.x[i] += dt * g.vx[i];
-    g.y[i] += dt * g.vy[i];
-    g.z[i] += dt * g.vz[i];
-  }
+  detail::drift(g.x.data(), g.vx.data(), dt, n);
+  detail::drift(g.y.data(), g.vy.data(), dt, n);
+  detail::drift(g.z.data(), g.vz.data(), dt, n);
 }
 
 template <bool Rotation>

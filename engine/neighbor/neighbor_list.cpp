@@ -15,14 +15,27 @@ NeighborList::NeighborList(const Box& box, double reach, double skin) : box_(box
     throw std::invalid_argument("neighbour list: the box must hold at least 3 x 3 cell columns");
 }
 
+namespace {
+// Largest squared displacement since the last build: a max reduction without early exit, which the
+// compiler vectorises (max is exact, so the order does not matter).
+double max_displacement_sq(const double* __restrict x, const double* __restrict y, const double* __restrict z,
+                           const double* __restrict x0, const double* __restrict y0, const double* __restrict z0,
+                           std::size_t n) {
+  double m = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double dx = x[k] - x0[k], dy = y[k] - y0[k], dz = z[k] - z0[k];
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    m = d2 > m ? d2 : m;
+  }
+  return m;
+}
+}  // namespace
+
 bool NeighborList::needs_rebuild(const Grains& g) const {
   if (builds_ == 0 || x0_.size() != g.size()) return true;
-  const double limit = 0.25 * skin_ * skin_;
-  for (std::size_t k = 0; k < g.size(); ++k) {
-    const double dx = g.x[k] - x0_[k], dy = g.y[k] - y0_[k], dz = g.z[k] - z0_[k];
-    if (dx * dx + dy * dy + dz * dz > limit) return true;
-  }
-  return false;
+  // A NaN displacement is skipped here; the run guards stop a non-finite state.
+  return max_displacement_sq(g.x.data(), g.y.data(), g.z.data(), x0_.data(), y0_.data(), z0_.data(), g.size()) >
+         0.25 * skin_ * skin_;
 }
 
 void NeighborList::build(Grains& g) {
@@ -32,38 +45,41 @@ void NeighborList::build(Grains& g) {
     g.y[k] = box_.wrap_y(g.y[k]);
     if (!std::isfinite(g.z[k])) throw std::runtime_error("neighbour list: non-finite position");
   }
-  x0_ = g.x;
-  y0_ = g.y;
-  z0_ = g.z;
+  x0_.assign(g.x.begin(), g.x.end());
+  y0_.assign(g.y.begin(), g.y.end());
+  z0_.assign(g.z.begin(), g.z.end());
 
-  // Counting sort of grains into columns, then by z within each column.
+  // Counting sort of grains into columns, then by z within each column. Every buffer is a member,
+  // so a rebuild allocates nothing once the lists have grown to size.
   const int ncol = nx_ * ny_;
-  std::vector<int> column(n);
+  column_.resize(n);
   start_.assign(ncol + 1, 0);
   for (std::size_t k = 0; k < n; ++k) {
     const int cx = std::min(nx_ - 1, static_cast<int>(g.x[k] / box_.length * nx_));
     const int cy = std::min(ny_ - 1, static_cast<int>(g.y[k] / box_.width * ny_));
-    column[k] = cx + nx_ * cy;
-    ++start_[column[k] + 1];
+    column_[k] = cx + nx_ * cy;
+    ++start_[column_[k] + 1];
   }
   std::partial_sum(start_.begin(), start_.end(), start_.begin());
   order_.resize(n);
-  {
-    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
-    for (std::size_t k = 0; k < n; ++k) order_[fill[column[k]]++] = static_cast<std::uint32_t>(k);
-  }
+  fill_.assign(start_.begin(), start_.end() - 1);
+  for (std::size_t k = 0; k < n; ++k) order_[fill_[column_[k]]++] = static_cast<std::uint32_t>(k);
   for (int c = 0; c < ncol; ++c)
     std::sort(order_.begin() + start_[c], order_.begin() + start_[c + 1],
               [&](std::uint32_t a, std::uint32_t b) { return g.z[a] < g.z[b] || (g.z[a] == g.z[b] && a < b); });
   zsorted_.resize(n);
   for (std::size_t k = 0; k < n; ++k) zsorted_[k] = g.z[order_[k]];
 
+  // Pairs generated grain by grain (i ascending), each grain's partners sorted by j: the list comes
+  // out ordered by (i, j), a deterministic, cache-friendly order independent of the column layout.
   std::swap(old_, pairs_);
   pairs_.clear();
   const double cut = reach_ + skin_;
   for (std::size_t a = 0; a < n; ++a) {
-    const int ca = column[a];
+    const int ca = column_[a];
     const int cx = ca % nx_, cy = ca / nx_;
+    const double za = g.z[a];
+    partners_.clear();
     for (int oy = -1; oy <= 1; ++oy) {
       for (int ox = -1; ox <= 1; ++ox) {
         int bx = cx + ox, by = cy + oy;
@@ -73,64 +89,38 @@ void NeighborList::build(Grains& g) {
         if (by < 0) { by += ny_; shift_y = box_.width; }
         if (by >= ny_) { by -= ny_; shift_y = -box_.width; }
         const int cb = bx + nx_ * by;
-        auto lo = std::lower_bound(zsorted_.begin() + start_[cb], zsorted_.begin() + start_[cb + 1], g.z[a] - cut);
-        for (auto it = lo; it != zsorted_.begin() + start_[cb + 1] && *it <= g.z[a] + cut; ++it) {
+        const auto first = zsorted_.begin() + start_[cb], last = zsorted_.begin() + start_[cb + 1];
+        for (auto it = std::lower_bound(first, last, za - cut); it != last && *it <= za + cut; ++it) {
           const std::uint32_t b = order_[it - zsorted_.begin()];
           if (b <= a) continue;
           if (g.is_base(a) && g.is_base(b)) continue;
-          const double dx = g.x[a] - g.x[b] + shift_x, dy = g.y[a] - g.y[b] + shift_y, dz = g.z[a] - g.z[b];
+          const double dx = g.x[a] - g.x[b] + shift_x, dy = g.y[a] - g.y[b] + shift_y, dz = za - g.z[b];
           const double rc = g.radius[a] + g.radius[b] + skin_;
-          if (dx * dx + dy * dy + dz * dz < rc * rc)
-            pairs_.add(static_cast<std::uint32_t>(a), b, shift_x, shift_y);
+          if (dx * dx + dy * dy + dz * dz < rc * rc) partners_.push_back({b, shift_x, shift_y});
         }
       }
     }
-  }
-  // The pairs are generated per grain a, so they are ordered by i; sort j within each i for a
-  // deterministic, cache-friendly order independent of the column layout.
-  {
-    std::vector<std::size_t> idx(pairs_.size());
-    std::iota(idx.begin(), idx.end(), 0);
-    std::sort(idx.begin(), idx.end(), [&](std::size_t p, std::size_t q) {
-      return pairs_.i[p] != pairs_.i[q] ? pairs_.i[p] < pairs_.i[q] : pairs_.j[p] < pairs_.j[q];
-    });
-    PairList sorted;
-    for (std::size_t p : idx) sorted.add(pairs_.i[p], pairs_.j[p], pairs_.sx[p], pairs_.sy[p]);
-    pairs_ = std::move(sorted);
+    std::sort(partners_.begin(), partners_.end(), [](const Partner& u, const Partner& v) { return u.j < v.j; });
+    for (const Partner& q : partners_) pairs_.add(static_cast<std::uint32_t>(a), q.j, q.sx, q.sy);
   }
 
-  // Carry the contact history by grain id. Keys are (smaller id, larger id); a spring stored for
-  // the other orientation changes sign.
-  struct Entry {
-    std::int64_t lo, hi;
-    std::size_t p;
-    bool flipped;
-  };
-  std::vector<Entry> open;
-  for (std::size_t p = 0; p < old_.size(); ++p) {
-    if (old_.hx[p] == 0.0 && old_.hy[p] == 0.0 && old_.hz[p] == 0.0) continue;
-    const std::int64_t a = g.id[old_.i[p]], b = g.id[old_.j[p]];
-    open.push_back({std::min(a, b), std::max(a, b), p, a > b});
-  }
-  std::sort(open.begin(), open.end(), [](const Entry& u, const Entry& v) { return u.lo != v.lo ? u.lo < v.lo : u.hi < v.hi; });
-  std::size_t carried = 0;
-  if (!open.empty()) {
-    for (std::size_t p = 0; p < pairs_.size(); ++p) {
-      const std::int64_t a = g.id[pairs_.i[p]], b = g.id[pairs_.j[p]];
-      const Entry key{std::min(a, b), std::max(a, b), 0, false};
-      auto it = std::lower_bound(open.begin(), open.end(), key, [](const Entry& u, const Entry& v) {
-        return u.lo != v.lo ? u.lo < v.lo : u.hi < v.hi;
-      });
-      if (it == open.end() || it->lo != key.lo || it->hi != key.hi) continue;
-      const double sign = (it->flipped == (a > b)) ? 1.0 : -1.0;
-      pairs_.hx[p] = sign * old_.hx[it->p];
-      pairs_.hy[p] = sign * old_.hy[it->p];
-      pairs_.hz[p] = sign * old_.hz[it->p];
+  // Carry the contact history: both lists are ordered by (i, j) and slots are grain identities
+  // within a simulation, so one merge pass finds every open contact again.
+  std::size_t open = 0, carried = 0;
+  for (std::size_t q = 0, p = 0; q < old_.size(); ++q) {
+    if (old_.hx[q] == 0.0 && old_.hy[q] == 0.0 && old_.hz[q] == 0.0) continue;
+    ++open;
+    const std::uint64_t key = (std::uint64_t{old_.i[q]} << 32) | old_.j[q];
+    while (p < pairs_.size() && ((std::uint64_t{pairs_.i[p]} << 32) | pairs_.j[p]) < key) ++p;
+    if (p < pairs_.size() && pairs_.i[p] == old_.i[q] && pairs_.j[p] == old_.j[q]) {
+      pairs_.hx[p] = old_.hx[q];
+      pairs_.hy[p] = old_.hy[q];
+      pairs_.hz[p] = old_.hz[q];
       ++carried;
     }
   }
   // An open contact always lies within the skin, so it must be found again.
-  if (carried != open.size())
+  if (carried != open)
     throw std::logic_error("neighbour list: an open contact was lost at rebuild (grain moved more than skin/2?)");
   ++builds_;
 }
@@ -164,6 +154,7 @@ void NeighborList::restore_contacts(const Grains& g, const std::vector<OpenConta
     pairs_.hz[p] = s * it->hz;
     ++restored;
   }
+  pairs_.edit_history();
   if (restored != contacts.size()) throw std::runtime_error("checkpoint: an open contact is not among the neighbour pairs");
 }
 

@@ -17,7 +17,8 @@ class NeighborList {
   NeighborList(const Box& box, double reach, double skin);
 
   bool needs_rebuild(const Grains& g) const;
-  // Wraps positions into the box, rebuilds the pairs, carries every contact's history by grain id.
+  // Wraps positions into the box, rebuilds the pairs, carries every open contact's spring over (slots are
+  // grain identities within a simulation; checkpoints go through ids, below).
   void build(Grains& g);
 
   // Open contacts by grain id (a < b, spring of a relative to b): to checkpoint and restore them.
@@ -44,6 +45,13 @@ class NeighborList {
   std::vector<std::uint32_t> order_;   // grains sorted by (column, z)
   std::vector<std::uint32_t> start_;   // column c holds order_[start_[c] .. start_[c+1])
   std::vector<double> zsorted_;
+  std::vector<int> column_;            // column of each grain
+  std::vector<std::uint32_t> fill_;    // counting-sort cursor per column
+  struct Partner {
+    std::uint32_t j;
+    double sx, sy;
+  };
+  std::vector<Partner> partners_;      // one grain's partners while its pairs are generated
   std::size_t builds_ = 0;
 };
 

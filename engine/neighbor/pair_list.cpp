@@ -1,8 +1,16 @@
 #include "neighbor/pair_list.hpp"
 
+#include <atomic>
+
 namespace vibrochute {
 
+std::uint64_t PairList::next_generation() {
+  static std::atomic<std::uint64_t> counter{0};
+  return ++counter;
+}
+
 void PairList::clear() {
+  generation = next_generation();
   i.clear();
   j.clear();
   sx.clear();

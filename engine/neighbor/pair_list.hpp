@@ -11,10 +11,16 @@ struct PairList {
   std::vector<std::uint32_t> i, j;
   std::vector<double> sx, sy;      // added to x_i - x_j: the periodic image of j nearest to i
   std::vector<double> hx, hy, hz;  // tangential spring displacement of i relative to j (contact history)
+  // A number no other list state had: drawn anew by clear() and by edit_history(), so scratch
+  // indexed by pair (the force loop's contact list) knows when it no longer describes the list.
+  std::uint64_t generation = next_generation();
 
   std::size_t size() const { return i.size(); }
   void clear();
   void add(std::uint32_t a, std::uint32_t b, double shift_x, double shift_y);
+  // Call after setting springs from outside the force loop (restarts, tests).
+  void edit_history() { generation = next_generation(); }
+  static std::uint64_t next_generation();
 };
 
 }  // namespace vibrochute

@@ -35,6 +35,11 @@ double largest_reach(const Grains& g) {
   return 2 * rmax;
 }
 
+// f += m g along one axis (fix gravity), restrict-qualified so it vectorises.
+void add_weight(double* __restrict f, const double* __restrict m, double g, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) f[i] += m[i] * g;
+}
+
 void add_floor(Grains& g, const ContactParams& c) {
   // Frictionless flat wall at z = 0, same spring-dashpot, m_eff = m (an immovable wall).
   for (std::size_t i = 0; i < g.n_flowing; ++i) {
@@ -85,10 +90,8 @@ void Simulation::forces_impl(Simulation& s, bool update_history) {
   g.zero_forces();
   s.stats_ = add_pair_forces<Normal, Tangential>(g, s.neighbors_.pairs(), s.physics_.contact, s.physics_.dt,
                                                  update_history, s.workspace_);
-  for (std::size_t i = 0; i < g.n_flowing; ++i) {
-    g.fx[i] += g.mass[i] * s.gx_;
-    g.fz[i] += g.mass[i] * s.gz_;
-  }
+  add_weight(g.fx.data(), g.mass.data(), s.gx_, g.n_flowing);
+  add_weight(g.fz.data(), g.mass.data(), s.gz_, g.n_flowing);
   if (s.physics_.floor) add_floor(g, s.physics_.contact);
 }
 

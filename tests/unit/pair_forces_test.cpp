@@ -1,0 +1,132 @@
+// The production force loop (selection, batched law, ordered accumulation, incremental spring
+// reset) equals the one-pass reference loop bit for bit, over many calls in which contacts open,
+// close and the list is rebuilt; and it sees a planted change of the law (the test can fail).
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "contact/pair_forces.hpp"
+#include "core/rng.hpp"
+#include "neighbor/neighbor_list.hpp"
+
+using namespace vibrochute;
+
+namespace {
+
+// A dense random packing with overlaps, random velocities and spins, some base grains.
+Grains dense_grains(std::uint64_t seed) {
+  Rng rng(seed);
+  const Box box{6, 6};
+  Grains g;
+  const std::size_t n = 260, n_base = 40;
+  for (std::size_t k = 0; k < n + n_base; ++k) {
+    const double z = k < n ? rng.uniform(0.5, 6.0) : rng.uniform(-0.5, 0.5);
+    const std::size_t s = g.add(rng.uniform(0, box.length), rng.uniform(0, box.width), z, rng.uniform(0.45, 0.55),
+                                1.0, static_cast<std::int64_t>(k));
+    g.vx[s] = rng.uniform(-1, 1), g.vy[s] = rng.uniform(-1, 1), g.vz[s] = rng.uniform(-1, 1);
+    g.wx[s] = rng.uniform(-3, 3), g.wy[s] = rng.uniform(-3, 3), g.wz[s] = rng.uniform(-3, 3);
+  }
+  g.n_flowing = n;
+  for (std::size_t k = 0; k < g.size(); ++k) {
+    g.mass[k] = g.radius[k] * g.radius[k] * g.radius[k] * 8.0;
+    g.pair_inv_mass[k] = k < n ? 1.0 / g.mass[k] : 0.0;
+  }
+  return g;
+}
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+template <class Normal, class Tangential>
+void expect_identical_over_steps(std::uint64_t seed, const ContactParams& c, std::size_t* contacts_seen) {
+  const Box box{6, 6};
+  Grains g = dense_grains(seed);
+  NeighborList nl(box, 1.1, 0.2);
+  nl.build(g);
+  PairList ref = nl.pairs();
+  ContactWorkspace ws;
+  Rng rng(seed + 100);
+  for (int step = 0; step < 60; ++step) {
+    Grains a = g, b = g;
+    a.zero_forces();
+    b.zero_forces();
+    const ContactStats sr = add_pair_forces_reference<Normal, Tangential>(a, ref, c, 5e-5, step % 7 != 0);
+    const ContactStats sp = add_pair_forces<Normal, Tangential>(b, nl.pairs(), c, 5e-5, step % 7 != 0, ws);
+    ASSERT_EQ(sr.contacts, sp.contacts) << "step " << step;
+    ASSERT_EQ(sr.max_overlap, sp.max_overlap) << "step " << step;
+    for (auto m : {&Grains::fx, &Grains::fy, &Grains::fz, &Grains::tx, &Grains::ty, &Grains::tz})
+      ASSERT_TRUE(same_bits(a.*m, b.*m)) << "forces or torques differ at step " << step;
+    for (auto m : {&PairList::hx, &PairList::hy, &PairList::hz})
+      ASSERT_TRUE(same_bits(ref.*m, nl.pairs().*m)) << "springs differ at step " << step;
+    *contacts_seen += sp.contacts;
+    // Move every flowing grain so contacts open and close; rebuild now and then.
+    for (std::size_t k = 0; k < g.n_flowing; ++k) {
+      g.x[k] += rng.uniform(-0.01, 0.01);
+      g.y[k] += rng.uniform(-0.01, 0.01);
+      g.z[k] += rng.uniform(-0.01, 0.01);
+    }
+    if (nl.needs_rebuild(g) || step % 20 == 19) {
+      nl.pairs() = ref;  // the rebuild carries the springs, identical in both lists
+      nl.build(g);
+      ref = nl.pairs();
+    }
+  }
+}
+
+}  // namespace
+
+TEST(PairForces, ProductionEqualsReferenceBitForBitWithFriction) {
+  std::size_t contacts = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed)
+    expect_identical_over_steps<HookeNormal, HistoryTangential>(seed, ContactParams{}, &contacts);
+  EXPECT_GT(contacts, 1000u);
+}
+
+TEST(PairForces, ProductionEqualsReferenceWithTangentialDampingAndHertz) {
+  ContactParams c;
+  c.gamma_t = 25;
+  c.mu = 0.2;  // more sliding contacts
+  std::size_t contacts = 0;
+  expect_identical_over_steps<HookeNormal, HistoryTangential>(7, c, &contacts);
+  expect_identical_over_steps<HertzNormal, HistoryTangential>(8, c, &contacts);
+  expect_identical_over_steps<HookeNormal, NoTangential>(9, c, &contacts);
+  EXPECT_GT(contacts, 500u);
+}
+
+TEST(PairForces, APlantedChangeOfTheLawIsSeen) {
+  // The comparison is sharp: a relative change of 1e-12 in kn changes the forces' bits.
+  const Box box{6, 6};
+  Grains a = dense_grains(3), b = a;
+  NeighborList na(box, 1.1, 0.2), nb(box, 1.1, 0.2);
+  na.build(a);
+  nb.build(b);
+  ContactParams c, c2;
+  c2.kn *= 1 + 1e-12;
+  ContactWorkspace ws;
+  a.zero_forces();
+  b.zero_forces();
+  add_pair_forces_reference<HookeNormal, HistoryTangential>(a, na.pairs(), c, 5e-5, true);
+  add_pair_forces<HookeNormal, HistoryTangential>(b, nb.pairs(), c2, 5e-5, true, ws);
+  EXPECT_FALSE(same_bits(a.fz, b.fz));
+}
+
+TEST(PairForces, SpringOfAPairThatStopsTouchingIsReset) {
+  const Box box{6, 6};
+  Grains g;
+  g.add(3.0, 3.0, 3.0, 0.5, 1.0, 0);
+  g.add(3.0, 3.0, 3.99, 0.5, 1.0, 1);
+  g.n_flowing = 2;
+  for (std::size_t k = 0; k < 2; ++k) g.pair_inv_mass[k] = 1.0;
+  g.vx[0] = 1.0;  // sliding past each other: the spring grows
+  NeighborList nl(box, 1.0, 0.3);
+  nl.build(g);
+  ContactWorkspace ws;
+  add_pair_forces<HookeNormal, HistoryTangential>(g, nl.pairs(), ContactParams{}, 5e-5, true, ws);
+  ASSERT_NE(nl.pairs().hx[0], 0.0);
+  g.z[1] = 4.1;  // apart, same list
+  add_pair_forces<HookeNormal, HistoryTangential>(g, nl.pairs(), ContactParams{}, 5e-5, true, ws);
+  EXPECT_EQ(nl.pairs().hx[0], 0.0);
+  EXPECT_EQ(nl.pairs().hy[0], 0.0);
+  EXPECT_EQ(nl.pairs().hz[0], 0.0);
+}
