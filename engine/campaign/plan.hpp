@@ -40,8 +40,11 @@ Scene base_scene(const Scene& scene);
 Plan make_plan(const std::string& manifest_path, const std::string& tiers_path, const std::string& tier,
                const std::string& root = "runs");
 
-// Writes each case's case.toml and each base's base.toml (only when their text changed, so Make
-// does not see churn) and a Makefile fragment with one rule per run and per base.
+// Writes each case's case.toml (and label.txt) and each base's base.toml, only when their text
+// changed, so Make does not see churn.
+void write_case_files(const Plan& plan);
+
+// write_case_files, and a Makefile fragment with one rule per run and per base.
 void write_plan(const Plan& plan, const std::string& makefile);
 
 }  // namespace vibrochute

@@ -32,19 +32,32 @@ const char* state_name(CaseState s) {
   }
 }
 
-namespace {
-// Particle-steps a case needs: (flowing + base grains) x steps; the base count is estimated.
 double particle_steps(const Scene& s) {
   return (static_cast<double>(s.grains.count) + 105.0) * std::ceil(s.run.duration / s.run.dt);
 }
-}  // namespace
+
+MeasuredSpeed measured_speed(const std::vector<std::string>& run_files) {
+  double sum = 0;
+  MeasuredSpeed m;
+  for (const auto& path : run_files) {
+    try {
+      auto f = H5File::open(path);
+      const double v = f.read_double_attr("/", "particle_steps_per_second");
+      if (!(v > 0)) continue;
+      sum += v;
+      ++m.runs;
+    } catch (const std::exception&) {
+    }
+  }
+  if (m.runs > 0) m.particle_steps_per_second = sum / m.runs;
+  return m;
+}
 
 CampaignStatus campaign_status(const Plan& plan) {
   CampaignStatus st;
   st.figure = plan.manifest.figure;
   st.tier = plan.tier.name;
-  double speed_sum = 0;
-  int speed_n = 0;
+  std::vector<std::string> finished;
   double work_left = 0;
   std::map<std::string, bool> seen;
   for (const auto& c : plan.cases) {
@@ -57,10 +70,9 @@ CampaignStatus campaign_status(const Plan& plan) {
         try {
           auto f = H5File::open(run_file(c.dir));
           st.wall_seconds_done += f.read_double_attr("/", "wall_seconds");
-          speed_sum += f.read_double_attr("/", "particle_steps_per_second");
-          ++speed_n;
         } catch (const std::exception&) {
         }
+        finished.push_back(run_file(c.dir));
         break;
       }
       case CaseState::running: ++st.running; work_left += 0.5 * particle_steps(c.scene); break;
@@ -68,7 +80,7 @@ CampaignStatus campaign_status(const Plan& plan) {
       case CaseState::missing: ++st.missing; work_left += particle_steps(c.scene); break;
     }
   }
-  if (speed_n > 0) st.seconds_left = work_left / (speed_sum / speed_n);
+  if (const auto speed = measured_speed(finished); speed.runs > 0) st.seconds_left = work_left / speed.particle_steps_per_second;
   else if (work_left == 0) st.seconds_left = 0;
   return st;
 }

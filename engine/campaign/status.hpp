@@ -22,6 +22,17 @@ struct CampaignStatus {
 
 CampaignStatus campaign_status(const Plan& plan);
 
+// Particle-steps a case needs: (flowing + base grains) x steps; the base count is estimated.
+double particle_steps(const Scene& s);
+
+// The mean speed (particle-steps per wall second) recorded in finished run files; the files that
+// cannot be read are left out, `runs` says how many counted.
+struct MeasuredSpeed {
+  double particle_steps_per_second = 0;
+  int runs = 0;
+};
+MeasuredSpeed measured_speed(const std::vector<std::string>& run_files);
+
 // Files of a case folder.
 inline std::string run_file(const std::string& dir) { return dir + "/run.h5"; }
 inline std::string failed_file(const std::string& dir) { return dir + "/failed.log"; }

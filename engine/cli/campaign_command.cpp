@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include "app/run.hpp"
 #include "campaign/figure_data.hpp"
 #include "campaign/plan.hpp"
+#include "campaign/slurm.hpp"
 #include "campaign/status.hpp"
 
 namespace vibrochute {
@@ -82,6 +84,117 @@ void manifest_options(CLI::App* sub, Args& a, const char* what) {
   sub->add_option("--root", a.root, "folder of the run results")->capture_default_str();
 }
 
+// `campaign slurm`: numbers are read as text so that a bad one is refused like any bad input
+// (exit 2, naming the option), not with CLI11's parse-error code.
+struct SlurmArgs {
+  std::vector<std::string> manifests;
+  std::string tier = "quick", tiers = "campaigns/tiers.toml", root = "runs";
+  std::string max_running = "0", partition, account, time = "auto", stop_before = "120", requeue = "3";
+  std::string name, out, binary;
+  std::vector<std::string> sbatch, setup;
+  bool dry_run = false, submit = false;
+};
+
+// A word as the shell reads it back: quoted only when it needs to be.
+std::string shell_word(const std::string& s) {
+  if (!s.empty() && s.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_./:=@%+,-") ==
+                        std::string::npos)
+    return s;
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+int count_option(const std::string& text, const char* option, int lo) {
+  int v = 0;
+  const auto* end = text.data() + text.size();
+  const auto [p, ec] = std::from_chars(text.data(), end, v);
+  if (text.empty() || ec != std::errc() || p != end || v < lo)
+    throw SceneError(option, "", "'" + text + "' is not a whole number >= " + std::to_string(lo));
+  return v;
+}
+
+void slurm_command(const SlurmArgs& a) {
+  if (a.dry_run && a.submit) throw SceneError("--dry-run", "", "and --submit exclude each other: print the script, or submit it");
+  for (const auto& m : a.manifests)
+    if (!fs::is_regular_file(m)) throw SceneError(m, "", "no such manifest file");
+  SlurmOptions o;
+  o.name = a.name;
+  o.out_dir = a.out;
+  o.max_running = count_option(a.max_running, "--max-running", 0);
+  o.partition = a.partition;
+  o.account = a.account;
+  o.time = a.time;
+  o.stop_before = count_option(a.stop_before, "--stop-before", 1);
+  o.requeue = count_option(a.requeue, "--requeue", 0);
+  o.sbatch = a.sbatch;
+  o.setup = a.setup;
+  o.workdir = fs::current_path().string();
+  if (a.binary.empty()) {
+    o.binary = fs::canonical("/proc/self/exe").string();
+  } else {
+    if (!fs::is_regular_file(a.binary)) throw SceneError("--binary", "", "no such file: " + a.binary);
+    o.binary = fs::absolute(a.binary).lexically_normal().string();
+  }
+  // The command that submits what is left, as a task prints it when it was interrupted.
+  std::string r = "cd " + shell_word(o.workdir) + " && " + shell_word(o.binary) + " campaign slurm";
+  for (const auto& m : a.manifests) r += " " + shell_word(m);
+  r += " --tier " + shell_word(a.tier);
+  const auto opt = [&r](const char* name, const std::string& value, const std::string& dflt = "") {
+    if (value != dflt) r += std::string(" ") + name + " " + shell_word(value);
+  };
+  opt("--tiers", a.tiers, "campaigns/tiers.toml");
+  opt("--root", a.root, "runs");
+  opt("--max-running", a.max_running, "0");
+  opt("--partition", a.partition);
+  opt("--account", a.account);
+  opt("--time", a.time, "auto");
+  opt("--stop-before", a.stop_before, "120");
+  opt("--requeue", a.requeue, "3");
+  opt("--name", a.name);
+  opt("--out", a.out);
+  opt("--binary", a.binary);
+  for (const auto& x : a.sbatch) opt("--sbatch", x);
+  for (const auto& x : a.setup) opt("--setup", x);
+  o.resubmit = r + " --submit";
+
+  std::vector<Plan> plans;
+  for (const auto& m : a.manifests) plans.push_back(make_plan(m, a.tiers, a.tier, a.root));
+  const SlurmArray arr = make_slurm_array(plans, o);
+  const auto shown = [](const std::string& path) {
+    const auto rel = fs::path(path).lexically_relative(fs::current_path());
+    return rel.empty() || *rel.begin() == ".." ? path : rel.string();
+  };
+  std::fprintf(stderr, "[slurm] %s: %d cases, %d finished, %zu to run\n", arr.name.c_str(), arr.cases, arr.done,
+               arr.tasks.size());
+  if (arr.tasks.empty()) {
+    std::fprintf(stderr, "[slurm] nothing to run: every case has its run.h5\n");
+    return;
+  }
+  std::fprintf(stderr, "[slurm] time limit %s per task: %s\n", format_slurm_time(arr.time_seconds).c_str(),
+               arr.time_note.c_str());
+  if (arr.tasks.size() > 1000)
+    std::fprintf(stderr, "[slurm] warning: %zu tasks: Slurm's default MaxArraySize (1001) refuses more than 1000\n",
+                 arr.tasks.size());
+  if (a.dry_run) {
+    std::fputs(arr.script.c_str(), stdout);
+    return;
+  }
+  write_slurm_array(plans, arr);
+  std::fprintf(stderr, "[slurm] wrote %s and %s; logs go to %s/\n", shown(arr.script_path).c_str(),
+               shown(arr.cases_path).c_str(), shown(arr.log_dir).c_str());
+  if (!a.submit) {
+    std::fprintf(stderr, "[slurm] submit it with: sbatch %s (or rerun with --submit)\n", shown(arr.script_path).c_str());
+    return;
+  }
+  const std::string id = submit_slurm_array(arr);
+  std::fprintf(stderr, "[slurm] submitted job array %s: %zu task%s%s; recorded in %s\n", id.c_str(), arr.tasks.size(),
+               arr.tasks.size() == 1 ? "" : "s",
+               o.max_running > 0 ? (", at most " + std::to_string(o.max_running) + " running").c_str() : "",
+               shown(arr.jobs_path).c_str());
+  std::printf("%s\n", id.c_str());
+}
+
 }  // namespace
 
 void add_campaign_command(CLI::App& app) {
@@ -130,6 +243,41 @@ void add_campaign_command(CLI::App& app) {
   data->callback([args] {
     guarded([&] { write_figure_data(make_plan(args->manifests.at(0), args->tiers, args->tier, args->root), args->dir); });
   });
+
+  auto sl = std::make_shared<SlurmArgs>();
+  auto* slurm = camp->add_subcommand(
+      "slurm", "Write (and --submit) a Slurm job array running the unfinished cases of manifests at a tier");
+  slurm->add_option("manifest", sl->manifests, "campaign manifests (campaigns/<fig>.toml)")->required();
+  slurm->add_option("--tier", sl->tier, "fidelity tier in the tiers file")->capture_default_str();
+  slurm->add_option("--tiers", sl->tiers, "tiers file")->capture_default_str();
+  slurm->add_option("--root", sl->root, "folder of the run results (on a filesystem the nodes share)")->capture_default_str();
+  slurm->add_option("--max-running", sl->max_running, "at most K tasks at once (--array=1-N%K; 0: no limit)")
+      ->capture_default_str();
+  slurm->add_option("--partition", sl->partition, "sbatch --partition (default: the site's)");
+  slurm->add_option("--account", sl->account, "sbatch --account (default: the site's)");
+  slurm->add_option("--time", sl->time,
+                    "time limit per task, HH:MM:SS or D-HH:MM:SS, or auto: from the measured speed of finished "
+                    "runs of the tier, x2 + 5 min + --stop-before")
+      ->capture_default_str();
+  slurm->add_option("--stop-before", sl->stop_before,
+                    "seconds before the time limit at which the run checkpoints and stops (--signal=B:USR1@S)")
+      ->capture_default_str();
+  slurm->add_option("--requeue", sl->requeue,
+                    "requeue a task stopped by its time limit up to N times; it resumes from its checkpoint "
+                    "(0: never, resubmit)")
+      ->capture_default_str();
+  slurm->add_option("--sbatch", sl->sbatch, "one more #SBATCH option, e.g. --sbatch=--mem=2G (repeatable)");
+  slurm->add_option("--setup", sl->setup, "a shell line each task runs first, e.g. 'module load hdf5' (repeatable)");
+  slurm->add_option("--name", sl->name, "job and folder name (default: the figures and the tier, e.g. fig-4.quick)");
+  slurm->add_option("--out", sl->out, "folder of the script, case list, job ids and logs (default ROOT/slurm/NAME)");
+  slurm->add_option("--binary", sl->binary, "the vibrochute the tasks run (default: this one)");
+  slurm->add_flag("--dry-run", sl->dry_run, "print the script; write and submit nothing");
+  slurm->add_flag("--submit", sl->submit, "submit the array with sbatch and record its job id in OUT/jobs.txt");
+  slurm->footer(
+      "Without --dry-run or --submit: writes the case files, OUT/cases.txt (one case folder per line) and "
+      "OUT/array.sbatch. Task i runs `vibrochute campaign run-case DIR_i` exactly as make does. Exit codes: 0 "
+      "done, 1 sbatch missing or refusing, 2 bad input.");
+  slurm->callback([sl] { guarded([&] { slurm_command(*sl); }); });
 
   auto* rc = camp->add_subcommand("run-case", "Run one planned case folder (what make calls); skip it if done");
   rc->add_option("dir", args->dir, "case folder holding case.toml")->required()->check(CLI::ExistingDirectory);
