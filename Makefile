@@ -5,7 +5,8 @@ JOBS ?= $(shell nproc)
 BIN := build/$(PRESET)/vibrochute
 
 DEB_PACKAGES := cmake g++ make git pkg-config libeigen3-dev libhdf5-dev hdf5-tools libtomlplusplus-dev \
-  libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3-h5py python3-numpy lammps
+  libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3-h5py python3-numpy lammps \
+  slurm-wlm munge
 
 FIDELITY ?= quick
 FIGS := fig-1 fig-2 fig-3 fig-4 fig-5 fig-6 fig-7 fig-8 fig-A1 fig-A2

@@ -34,3 +34,17 @@ add_test(NAME regression.curves
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/regression/run_regression.sh $<TARGET_FILE:vibrochute>
                  ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/regression compare)
 set_tests_properties(regression.curves PROPERTIES LABELS regression TIMEOUT 1200)
+
+# A campaign on a real Slurm (tests/slurm/run_slurm_test.sh): a one-node cluster on localhost from
+# Debian's slurm-wlm and munge runs the smoke tier of tests/slurm/campaign.toml as a job array, with a
+# task stopped and resumed twice, and its products equal the local make's bit for bit. About a minute.
+# Label `slurm`; skipped (exit 77, the reason in its output) without the packages or without root.
+add_test(NAME slurm.job_array
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/run_slurm_test.sh $<TARGET_FILE:vibrochute> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/slurm)
+set_tests_properties(slurm.job_array PROPERTIES LABELS slurm TIMEOUT 900 SKIP_RETURN_CODE 77)
+find_program(SLURMCTLD_PROGRAM slurmctld PATHS /usr/sbin /sbin)
+find_program(MUNGED_PROGRAM munged PATHS /usr/sbin /sbin)
+if(NOT SLURMCTLD_PROGRAM OR NOT MUNGED_PROGRAM)
+  message(STATUS "slurm.job_array will be skipped: no slurmctld or munged (install slurm-wlm munge: make deps)")
+endif()

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A campaign on a real Slurm (issue 9): starts a one-node cluster on localhost from Debian's packages
-# (munged, slurmctld, slurmd; 2 CPUs; every file in a temporary folder), submits the smoke tier of
-# tests/slurm/campaign.toml as a job array with `vibrochute campaign slurm --submit`; stops the long
+# (tests/slurm/local_cluster.sh: munged, slurmctld, slurmd; 2 CPUs; every file in a temporary
+# folder), submits the smoke tier of tests/slurm/campaign.toml as a job array with `vibrochute campaign slurm --submit`; stops the long
 # task midway with the signal Slurm sends before a time limit (it checkpoints and requeues itself,
 # and resumes), then cancels it midway (scancel), resubmits, and checks that
 #   - the stopped task wrote its checkpoint and no product, each time; the resubmission ran only that
@@ -38,11 +38,8 @@ manifest=$src/tests/slurm/campaign.toml
 tiers=$src/campaigns/tiers.toml
 rm -rf "$work"
 mkdir -p "$work/cluster" "$work/local"
-# munged wants every folder above its socket searchable by all, and the socket path must be short.
-state=$(mktemp -d /tmp/vibrochute-slurm.XXXXXX)
-chmod 755 "$state"
-mkdir -p "$state/ctld" "$state/spool" "$state/log"
-pids=()
+source "$src/tests/slurm/local_cluster.sh"
+state=$(mktemp -d /tmp/vibrochute-slurm.XXXXXX)  # short: it holds munged's socket
 local_pid=
 
 show_logs() {
@@ -61,13 +58,8 @@ fail() {
 teardown() {
   local rc=$?
   set +e
-  if [ -n "${SLURM_CONF:-}" ] && [ -n "$(squeue -h -o %i 2>/dev/null)" ]; then
-    scancel --full $(squeue -h -o %A | sort -u) 2>/dev/null
-    for _ in $(seq 60); do [ -z "$(squeue -h -o %i 2>/dev/null)" ] && break; sleep 1; done
-  fi
-  for ((k = ${#pids[@]} - 1; k >= 0; k--)); do kill "${pids[k]}" 2>/dev/null; done
-  for p in "${pids[@]}"; do wait "$p" 2>/dev/null; done
-  if [ -n "$local_pid" ]; then kill "$local_pid" 2>/dev/null; wait "$local_pid" 2>/dev/null; fi
+  cluster_stop "$state"
+  if [ -n "$local_pid" ]; then kill -- -"$local_pid" 2>/dev/null; wait "$local_pid" 2>/dev/null; fi
   rm -rf "$state"
   say "cluster stopped"
   exit $rc
@@ -86,7 +78,9 @@ wait_for() {
   done
 }
 
-# ---- The reference: the same cases made locally, by the campaign makefile (in the background).
+# ---- The reference: the same cases made locally, by the campaign makefile (in the background, in
+# a process group of its own, so that the teardown stops all of it).
+set -m
 (
   cd "$work/local"
   mkdir -p build/plan
@@ -95,63 +89,11 @@ wait_for() {
   make --no-print-directory -f "$src/campaigns/campaign.mk" FIGS=slurm-test FIDELITY=smoke VIBROCHUTE="$bin" $targets
 ) >"$work/local.log" 2>&1 &
 local_pid=$!
+set +m
 
-# ---- The cluster.
-host=$(hostname -s)
-read -r ctld_port slurmd_port < <(/usr/bin/python3 -c '
-import socket
-s = [socket.socket() for _ in range(2)]
-for x in s: x.bind(("", 0))
-print(*[x.getsockname()[1] for x in s])')
-dd if=/dev/urandom of="$state/munge.key" bs=1024 count=1 status=none
-chmod 400 "$state/munge.key"
-munged -F --socket="$state/munge.socket" --key-file="$state/munge.key" --pid-file="$state/munged.pid" \
-  --seed-file="$state/munge.seed" --log-file="$state/log/munged.log" >"$state/log/munged.out" 2>&1 &
-pids+=($!)
-wait_for "munged's socket" test -S "$state/munge.socket"
-
-export SLURM_CONF=$state/slurm.conf
-cat >"$SLURM_CONF" <<EOF
-# One node on localhost for tests/slurm (slurm.conf(5)); no cgroups, no accounting.
-ClusterName=vibrochute-test
-SlurmctldHost=$host(127.0.0.1)
-SlurmUser=root
-SlurmdUser=root
-SlurmctldPort=$ctld_port
-SlurmdPort=$slurmd_port
-AuthType=auth/munge
-CredType=cred/munge
-AuthInfo=socket=$state/munge.socket
-StateSaveLocation=$state/ctld
-SlurmdSpoolDir=$state/spool
-SlurmctldPidFile=$state/slurmctld.pid
-SlurmdPidFile=$state/slurmd.pid
-SlurmctldLogFile=$state/log/slurmctld.log
-SlurmdLogFile=$state/log/slurmd.log
-ProctrackType=proctrack/linuxproc
-TaskPlugin=task/none
-JobAcctGatherType=jobacct_gather/none
-AccountingStorageType=accounting_storage/none
-JobCompType=jobcomp/none
-SelectType=select/cons_tres
-SelectTypeParameters=CR_CPU
-SchedulerType=sched/builtin
-SlurmdParameters=config_overrides
-MpiDefault=none
-MailProg=/bin/true
-ReturnToService=2
-KillWait=15
-MinJobAge=600
-NodeName=$host NodeAddr=127.0.0.1 CPUs=2 State=UNKNOWN
-PartitionName=vibrotest Nodes=ALL Default=YES MaxTime=INFINITE State=UP
-EOF
-slurmctld -D -i >"$state/log/slurmctld.out" 2>&1 &
-pids+=($!)
-slurmd -D -N "$host" >"$state/log/slurmd.out" 2>&1 &
-pids+=($!)
-node_idle() { [ "$(sinfo -h -N -o %t 2>/dev/null)" = idle ]; }
-wait_for "the node to come up idle" node_idle
-say "cluster up: slurmctld :$ctld_port, slurmd :$slurmd_port, node $host, $(sinfo -h -o '%c') CPUs"
+# ---- The cluster (tests/slurm/local_cluster.sh).
+cluster_start "$state" || fail "the cluster did not start"
+say "cluster up: node $(sinfo -h -N -o %N), $(sinfo -h -o %c) CPUs, SLURM_CONF=$SLURM_CONF"
 
 # ---- Submit the smoke tier as an array, at most 2 tasks at a time.
 cd "$work/cluster"
@@ -177,8 +119,8 @@ wait_for "the long task to start" running_since 1
 sleep 3
 [ ! -e "$long/run.h5" ] || fail "the long case finished before it could be stopped: make it longer"
 # What Slurm sends to the batch shell --stop-before seconds before the time limit (--signal=B:USR1):
-# the run checkpoints, and the task requeues itself. Slurm holds a requeued job back for a while
-# (BeginTime); as root the test lets it start at once.
+# the run checkpoints, and the task requeues itself. Slurm holds a requeued job back for the job
+# credential's lifetime (slurm.conf AuthInfo cred_expire, 120 s by default, 10 s here).
 say "USR1 to the batch shell of ${job}_3, as at its time limit"
 scancel --batch --signal=USR1 "${job}_3"
 requeued() { [ "$(task_state)" = PENDING ]; }
@@ -186,7 +128,6 @@ wait_for "task ${job}_3 to be requeued" requeued
 grep -q 'stopped before the time limit, checkpoint written: requeued (1 of at most 3)' "$out/logs/${job}_3.log" ||
   fail "task 3 did not requeue itself"
 [ -e "$long/run.h5.checkpoint" ] || fail "no checkpoint $long/run.h5.checkpoint after the time-limit signal"
-scontrol update JobId="${job}_3" StartTime=now
 wait_for "the requeued task to start again" running_since 2
 grep -q "resuming $long/run.h5 from its checkpoint" "$out/logs/${job}_3.log" || fail "the requeued task did not resume"
 grep -q 'restart 1)' "$out/logs/${job}_3.log" || fail "the requeued task does not know it restarted"
