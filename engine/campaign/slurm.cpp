@@ -242,7 +242,7 @@ long parse_slurm_time(const std::string& text, const std::string& option) {
     seconds = (parts[0] * 60 + parts[1]) * 60 + parts[2];
   }
   if (seconds <= 0) refuse(option, "'" + text + "' is no time at all");
-  return seconds;
+  return (seconds + 59) / 60 * 60;  // Slurm keeps time limits in whole minutes, rounded up
 }
 
 std::string format_slurm_time(long seconds) {
@@ -297,7 +297,7 @@ SlurmArray make_slurm_array(const std::vector<Plan>& plans, const SlurmOptions& 
 
   if (o.time != "auto") {
     a.time_seconds = parse_slurm_time(o.time);
-    a.time_note = "given (--time " + o.time + ")";
+    a.time_note = "given (--time " + o.time + ", in whole minutes as Slurm counts)";
   } else {
     // The measured speed of this campaign's finished cases (what `campaign status` uses), else of
     // any finished run of the tier under the root, else of any tier, else an assumption.

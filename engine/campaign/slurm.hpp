@@ -51,7 +51,7 @@ struct SlurmArray {
 };
 
 // A Slurm time limit ("M", "M:S", "H:M:S", "D-H", "D-H:M", "D-H:M:S", as sbatch --time reads it) in
-// seconds; throws SceneError naming `option` on anything else.
+// seconds, rounded up to whole minutes as Slurm does; throws SceneError naming `option` otherwise.
 long parse_slurm_time(const std::string& text, const std::string& option = "--time");
 // Seconds as [D-]HH:MM:SS.
 std::string format_slurm_time(long seconds);

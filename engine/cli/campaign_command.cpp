@@ -165,8 +165,8 @@ void slurm_command(const SlurmArgs& a) {
     const auto rel = fs::path(path).lexically_relative(fs::current_path());
     return rel.empty() || *rel.begin() == ".." ? path : rel.string();
   };
-  std::fprintf(stderr, "[slurm] %s: %d cases, %d finished, %zu to run\n", arr.name.c_str(), arr.cases, arr.done,
-               arr.tasks.size());
+  std::fprintf(stderr, "[slurm] %s: %d case%s, %d finished, %zu to run\n", arr.name.c_str(), arr.cases,
+               arr.cases == 1 ? "" : "s", arr.done, arr.tasks.size());
   if (arr.tasks.empty()) {
     std::fprintf(stderr, "[slurm] nothing to run: every case has its run.h5\n");
     return;

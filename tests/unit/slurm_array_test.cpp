@@ -47,7 +47,8 @@ bool has_line(const std::string& text, const std::string& line) {
 
 TEST(SlurmTime, ReadsEverySbatchForm) {
   EXPECT_EQ(parse_slurm_time("30"), 30 * 60);
-  EXPECT_EQ(parse_slurm_time("5:30"), 5 * 60 + 30);
+  EXPECT_EQ(parse_slurm_time("5:30"), 6 * 60);  // Slurm rounds up to whole minutes
+  EXPECT_EQ(parse_slurm_time("0:1"), 60);
   EXPECT_EQ(parse_slurm_time("01:00:00"), 3600);
   EXPECT_EQ(parse_slurm_time("36:00:00"), 36 * 3600);
   EXPECT_EQ(parse_slurm_time("2-00:00:00"), 2 * 86400);
