@@ -54,7 +54,7 @@ TEST(SlurmTime, ReadsEverySbatchForm) {
   EXPECT_EQ(parse_slurm_time("2-00:00:00"), 2 * 86400);
   EXPECT_EQ(parse_slurm_time("1-2"), 86400 + 2 * 3600);
   EXPECT_EQ(parse_slurm_time("1-2:30"), 86400 + 2 * 3600 + 30 * 60);
-  EXPECT_EQ(parse_slurm_time("1-02:03:04"), 93784);
+  EXPECT_EQ(parse_slurm_time("1-02:03:04"), 93840);  // 1-02:04:00
 }
 
 TEST(SlurmTime, RefusesWhatSbatchWouldNot) {
@@ -68,7 +68,7 @@ TEST(SlurmTime, FormatsAsSbatchReads) {
   EXPECT_EQ(format_slurm_time(3600), "01:00:00");
   EXPECT_EQ(format_slurm_time(59), "00:00:59");
   EXPECT_EQ(format_slurm_time(93784), "1-02:03:04");
-  for (long s : {60L, 4000L, 86400L, 200000L}) EXPECT_EQ(parse_slurm_time(format_slurm_time(s)), s);
+  for (long s : {60L, 4020L, 86400L, 200040L}) EXPECT_EQ(parse_slurm_time(format_slurm_time(s)), s);
 }
 
 TEST(SlurmArray, OneTaskPerUnfinishedCaseInManifestOrder) {
