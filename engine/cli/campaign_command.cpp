@@ -154,8 +154,8 @@ void slurm_command(const SlurmArgs& a) {
   opt("--name", a.name);
   opt("--out", a.out);
   opt("--binary", a.binary);
-  for (const auto& x : a.sbatch) opt("--sbatch", x);
-  for (const auto& x : a.setup) opt("--setup", x);
+  for (const auto& x : a.sbatch) r += " " + shell_word("--sbatch=" + x);  // the value may start with --
+  for (const auto& x : a.setup) r += " " + shell_word("--setup=" + x);
   o.resubmit = r + " --submit";
 
   std::vector<Plan> plans;
@@ -266,8 +266,13 @@ void add_campaign_command(CLI::App& app) {
                     "requeue a task stopped by its time limit up to N times; it resumes from its checkpoint "
                     "(0: never, resubmit)")
       ->capture_default_str();
-  slurm->add_option("--sbatch", sl->sbatch, "one more #SBATCH option, e.g. --sbatch=--mem=2G (repeatable)");
-  slurm->add_option("--setup", sl->setup, "a shell line each task runs first, e.g. 'module load hdf5' (repeatable)");
+  // One value per occurrence, so that a manifest after them is not taken for one.
+  slurm->add_option("--sbatch", sl->sbatch, "one more #SBATCH option, e.g. --sbatch=--mem=2G (repeatable)")
+      ->expected(1)
+      ->take_all();
+  slurm->add_option("--setup", sl->setup, "a shell line each task runs first, e.g. 'module load hdf5' (repeatable)")
+      ->expected(1)
+      ->take_all();
   slurm->add_option("--name", sl->name, "job and folder name (default: the figures and the tier, e.g. fig-4.quick)");
   slurm->add_option("--out", sl->out, "folder of the script, case list, job ids and logs (default ROOT/slurm/NAME)");
   slurm->add_option("--binary", sl->binary, "the vibrochute the tasks run (default: this one)");
