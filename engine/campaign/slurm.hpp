@@ -21,18 +21,18 @@
 namespace vibrochute {
 
 struct SlurmOptions {
-  std::string name;                  // job and folder name; default: the figures and the tier
-  std::string out_dir;               // default <root>/slurm/<name>
-  int max_running = 0;               // the array's %K; 0: no limit
-  std::string partition, account;    // empty: the site's defaults
-  std::string time = "auto";         // time limit per task (a Slurm time), or "auto"
-  int stop_before = 120;             // seconds before the limit the run is told to checkpoint and stop
-  int requeue = 3;                   // automatic requeues of a task stopped by its time limit
-  std::vector<std::string> sbatch;   // more sbatch options, one per #SBATCH line (e.g. --mem=2G)
-  std::vector<std::string> setup;    // shell lines each task runs first (e.g. module load hdf5)
-  std::string binary;                // the vibrochute the tasks run (absolute)
-  std::string workdir;               // absolute folder the case paths are relative to (--chdir)
-  std::string resubmit;              // the command that resubmits what is left, printed by tasks
+  std::string name;                 // job and folder name; default: the figures and the tier
+  std::string out_dir;              // default <root>/slurm/<name>
+  int max_running = 0;              // the array's %K; 0: no limit
+  std::string partition, account;   // empty: the site's defaults
+  std::string time = "auto";        // time limit per task (a Slurm time), or "auto"
+  int stop_before = 120;            // seconds before the limit the run is told to checkpoint and stop
+  int requeue = 3;                  // automatic requeues of a task stopped by its time limit
+  std::vector<std::string> sbatch;  // more sbatch options, one per #SBATCH line (e.g. --mem=2G)
+  std::vector<std::string> setup;   // shell lines each task runs first (e.g. module load hdf5)
+  std::string binary;               // the vibrochute the tasks run (absolute)
+  std::string workdir;              // absolute folder the case paths are relative to (--chdir)
+  std::string resubmit;             // the command that resubmits what is left, printed by tasks
 };
 
 struct SlurmTask {
