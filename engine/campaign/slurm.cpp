@@ -274,6 +274,9 @@ SlurmArray make_slurm_array(const std::vector<Plan>& plans, const SlurmOptions& 
   check_sbatch_word("--account", o.account);
   check_sbatch_word("--name", o.name);
   check_sbatch_word("the working folder", o.workdir);
+  if (has_blank(plans.front().root))  // the script's case list is split at blanks
+    refuse("--root",
+           "'" + plans.front().root + "' holds a blank, which the job script's case list cannot carry");
   if (o.name.find('/') != std::string::npos) refuse("--name", "'" + o.name + "' holds a '/'");
   if (!o.binary.empty() && !fs::path(o.binary).is_absolute())
     refuse("--binary", "'" + o.binary + "' is not an absolute path");

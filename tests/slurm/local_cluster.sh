@@ -26,8 +26,9 @@ for x in s: x.bind(("", 0))
 print(*[x.getsockname()[1] for x in s])')
   dd if=/dev/urandom of="$dir/munge.key" bs=1024 count=1 status=none
   chmod 400 "$dir/munge.key"
+  # --origin: no look-up of this machine's name, which a container may not resolve.
   munged --socket="$dir/munge.socket" --key-file="$dir/munge.key" --pid-file="$dir/munged.pid" \
-    --seed-file="$dir/munge.seed" --log-file="$dir/log/munged.log" >"$dir/log/munged.out" 2>&1 ||
+    --seed-file="$dir/munge.seed" --log-file="$dir/log/munged.log" --origin=127.0.0.1 >"$dir/log/munged.out" 2>&1 ||
     { echo "munged did not start: $(cat "$dir/log/munged.out")"; return 1; }
   cat >"$dir/slurm.conf" <<EOF
 # One node on localhost (tests/slurm/local_cluster.sh; slurm.conf(5)); no cgroups, no accounting.
