@@ -238,6 +238,9 @@ long parse_slurm_time(const std::string& text, const std::string& option) {
   if (rest.empty() || rest.back() == ':' || parts.empty() || parts.size() > 3 ||
       std::any_of(parts.begin(), parts.end(), [](long v) { return v < 0; }) || days < -1)
     refuse(option, bad);
+  // Far beyond any partition's limit, and small enough that the seconds below cannot overflow.
+  if (days > 100000 || std::any_of(parts.begin(), parts.end(), [](long v) { return v > 100000000; }))
+    refuse(option, "'" + text + "' is longer than any time limit");
   long seconds = 0;
   if (days >= 0) {  // D-H, D-H:M, D-H:M:S
     const long h = parts[0], m = parts.size() > 1 ? parts[1] : 0, sec = parts.size() > 2 ? parts[2] : 0;

@@ -58,8 +58,8 @@ TEST(SlurmTime, ReadsEverySbatchForm) {
 }
 
 TEST(SlurmTime, RefusesWhatSbatchWouldNot) {
-  for (const char* bad :
-       {"", "abc", "1:2:3:4", "-5", "1:", ":30", "1-", "0", "00:00:00", "1h", "2-1:2:3:4", " 5"}) {
+  for (const char* bad : {"", "abc", "1:2:3:4", "-5", "1:", ":30", "1-", "0", "00:00:00", "1h", "2-1:2:3:4",
+                          " 5", "99999999999:00:00", "9999999999-00"}) {
     const auto e = refusal([&] { parse_slurm_time(bad); });
     EXPECT_NE(e.find("--time"), std::string::npos) << "'" << bad << "' accepted";
   }
