@@ -21,7 +21,7 @@ help:
 	@echo "make test-asan  unit tests under AddressSanitizer + UBSan"
 	@echo "make figures    every figure of the paper at FIDELITY=$(FIDELITY) (smoke | quick | paper)"
 	@echo "make fig-N      one figure: figures/out/fig-N.png (fig-1 ... fig-8, fig-A1, fig-A2)"
-	@echo "make bench      engine benchmarks: ns per particle-step per scene and per effect"
+	@echo "make bench      speed against LAMMPS (ratio, breakdown, roofline, memory), then the cost of each effect"
 	@echo "make validate   the long LAMMPS steady-flow comparison (tests/lammps/README.md)"
 	@echo "make references regenerate the CI reference curves (figures/reference/)"
 	@echo "make status     cases done / running / failed / missing per figure, and the time left"
@@ -69,8 +69,11 @@ figures: build
 $(FIGS): build
 	$(call plan_figures,$@)
 
-# Google Benchmark cases of the engine (engine/bench/): a flowing state is prepared once and cached.
+# The engine against LAMMPS on the identical state (alternating, 1 thread each), its breakdown, the
+# roofline estimate and memory; then the Google Benchmark cases of each effect's cost (engine/bench/).
+# States are prepared once and cached under build/bench/.
 bench: build
+	build/$(PRESET)/vibrochute_peer_bench
 	build/$(PRESET)/vibrochute_bench
 
 # Regenerates the stored CI reference curves (figures/reference/regression/); commit the result.

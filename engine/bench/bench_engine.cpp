@@ -3,11 +3,9 @@
 #include <benchmark/benchmark.h>
 
 #include "bench/flow_state.hpp"
-#include "app/export_lammps.hpp"
 #include "contact/pair_forces.hpp"
 #include "scene/scene.hpp"
 
-#include <cstdlib>
 
 using namespace vibrochute;
 
@@ -46,8 +44,9 @@ void forces(benchmark::State& state, const std::vector<std::string>& sets) {
   for (auto _ : state) {
     g.zero_forces();
     ContactStats st;
-    if constexpr (Reference) st = add_pair_forces_reference<Normal, Tangential>(g, sim->neighbors().pairs(), c, 5e-5, false);
-    else st = add_pair_forces<Normal, Tangential>(g, sim->neighbors().pairs(), c, 5e-5, false, ws);
+    // Springs advanced, as in a step.
+    if constexpr (Reference) st = add_pair_forces_reference<Normal, Tangential>(g, sim->neighbors().pairs(), c, 5e-5, true);
+    else st = add_pair_forces<Normal, Tangential>(g, sim->neighbors().pairs(), c, 5e-5, true, ws);
     benchmark::DoNotOptimize(st);
   }
   report(state, *sim);
@@ -63,24 +62,8 @@ void BM_ForcesReference(benchmark::State& s) { forces<HookeNormal, HistoryTangen
 void BM_ForcesFrictionlessComposed(benchmark::State& s) { forces<HookeNormal, NoTangential, false>(s, kFrictionless); }
 void BM_ForcesFrictionlessGeneric(benchmark::State& s) { forces<HookeNormal, HistoryTangential, false>(s, kFrictionless); }
 
-// The state of a run file (e.g. the one `vibrochute export-lammps --save-state` wrote for LAMMPS), so
-// the engine is timed on exactly the grains `lmp` is timed on: VIBROCHUTE_BENCH_STATE=run.h5.
-void BM_StepRunFileState(benchmark::State& state) {
-  const char* path = std::getenv("VIBROCHUTE_BENCH_STATE");
-  if (!path) {
-    state.SkipWithError("set VIBROCHUTE_BENCH_STATE to a run file");
-    return;
-  }
-  const Scene scene = load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml", {"run.dt=5e-5"});
-  Simulation sim = state_from_run_file(scene, path);
-  sim.setup();
-  for (auto _ : state) sim.step();
-  report(state, sim);
-}
-
 }  // namespace
 
-BENCHMARK(BM_StepRunFileState)->MinTime(2.0);
 BENCHMARK(BM_StepFixed)->MinTime(2.0);
 BENCHMARK(BM_StepVibrated)->MinTime(2.0);
 BENCHMARK(BM_StepFrictionless)->MinTime(2.0);
