@@ -67,19 +67,48 @@ void NeighborList::build(Grains& g) {
   for (int c = 0; c < ncol; ++c)
     std::sort(order_.begin() + start_[c], order_.begin() + start_[c + 1],
               [&](std::uint32_t a, std::uint32_t b) { return g.z[a] < g.z[b] || (g.z[a] == g.z[b] && a < b); });
+  // The columns' grains side by side in (column, z) order, so the scans below read contiguous memory.
   zsorted_.resize(n);
-  for (std::size_t k = 0; k < n; ++k) zsorted_[k] = g.z[order_[k]];
+  sorted_xyr_.resize(3 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t b = order_[k];
+    zsorted_[k] = g.z[b];
+    sorted_xyr_[3 * k] = g.x[b];
+    sorted_xyr_[3 * k + 1] = g.y[b];
+    sorted_xyr_[3 * k + 2] = g.radius[b];
+  }
+
+  // Where each grain's z window starts in each of its 9 neighbour columns, by a merge-like sweep of
+  // the columns in z order (binary searches per grain would mispredict most of their branches).
+  const double cut = reach_ + skin_;
+  window_.resize(9 * n);
+  for (int ca = 0; ca < ncol; ++ca) {
+    const int cx = ca % nx_, cy = ca / nx_;
+    for (int s = 0; s < 9; ++s) {
+      const int bx = (cx + s % 3 - 1 + nx_) % nx_, by = (cy + s / 3 - 1 + ny_) % ny_;
+      const int cb = bx + nx_ * by;
+      std::size_t k = start_[cb];
+      const std::size_t last = start_[cb + 1];
+      for (std::size_t q = start_[ca]; q < start_[ca + 1]; ++q) {
+        const double lo = zsorted_[q] - cut;
+        while (k < last && zsorted_[k] < lo) ++k;
+        window_[9 * order_[q] + s] = static_cast<std::uint32_t>(k);
+      }
+    }
+  }
 
   // Pairs generated grain by grain (i ascending), each grain's partners sorted by j: the list comes
   // out ordered by (i, j), a deterministic, cache-friendly order independent of the column layout.
   std::swap(old_, pairs_);
   pairs_.clear();
-  const double cut = reach_ + skin_;
+  const std::size_t n_flowing = g.n_flowing;
+  partners_.resize(n + 1);  // a grain's windows hold each other grain at most once
   for (std::size_t a = 0; a < n; ++a) {
     const int ca = column_[a];
     const int cx = ca % nx_, cy = ca / nx_;
-    const double za = g.z[a];
-    partners_.clear();
+    const double xa = g.x[a], ya = g.y[a], za = g.z[a], ra = g.radius[a];
+    const bool a_is_base = g.is_base(a);
+    std::size_t np = 0;
     for (int oy = -1; oy <= 1; ++oy) {
       for (int ox = -1; ox <= 1; ++ox) {
         int bx = cx + ox, by = cy + oy;
@@ -89,19 +118,24 @@ void NeighborList::build(Grains& g) {
         if (by < 0) { by += ny_; shift_y = box_.width; }
         if (by >= ny_) { by -= ny_; shift_y = -box_.width; }
         const int cb = bx + nx_ * by;
-        const auto first = zsorted_.begin() + start_[cb], last = zsorted_.begin() + start_[cb + 1];
-        for (auto it = std::lower_bound(first, last, za - cut); it != last && *it <= za + cut; ++it) {
-          const std::uint32_t b = order_[it - zsorted_.begin()];
-          if (b <= a) continue;
-          if (g.is_base(a) && g.is_base(b)) continue;
-          const double dx = g.x[a] - g.x[b] + shift_x, dy = g.y[a] - g.y[b] + shift_y, dz = za - g.z[b];
-          const double rc = g.radius[a] + g.radius[b] + skin_;
-          if (dx * dx + dy * dy + dz * dz < rc * rc) partners_.push_back({b, shift_x, shift_y});
+        const std::size_t last = start_[cb + 1];
+        std::size_t k = window_[9 * a + static_cast<std::size_t>((oy + 1) * 3 + ox + 1)];
+        // Branch-free: every grain of the window is written, kept only when it is a partner.
+        for (; k < last && zsorted_[k] <= za + cut; ++k) {
+          const std::uint32_t b = order_[k];
+          const double dx = xa - sorted_xyr_[3 * k] + shift_x, dy = ya - sorted_xyr_[3 * k + 1] + shift_y;
+          const double dz = za - zsorted_[k];
+          const double rc = ra + sorted_xyr_[3 * k + 2] + skin_;
+          const bool keep = (b > a) & !(a_is_base & (b >= n_flowing)) & (dx * dx + dy * dy + dz * dz < rc * rc);
+          partners_[np] = {b, shift_x, shift_y};
+          np += keep ? 1 : 0;
         }
       }
     }
-    std::sort(partners_.begin(), partners_.end(), [](const Partner& u, const Partner& v) { return u.j < v.j; });
-    for (const Partner& q : partners_) pairs_.add(static_cast<std::uint32_t>(a), q.j, q.sx, q.sy);
+    std::sort(partners_.begin(), partners_.begin() + static_cast<std::ptrdiff_t>(np),
+              [](const Partner& u, const Partner& v) { return u.j < v.j; });
+    for (std::size_t q = 0; q < np; ++q)
+      pairs_.add(static_cast<std::uint32_t>(a), partners_[q].j, partners_[q].sx, partners_[q].sy);
   }
 
   // Carry the contact history: both lists are ordered by (i, j) and slots are grain identities

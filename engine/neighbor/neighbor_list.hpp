@@ -45,6 +45,8 @@ class NeighborList {
   std::vector<std::uint32_t> order_;   // grains sorted by (column, z)
   std::vector<std::uint32_t> start_;   // column c holds order_[start_[c] .. start_[c+1])
   std::vector<double> zsorted_;
+  std::vector<double> sorted_xyr_;     // x, y, radius in (column, z) order
+  std::vector<std::uint32_t> window_;  // per grain and stencil column: first index of its z window
   std::vector<int> column_;            // column of each grain
   std::vector<std::uint32_t> fill_;    // counting-sort cursor per column
   struct Partner {
