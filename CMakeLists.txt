@@ -65,4 +65,6 @@ if(benchmark_FOUND)
 endif()
 add_executable(vibrochute_peer_bench ${CMAKE_SOURCE_DIR}/engine/bench/peer/peer_bench.cpp)
 target_link_libraries(vibrochute_peer_bench PRIVATE vibrochute_engine CLI11::CLI11)
+# GCC 12 reports maybe-uninitialized inside <regex> under -O2 + sanitizers (a false positive).
+target_compile_options(vibrochute_peer_bench PRIVATE -Wno-maybe-uninitialized)
 target_compile_definitions(vibrochute_peer_bench PRIVATE VIBROCHUTE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
