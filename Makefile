@@ -12,13 +12,14 @@ FIDELITY ?= quick
 FIGS := fig-1 fig-2 fig-3 fig-4 fig-5 fig-6 fig-7 fig-8 fig-A1 fig-A2
 CASE_JOBS ?= $(JOBS)
 
-.PHONY: help deps build test test-asan clean figures status references bench $(FIGS)
+.PHONY: help deps build test test-asan test-long clean figures status references bench $(FIGS)
 
 help:
 	@echo "make deps       install the Debian packages the project needs (when missing)"
 	@echo "make build      build the release preset: $(BIN)"
 	@echo "make test       deps + build + the whole test suite (ctest), then the unit tests under ASan + UBSan"
 	@echo "make test-asan  unit tests under AddressSanitizer + UBSan"
+	@echo "make test-long  the opt-in long tests (label long): 1e6-step energy drift, hard cases for 500 cycles"
 	@echo "make figures    every figure of the paper at FIDELITY=$(FIDELITY) (smoke | quick | paper)"
 	@echo "make fig-N      one figure: figures/out/fig-N.png (fig-1 ... fig-8, fig-A1, fig-A2)"
 	@echo "make bench      engine benchmarks: ns per particle-step per scene and per effect"
@@ -45,6 +46,10 @@ build: deps build/$(PRESET)/CMakeCache.txt
 test: build
 	ctest --preset $(PRESET) -j $(JOBS)
 	$(MAKE) --no-print-directory test-asan
+
+# Opt-in (not part of `make test`): tests/long/, a few minutes.
+test-long: build
+	ctest --preset long
 
 test-asan: deps build/asan/CMakeCache.txt
 	cmake --build --preset asan -j $(JOBS)

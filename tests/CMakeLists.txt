@@ -1,8 +1,10 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# unit: fast, analytic answers; physics: short simulations with measured quantities.
-foreach(kind unit physics cli)
+# unit: fast, analytic answers; physics: short simulations with measured quantities; long: opt-in
+# runs of minutes (1e6-step energy conservation, the hard cases for many cycles), left out of the
+# release preset (`ctest --preset long` or `make test-long` runs them).
+foreach(kind unit physics cli long)
   file(GLOB ${kind}_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${kind}/*.cpp)
   if(${kind}_SOURCES)
     add_executable(${kind}_tests ${${kind}_SOURCES})

@@ -164,19 +164,30 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     ProgressLine line("dense settle", scene.grains.dense_settle_time, scene.run.progress);
     grains = make_initial_grains(scene, base, [&](double t) { line.update(t, 0); });
   }
-  Simulation sim(std::move(grains), physics_from_scene(scene));
+  Physics physics = physics_from_scene(scene);
+  physics.ledger = options.ledger;  // the energy ledger (sim/energy_ledger.hpp): columns of /timeseries
+  Simulation sim(std::move(grains), physics);
 
   const std::int64_t total = std::llround(scene.run.duration / scene.run.dt);
   const std::int64_t ts_every = steps_for(scene.run.timeseries_interval, scene.run.dt);
   const std::int64_t snap_every = scene.run.snapshot_interval > 0 ? steps_for(scene.run.snapshot_interval, scene.run.dt) : 0;
   TimeSeries series;
+  series.ledger = sim.ledger_enabled();
   Snapshots snaps;
   FlowSampler sampler(scene);  // steady state, then the paper's snapshots of depth profiles
   const auto& motion = sim.physics().motion;
   auto observe = [&] {
-    if (sim.steps() % ts_every == 0)
-      series.record(sim.time(), sim.grains(), sim.stats(), motion.offset(sim.time()),
-                    static_cast<std::int64_t>(sim.neighbors().builds()));
+    if (sim.steps() % ts_every == 0) {
+      const auto builds = static_cast<std::int64_t>(sim.neighbors().builds());
+      if (series.ledger) {
+        const MechanicalEnergy e = sim.mechanical_energy();
+        const LedgerBalance b = balance(sim.ledger(), e, sim.work_of_gravity());
+        series.record(sim.time(), sim.grains(), sim.stats(), motion.offset(sim.time()), builds, &b,
+                      e.normal_elastic + e.tangential_elastic);
+      } else {
+        series.record(sim.time(), sim.grains(), sim.stats(), motion.offset(sim.time()), builds);
+      }
+    }
     if (snap_every && sim.steps() % snap_every == 0) snaps.record(sim.time(), sim.grains());
     sampler.after_step(sim, series);
   };
@@ -218,15 +229,22 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   double last_checkpoint = 0;
   std::size_t builds = sim.neighbors().builds();
   const std::int64_t first = sim.steps();
+  auto stop_on = [&](const GuardBreach& breach) {
+    const std::string path = options.out + ".breach.h5";
+    write_breach(path, scene, options, last_good, last_good_step, sim, breach);
+    throw GuardError(breach.message() + "; the states before and at the breach are in " + path);
+  };
+  // The starting state is checked too: an overlapping initial pair stops the run at its step 0.
+  if (auto breach = check_guards(sim, limits)) stop_on(*breach);
   while (sim.steps() < total && !sampler.finished()) {
-    sim.step();
+    try {
+      sim.step();
+    } catch (const std::exception& e) {
+      stop_on(step_failure(sim, e));
+    }
     observe();
     if (sim.steps() % scene.guard.check_interval == 0) {
-      if (auto breach = check_guards(sim, limits)) {
-        const std::string path = options.out + ".breach.h5";
-        write_breach(path, scene, options, last_good, last_good_step, sim, *breach);
-        throw GuardError(breach->message() + "; the states before and at the breach are in " + path);
-      }
+      if (auto breach = check_guards(sim, limits)) stop_on(*breach);
       last_good = sim.grains();
       last_good_step = sim.steps();
     }

@@ -12,6 +12,7 @@ struct RunOptions {
   std::string command_line;
   std::string label = "run";  // prefix of the progress line
   double checkpoint_seconds = 300;  // wall time between checkpoints (OUT.checkpoint); 0: none
+  bool ledger = true;               // keep the energy ledger (sim/energy_ledger.hpp): /timeseries columns
 };
 
 // A guard tripped (observe/guards.hpp): the run stopped, OUT was not written.

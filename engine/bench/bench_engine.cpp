@@ -25,14 +25,18 @@ void report(benchmark::State& state, const Simulation& sim) {
   state.counters["candidates"] = static_cast<double>(sim.neighbors().pairs().size());
 }
 
-void step_scene(benchmark::State& state, const std::vector<std::string>& sets) {
-  auto sim = bench::flowing_state(VIBROCHUTE_SOURCE_DIR, sets);
+// With `ledger`, the same state stepped with the energy ledger kept (sim/energy_ledger.hpp), as
+// `vibrochute run` steps it: BM_Step*Ledger / BM_Step* is the ledger's cost.
+void step_scene(benchmark::State& state, const std::vector<std::string>& sets, bool ledger = false) {
+  auto sim = bench::flowing_state(VIBROCHUTE_SOURCE_DIR, sets, 20.0, ledger);
   for (auto _ : state) sim->step();
   report(state, *sim);
 }
 
 void BM_StepFixed(benchmark::State& s) { step_scene(s, kFixed); }
+void BM_StepFixedLedger(benchmark::State& s) { step_scene(s, kFixed, true); }
 void BM_StepVibrated(benchmark::State& s) { step_scene(s, kVibrated); }
+void BM_StepVibratedLedger(benchmark::State& s) { step_scene(s, kVibrated, true); }
 void BM_StepFrictionless(benchmark::State& s) { step_scene(s, kFrictionless); }
 
 // Force evaluation alone: the production loop against the reference (unoptimised) loop, and a
@@ -81,8 +85,12 @@ void BM_StepRunFileState(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_StepRunFileState)->MinTime(2.0);
-BENCHMARK(BM_StepFixed)->MinTime(2.0);
-BENCHMARK(BM_StepVibrated)->MinTime(2.0);
+// A fixed number of steps, so that with and without the ledger the same trajectory is timed (the
+// ledger changes no force: tests/unit/pair_forces_test.cpp, tests/physics/ledger_test.cpp).
+BENCHMARK(BM_StepFixed)->Iterations(60000);
+BENCHMARK(BM_StepFixedLedger)->Iterations(60000);
+BENCHMARK(BM_StepVibrated)->Iterations(60000);
+BENCHMARK(BM_StepVibratedLedger)->Iterations(60000);
 BENCHMARK(BM_StepFrictionless)->MinTime(2.0);
 BENCHMARK(BM_SelectContacts)->MinTime(1.0);
 BENCHMARK(BM_ForcesProduction)->MinTime(1.0);

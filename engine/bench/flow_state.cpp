@@ -13,7 +13,7 @@
 namespace vibrochute::bench {
 
 std::unique_ptr<Simulation> flowing_state(const std::string& source_dir, const std::vector<std::string>& sets,
-                                          double settle) {
+                                          double settle, bool ledger) {
   const Scene scene = load_scene(source_dir + "/campaigns/scenes/paper.toml", sets);
   // The base pour takes tens of seconds: cached too, keyed by the scene's base section.
   std::filesystem::create_directories("build/bench");
@@ -23,11 +23,19 @@ std::unique_ptr<Simulation> flowing_state(const std::string& source_dir, const s
     std::filesystem::rename(base_cache + ".partial", base_cache);
   }
   const BumpyBase base = read_base_file(base_cache);
-  auto sim = std::make_unique<Simulation>(make_initial_grains(scene, base), physics_from_scene(scene));
+  Physics physics = physics_from_scene(scene);
+  auto sim = std::make_unique<Simulation>(make_initial_grains(scene, base), physics);
   const std::string cache = "build/bench/flow-" + hash_hex(to_toml(scene) + std::to_string(settle)) + ".h5";
+  auto with_ledger = [&] {
+    if (!ledger) return std::move(sim);
+    physics.ledger = true;
+    auto led = std::make_unique<Simulation>(make_initial_grains(scene, base), physics);
+    read_simulation_state(H5File::open(cache), "/state", *led, /*ledger=*/false);  // the sums start at zero
+    return led;
+  };
   if (std::filesystem::exists(cache)) {
     read_simulation_state(H5File::open(cache), "/state", *sim);
-    return sim;
+    return with_ledger();
   }
   std::fprintf(stderr, "bench: preparing a flowing state (%g time units), cached in %s\n", settle, cache.c_str());
   sim->setup();
@@ -39,7 +47,7 @@ std::unique_ptr<Simulation> flowing_state(const std::string& source_dir, const s
     write_simulation_state(f, "/state", *sim);
   }
   std::filesystem::rename(cache + ".partial", cache);
-  return sim;
+  return with_ledger();
 }
 
 }  // namespace vibrochute::bench

@@ -9,8 +9,9 @@
 
 namespace vibrochute::bench {
 
-// The paper scene with the overrides, run for `settle` time units (cached).
+// The paper scene with the overrides, run for `settle` time units (cached). With `ledger` the
+// simulation returned keeps the energy ledger from there on (its sums start at zero).
 std::unique_ptr<Simulation> flowing_state(const std::string& source_dir, const std::vector<std::string>& sets,
-                                          double settle = 20.0);
+                                          double settle = 20.0, bool ledger = false);
 
 }  // namespace vibrochute::bench

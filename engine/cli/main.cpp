@@ -33,6 +33,10 @@ void print_check(const Scene& s) {
               s.run.dt < a.stability_limit ? "ok" : "REFUSED");
   std::printf("  accuracy bound  dt < %.6g (t_c/50, Silbert et al. 2001): %s\n", a.accuracy_limit,
               s.run.dt <= a.accuracy_limit ? "ok" : "warning");
+  std::printf("  instability     dt > %.6g (2/omega0): a lone collision of the two smallest grains is unstable\n",
+              a.instability_limit);
+  std::printf("  energy ledger: |residual| below %.3g of the energy dissipated + held (%.2g (omega0 dt)^2)\n",
+              a.ledger_bound, ledger_bound_factor);
   if (s.vibrated()) {
     const double w = s.omega(), A = s.vibration.amplitude;
     std::printf("  vibration: A = %g d, f = %g f_g, base speed A omega = %.4g sqrt(gd), S = %.4g, Gamma = %.4g\n", A,
@@ -70,6 +74,9 @@ int main(int argc, char** argv) {
                   "wall seconds between checkpoints OUT.checkpoint (0: none); an interrupted run "
                   "(SIGTERM, SIGINT, a crash) is resumed by the same command")
       ->capture_default_str();
+  bool no_ledger = false;
+  run->add_flag("--no-ledger", no_ledger,
+                "do not keep the energy ledger (its /timeseries columns; 2-8 % of the step time, make bench)");
   run->footer("Exit codes: 0 done, 1 runtime error, 2 bad input (file, key, reason), 3 a guard tripped "
               "(OUT.breach.h5 holds the states), 75 stopped by a signal after writing the checkpoint.");
 
@@ -127,6 +134,7 @@ int main(int argc, char** argv) {
     } else if (run->parsed()) {
       RunOptions options{out, joined(argc, argv)};
       options.checkpoint_seconds = checkpoint_every;
+      options.ledger = !no_ledger;
       const auto sum = run_scene(scene, options);
       std::fprintf(stderr, "wrote %s: %zu flowing + %zu base grains, %lld steps, %.3g particle-steps/s (%s)\n",
                    out.c_str(), sum.n_flowing, sum.n_base, static_cast<long long>(sum.steps),

@@ -7,6 +7,9 @@
 //  - add_pair_forces (production): select the touching pairs, evaluate the law for all of them into
 //    per-contact buffers (independent iterations, no branches, no scattered stores), then add the
 //    buffers to the grains in the same order as the reference.
+// Both take a Ledger flag (the energy ledger, sim/energy_ledger.hpp): when set, each contact's normal
+// damping force and tangential force are kept, so the ledger can take their power at the full-step
+// velocities once the step is done (contact_power below). Off, the loops compile to what they were.
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -38,10 +41,18 @@ struct ContactBatch {
   std::vector<double> fx, fy, fz;       // out: force on i (j gets the opposite)
   std::vector<double> lx, ly, lz;       // out: torque lever n x F_t (grain k gets -R_k l)
   std::vector<double> overlap;          // out
+  std::vector<double> damp;             // out, ledger only: normal damping force on i = damp (dx, dy, dz)
+  std::vector<double> ftx, fty, ftz;    // out, ledger only: tangential force on i
+  std::vector<double> power_damping, power_tangential;  // contact_power's scratch
+  std::vector<std::uint32_t> gi, gj;    // ledger only: the contact's grains (contact_power reads them)
+  void reserve_power(std::size_t n) {
+    if (power_damping.size() < n) power_damping.resize(n), power_tangential.resize(n);
+  }
   void reserve(std::size_t n) {
     if (dx.size() >= n) return;
+    gi.resize(n), gj.resize(n);
     for (auto* v : {&dx, &dy, &dz, &rsq, &ri, &rj, &vrx, &vry, &vrz, &wsx, &wsy, &wsz, &pimi, &pimj, &hx, &hy, &hz,
-                    &fx, &fy, &fz, &lx, &ly, &lz, &overlap})
+                    &fx, &fy, &fz, &lx, &ly, &lz, &overlap, &damp, &ftx, &fty, &ftz})
       v->resize(n);
   }
 };
@@ -52,7 +63,14 @@ struct ContactWorkspace {
   std::vector<std::uint32_t> touching;      // the pairs in contact, ascending
   std::vector<std::uint32_t> was_touching;  // the pairs in contact at the previous call
   std::uint64_t generation = 0;             // the pair list's generation was_touching refers to
+  std::size_t count = 0;                    // contacts in touching[0, count) and batch, last call
   ContactBatch batch;
+};
+
+// Power of the dissipative contact forces at the current velocities (sim/energy_ledger.hpp).
+struct ContactPower {
+  double normal_damping = 0;  // sum over contacts of F_damp . (v_i - v_j)  (<= 0)
+  double tangential = 0;      // sum of F_t . (v_i - v_j) + torques . spins: the power of friction
 };
 
 namespace detail {
@@ -73,6 +91,7 @@ struct ContactInput {
 
 struct ContactOutput {
   double fx, fy, fz, lx, ly, lz, overlap;
+  double damp, ftx, fty, ftz;  // the ledger's parts of the force (dead code unless stored)
 };
 
 // The contact law of one touching pair, spring (hx, hy, hz) advanced in place when
@@ -94,7 +113,8 @@ template <class Normal, class Tangential>
   const double poly = Normal::factor(overlap, in.ri, in.rj, radsum);
   // Normal force along del = x_i - x_j, divided by r: kn delta / r - m_eff gamma_n v_n / r.
   const double ccel = (c.kn * overlap * rinv - meff * c.gamma_n * vnnr * rsqinv) * poly;
-  ContactOutput out{dx * ccel, dy * ccel, dz * ccel, 0.0, 0.0, 0.0, overlap};
+  ContactOutput out{dx * ccel, dy * ccel, dz * ccel, 0.0, 0.0, 0.0, overlap, 0.0, 0.0, 0.0, 0.0};
+  out.damp = -(meff * c.gamma_n * vnnr * rsqinv) * poly;
 
   if constexpr (Tangential::has_force) {
     // Relative velocity of the contact points, tangential part: v_t - (R_i w_i + R_j w_j) x n.
@@ -141,6 +161,9 @@ template <class Normal, class Tangential>
     out.fx += fsx;
     out.fy += fsy;
     out.fz += fsz;
+    out.ftx = fsx;
+    out.fty = fsy;
+    out.ftz = fsz;
     // Torque on each grain k of the pair: -R_k (n x F_t).
     out.lx = rinv * (dy * fsz - dz * fsy);
     out.ly = rinv * (dz * fsx - dx * fsz);
@@ -171,7 +194,7 @@ template <class Tangential>
 }
 
 // The law over a batch of m contacts: unit-stride arrays in, arrays out, independent iterations.
-template <class Normal, class Tangential, bool UpdateHistory>
+template <class Normal, class Tangential, bool UpdateHistory, bool Ledger>
 void batch_law(ContactBatch& b, std::size_t m, const ContactParams& c, double dt, bool tangential_damping) {
   const double* __restrict dx = b.dx.data();
   const double* __restrict dy = b.dy.data();
@@ -197,6 +220,10 @@ void batch_law(ContactBatch& b, std::size_t m, const ContactParams& c, double dt
   double* __restrict ly = b.ly.data();
   double* __restrict lz = b.lz.data();
   double* __restrict ov = b.overlap.data();
+  double* __restrict damp = b.damp.data();
+  double* __restrict ftx = b.ftx.data();
+  double* __restrict fty = b.fty.data();
+  double* __restrict ftz = b.ftz.data();
 #pragma GCC ivdep
   for (std::size_t k = 0; k < m; ++k) {
     const ContactInput in{dx[k], dy[k], dz[k], rsq[k], ri[k], rj[k], vrx[k], vry[k], vrz[k],
@@ -213,6 +240,10 @@ void batch_law(ContactBatch& b, std::size_t m, const ContactParams& c, double dt
     ly[k] = o.ly;
     lz[k] = o.lz;
     ov[k] = o.overlap;
+    if constexpr (Ledger) {
+      damp[k] = o.damp;
+      if constexpr (Tangential::has_force) ftx[k] = o.ftx, fty[k] = o.fty, ftz[k] = o.ftz;
+    }
   }
 }
 
@@ -225,13 +256,19 @@ std::size_t select_contacts(const Grains& g, const PairList& pl, ContactWorkspac
 // The reference force loop: every candidate pair in one pass, law and accumulation together. Kept
 // as the unoptimised path that the production loop must equal bit for bit
 // (tests/unit/pair_forces_test.cpp, make bench). With update_history false (the set-up force
-// evaluation before the first step, as LAMMPS does) springs are read, not advanced.
-template <class Normal, class Tangential>
+// evaluation before the first step, as LAMMPS does) springs are read, not advanced. With Ledger,
+// `record` receives what the production loop keeps in its workspace (the contacts in order, their
+// separation, damping and tangential forces, torque levers), so contact_power reads either alike.
+template <class Normal, class Tangential, bool Ledger = false>
 ContactStats add_pair_forces_reference(Grains& g, PairList& pl, const ContactParams& c, double dt,
-                                       bool update_history) {
+                                       bool update_history, ContactWorkspace* record = nullptr) {
   ContactStats stats;
   const bool tangential_damping = c.gamma_t != 0.0;
   const std::size_t n = pl.size();
+  if constexpr (Ledger) {
+    if (record->touching.size() < n) record->touching.resize(n);
+    record->batch.reserve(n);
+  }
   for (std::size_t p = 0; p < n; ++p) {
     const std::uint32_t i = pl.i[p], j = pl.j[p];
     const double dx = g.x[i] - g.x[j] + pl.sx[p];
@@ -248,21 +285,31 @@ ContactStats add_pair_forces_reference(Grains& g, PairList& pl, const ContactPar
     const auto f = detail::contact_law<Normal, Tangential>(detail::gather_contact(g, i, j, dx, dy, dz, rsq), hx, hy, hz,
                                                            c, dt, update_history, tangential_damping);
     if constexpr (Tangential::has_force) pl.hx[p] = hx, pl.hy[p] = hy, pl.hz[p] = hz;
+    if constexpr (Ledger) {
+      const std::size_t k = stats.contacts;
+      ContactBatch& b = record->batch;
+      record->touching[k] = static_cast<std::uint32_t>(p);
+      b.gi[k] = i, b.gj[k] = j;
+      b.dx[k] = dx, b.dy[k] = dy, b.dz[k] = dz, b.damp[k] = f.damp;
+      b.ftx[k] = f.ftx, b.fty[k] = f.fty, b.ftz[k] = f.ftz, b.lx[k] = f.lx, b.ly[k] = f.ly, b.lz[k] = f.lz;
+    }
     ++stats.contacts;
     stats.max_overlap = std::max(stats.max_overlap, f.overlap);
     detail::accumulate<Tangential>(g, i, j, f.fx, f.fy, f.fz, f.lx, f.ly, f.lz);
   }
+  if constexpr (Ledger) record->count = stats.contacts;
   return stats;
 }
 
 // The production loop (see the top of the file). Springs of pairs that stopped touching are zeroed
 // from the previous call's contact list instead of a sweep over every candidate; after a rebuild (a
 // new list generation) the sweep is done once.
-template <class Normal, class Tangential>
+template <class Normal, class Tangential, bool Ledger = false>
 ContactStats add_pair_forces(Grains& g, PairList& pl, const ContactParams& c, double dt, bool update_history,
                              ContactWorkspace& ws) {
   const std::size_t n = pl.size();
   const std::size_t m = detail::select_contacts(g, pl, ws);
+  ws.count = m;
   const std::uint32_t* touching = ws.touching.data();
   if constexpr (Tangential::has_force) {
     const std::uint8_t* touch = ws.touch.data();
@@ -290,10 +337,11 @@ ContactStats add_pair_forces(Grains& g, PairList& pl, const ContactParams& c, do
     b.vrx[k] = in.vrx, b.vry[k] = in.vry, b.vrz[k] = in.vrz;
     b.wsx[k] = in.wsx, b.wsy[k] = in.wsy, b.wsz[k] = in.wsz, b.pimi[k] = in.pimi, b.pimj[k] = in.pimj;
     if constexpr (Tangential::has_force) b.hx[k] = pl.hx[p], b.hy[k] = pl.hy[p], b.hz[k] = pl.hz[p];
+    if constexpr (Ledger) b.gi[k] = i, b.gj[k] = j;
   }
   const bool tangential_damping = c.gamma_t != 0.0;
-  if (update_history) detail::batch_law<Normal, Tangential, true>(b, m, c, dt, tangential_damping);
-  else detail::batch_law<Normal, Tangential, false>(b, m, c, dt, tangential_damping);
+  if (update_history) detail::batch_law<Normal, Tangential, true, Ledger>(b, m, c, dt, tangential_damping);
+  else detail::batch_law<Normal, Tangential, false, Ledger>(b, m, c, dt, tangential_damping);
   // Springs back, and accumulation in the reference's order, so every grain sums its contacts identically.
   double max_overlap = 0.0;
   for (std::size_t k = 0; k < m; ++k) {
@@ -303,6 +351,69 @@ ContactStats add_pair_forces(Grains& g, PairList& pl, const ContactParams& c, do
     detail::accumulate<Tangential>(g, pl.i[p], pl.j[p], b.fx[k], b.fy[k], b.fz[k], b.lx[k], b.ly[k], b.lz[k]);
   }
   return ContactStats{max_overlap, m};
+}
+
+// The power of the contacts' normal damping and tangential forces, kept by the last Ledger call of
+// either loop, at the grains' current velocities and spins. The energy ledger calls it after the
+// step's second half kick: velocity Verlet changes a grain's kinetic energy over a step by exactly
+// the trapezoid of F^n . v^n at the full-step velocities (plus a telescoping dt^2 |F|^2 / 8m term),
+// so these are the velocities at which a force's work is what the integrator does with it.
+// A base grain moves at the base velocity (its vx, vy, vz), so the work the base does through the
+// contact is not part of either power (sim/energy_ledger.hpp).
+template <class Tangential>
+ContactPower contact_power(const Grains& g, ContactWorkspace& ws) {
+  ContactBatch& b = ws.batch;
+  const std::size_t m = ws.count;
+  b.reserve_power(m);
+  {
+    // Per contact, into two arrays: independent iterations with gathered loads, which vectorise.
+    const std::uint32_t* __restrict gi = b.gi.data();
+    const std::uint32_t* __restrict gj = b.gj.data();
+    const double* __restrict vx = g.vx.data();
+    const double* __restrict vy = g.vy.data();
+    const double* __restrict vz = g.vz.data();
+    const double* __restrict wx = g.wx.data();
+    const double* __restrict wy = g.wy.data();
+    const double* __restrict wz = g.wz.data();
+    const double* __restrict rad = g.radius.data();
+    const double* __restrict dx = b.dx.data();
+    const double* __restrict dy = b.dy.data();
+    const double* __restrict dz = b.dz.data();
+    const double* __restrict damp = b.damp.data();
+    const double* __restrict ftx = b.ftx.data();
+    const double* __restrict fty = b.fty.data();
+    const double* __restrict ftz = b.ftz.data();
+    const double* __restrict lx = b.lx.data();
+    const double* __restrict ly = b.ly.data();
+    const double* __restrict lz = b.lz.data();
+    double* __restrict pd = b.power_damping.data();
+    double* __restrict pt = b.power_tangential.data();
+#pragma GCC ivdep
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::uint32_t i = gi[k], j = gj[k];
+      const double vrx = vx[i] - vx[j], vry = vy[i] - vy[j], vrz = vz[i] - vz[j];
+      pd[k] = damp[k] * (dx[k] * vrx + dy[k] * vry + dz[k] * vrz);
+      if constexpr (Tangential::has_force) {
+        // Force f_t on i, -f_t on j; torques -R_i l and -R_j l (accumulate above).
+        const double ri = rad[i], rj = rad[j];
+        const double wsx = ri * wx[i] + rj * wx[j], wsy = ri * wy[i] + rj * wy[j], wsz = ri * wz[i] + rj * wz[j];
+        pt[k] = ftx[k] * vrx + fty[k] * vry + ftz[k] * vrz - (lx[k] * wsx + ly[k] * wsy + lz[k] * wsz);
+      }
+    }
+  }
+  // Four partial sums, so the additions do not wait on each other (a fixed order: deterministic).
+  double d[4] = {0, 0, 0, 0}, t[4] = {0, 0, 0, 0};
+  const std::size_t m4 = m - m % 4;
+  for (std::size_t k = 0; k < m4; k += 4)
+    for (int u = 0; u < 4; ++u) {
+      d[u] += b.power_damping[k + u];
+      if constexpr (Tangential::has_force) t[u] += b.power_tangential[k + u];
+    }
+  for (std::size_t k = m4; k < m; ++k) {
+    d[k - m4] += b.power_damping[k];
+    if constexpr (Tangential::has_force) t[k - m4] += b.power_tangential[k];
+  }
+  return ContactPower{(d[0] + d[1]) + (d[2] + d[3]), (t[0] + t[1]) + (t[2] + t[3])};
 }
 
 }  // namespace vibrochute

@@ -10,6 +10,15 @@ const std::pair<const char*, Column> kColumns[] = {
     {"vz", &Grains::vz}, {"wx", &Grains::wx}, {"wy", &Grains::wy}, {"wz", &Grains::wz}, {"fx", &Grains::fx},
     {"fy", &Grains::fy}, {"fz", &Grains::fz}, {"tx", &Grains::tx}, {"ty", &Grains::ty}, {"tz", &Grains::tz},
     {"radius", &Grains::radius}, {"mass", &Grains::mass}, {"z_rest", &Grains::z_rest}};
+// The energy ledger's running sums (sim/energy_ledger.hpp), as attributes of <group>/ledger.
+const std::pair<const char*, double EnergyLedger::*> kLedgerFields[] = {
+    {"mass_x0", &EnergyLedger::mass_x0}, {"mass_z0", &EnergyLedger::mass_z0}, {"work_base", &EnergyLedger::work_base},
+    {"work_normal_damping", &EnergyLedger::work_normal_damping}, {"work_tangential", &EnergyLedger::work_tangential},
+    {"power_base", &EnergyLedger::power_base}, {"power_normal_damping", &EnergyLedger::power_normal_damping},
+    {"power_tangential", &EnergyLedger::power_tangential}, {"layer_weight", &EnergyLedger::layer_weight}};
+const std::pair<const char*, double MechanicalEnergy::*> kEnergyFields[] = {
+    {"translational", &MechanicalEnergy::translational}, {"rotational", &MechanicalEnergy::rotational},
+    {"normal_elastic", &MechanicalEnergy::normal_elastic}, {"tangential_elastic", &MechanicalEnergy::tangential_elastic}};
 }  // namespace
 
 void write_simulation_state(H5File& f, const std::string& group, const Simulation& sim) {
@@ -29,9 +38,15 @@ void write_simulation_state(H5File& f, const std::string& group, const Simulatio
   }
   f.write(group + "/contacts/ids", ids, {open.size(), 2});
   f.write(group + "/contacts/spring", springs, {open.size(), 3}, "d");
+  if (sim.ledger_enabled()) {
+    const std::string lg = group + "/ledger";
+    f.group(lg);
+    for (const auto& [name, field] : kLedgerFields) f.attr(lg, name, sim.ledger().*field);
+    for (const auto& [name, field] : kEnergyFields) f.attr(lg, std::string("initial_") + name, sim.ledger().initial.*field);
+  }
 }
 
-void read_simulation_state(const H5File& f, const std::string& group, Simulation& sim) {
+void read_simulation_state(const H5File& f, const std::string& group, Simulation& sim, bool ledger) {
   Grains& g = sim.grains();
   const auto ids = f.read_ints(group + "/grains/id");
   if (ids.size() != g.size() || ids != g.id)
@@ -50,6 +65,14 @@ void read_simulation_state(const H5File& f, const std::string& group, Simulation
   sim.neighbors().build(g);
   sim.neighbors().restore_contacts(g, open);
   sim.neighbors().set_builds(static_cast<std::size_t>(f.read_int_attr(group, "neighbor_builds")));
+  if (sim.ledger_enabled() && ledger) {
+    const std::string lg = group + "/ledger";
+    if (!f.exists(lg)) throw std::runtime_error(f.path() + ": the checkpoint holds no energy ledger");
+    EnergyLedger l;
+    for (const auto& [name, field] : kLedgerFields) l.*field = f.read_double_attr(lg, name);
+    for (const auto& [name, field] : kEnergyFields) l.initial.*field = f.read_double_attr(lg, std::string("initial_") + name);
+    sim.set_ledger(l);
+  }
   sim.refresh_integration_factors();
 }
 

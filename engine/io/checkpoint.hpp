@@ -1,6 +1,7 @@
 #pragma once
 // A simulation's full dynamical state, enough to continue it bit for bit: every grain (flowing and
-// base), the step count, and the open contacts' springs by grain id. Written only right after a
+// base), the step count, the open contacts' springs by grain id, and the energy ledger's running sums
+// when the simulation keeps one (<group>/ledger). Written only right after a
 // neighbour-list rebuild, so that the positions are already wrapped into the box and the resumed
 // run rebuilds on the same schedule as an uninterrupted one.
 #include <string>
@@ -12,7 +13,8 @@ namespace vibrochute {
 
 void write_simulation_state(H5File& f, const std::string& group, const Simulation& sim);
 // Restores grains, step and contacts into a simulation built from the same scene (same physics).
-// Throws if the state does not match (grain count, ids).
-void read_simulation_state(const H5File& f, const std::string& group, Simulation& sim);
+// Throws if the state does not match (grain count, ids), or if the simulation keeps a ledger and the
+// state holds none; with `ledger` false the ledger is left as it is (its sums start where they are).
+void read_simulation_state(const H5File& f, const std::string& group, Simulation& sim, bool ledger = true);
 
 }  // namespace vibrochute

@@ -10,14 +10,27 @@ std::string GuardBreach::message() const {
   s << "guard '" << what << "' tripped at step " << step << " (t = " << time << "): ";
   if (what == "overlap")
     s << "grains " << grain << " and " << other << " overlap by " << value << " d > guard.max_overlap = " << limit
-      << " (time step too large for the impact speed?)";
+      << (step == 0 ? " (the starting state overlaps: the base file or the packing?)"
+                    : " (time step too large for the impact speed?)");
   else if (what == "non-finite")
     s << "grain " << grain << " has a non-finite position or velocity";
   else if (what == "speed")
     s << "grain " << grain << " moves at " << value << " sqrt(gd) > guard.max_speed = " << limit;
   else if (what == "height")
     s << "grain " << grain << " is at z = " << value << " d, outside [guard.min_height, guard.max_height]";
+  else if (what == "step")
+    s << "the step failed: " << detail << " (a grain jumped further in one step than the neighbour list allows: "
+      << "is run.dt too large for the contacts?)";
   return s.str();
+}
+
+GuardBreach step_failure(const Simulation& sim, const std::exception& e) {
+  GuardBreach b;
+  b.what = "step";
+  b.step = sim.steps();
+  b.time = sim.time();
+  b.detail = e.what();
+  return b;
 }
 
 std::optional<GuardBreach> check_guards(const Simulation& sim, const GuardLimits& lim) {

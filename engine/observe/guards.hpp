@@ -3,6 +3,7 @@
 // letting it write garbage. Cheap: one pass over the grains every check interval, and the largest
 // overlap the force loop already measures.
 #include <cstdint>
+#include <exception>
 #include <optional>
 #include <string>
 
@@ -18,15 +19,20 @@ struct GuardLimits {
 };
 
 struct GuardBreach {
-  std::string what;      // "overlap", "non-finite", "speed", "height"
+  std::string what;      // "overlap", "non-finite", "speed", "height", "step"
   std::int64_t step = 0;
   double time = 0;
   std::int64_t grain = -1, other = -1;  // grain ids (other: the second grain of an overlap)
   double value = 0, limit = 0;
+  std::string detail;    // "step": why the step failed
   std::string message() const;
 };
 
 // The first breach in the current state, if any.
 std::optional<GuardBreach> check_guards(const Simulation& sim, const GuardLimits& limits);
+
+// A step that threw is a breach too: between two checks a run going unstable can move a grain past
+// its neighbour-list skin in one step (the list then loses an open contact) or to a non-finite place.
+GuardBreach step_failure(const Simulation& sim, const std::exception& e);
 
 }  // namespace vibrochute

@@ -9,7 +9,7 @@ double mean_vx(const Grains& g) {
 }
 
 void TimeSeries::record(double time, const Grains& g, const ContactStats& stats, double base_z,
-                        std::int64_t builds) {
+                        std::int64_t builds, const LedgerBalance* balance, double elastic) {
   double ke = 0, kr = 0;
   for (std::size_t k = 0; k < g.n_flowing; ++k) {
     ke += 0.5 * g.mass[k] * (g.vx[k] * g.vx[k] + g.vy[k] * g.vy[k] + g.vz[k] * g.vz[k]);
@@ -24,6 +24,16 @@ void TimeSeries::record(double time, const Grains& g, const ContactStats& stats,
   base_offset.push_back(base_z);
   contacts.push_back(static_cast<std::int64_t>(stats.contacts));
   neighbor_builds.push_back(builds);
+  if (ledger) {
+    elastic_energy.push_back(elastic);
+    work_gravity.push_back(balance->work_gravity);
+    work_base.push_back(balance->work_base);
+    dissipated_normal.push_back(balance->dissipated_normal);
+    dissipated_friction.push_back(balance->dissipated_friction);
+    energy_change.push_back(balance->energy_change);
+    ledger_residual.push_back(balance->residual);
+    ledger_relative_residual.push_back(balance->relative_residual());
+  }
 }
 
 }  // namespace vibrochute

@@ -5,14 +5,21 @@
 
 #include "contact/pair_forces.hpp"
 #include "core/grains.hpp"
+#include "sim/energy_ledger.hpp"
 
 namespace vibrochute {
 
 struct TimeSeries {
   std::vector<double> t, mean_vx, kinetic_energy, rotational_energy, max_overlap, base_offset;
   std::vector<std::int64_t> contacts, neighbor_builds;
+  // The energy ledger's balance (sim/energy_ledger.hpp), when the run keeps one.
+  bool ledger = false;
+  std::vector<double> elastic_energy, work_gravity, work_base, dissipated_normal, dissipated_friction,
+      energy_change, ledger_residual, ledger_relative_residual;
 
-  void record(double time, const Grains& g, const ContactStats& stats, double base_z, std::int64_t builds);
+  // `balance` is the ledger's at this time (required when `ledger`).
+  void record(double time, const Grains& g, const ContactStats& stats, double base_z, std::int64_t builds,
+              const LedgerBalance* balance = nullptr, double elastic = 0.0);
   std::size_t size() const { return t.size(); }
   // Every column by name and unit, for the run file and checkpoints (const or not).
   template <class Self, class F>
@@ -25,6 +32,15 @@ struct TimeSeries {
     f("base_offset", s.base_offset, "d");
     f("contacts", s.contacts, "1");
     f("neighbor_builds", s.neighbor_builds, "1");
+    if (!s.ledger) return;
+    f("elastic_energy", s.elastic_energy, "m_d g d");
+    f("work_gravity", s.work_gravity, "m_d g d");
+    f("work_base", s.work_base, "m_d g d");
+    f("dissipated_normal", s.dissipated_normal, "m_d g d");
+    f("dissipated_friction", s.dissipated_friction, "m_d g d");
+    f("energy_change", s.energy_change, "m_d g d");
+    f("ledger_residual", s.ledger_residual, "m_d g d");
+    f("ledger_relative_residual", s.ledger_relative_residual, "1");
   }
 };
 

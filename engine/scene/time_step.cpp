@@ -15,6 +15,8 @@ TimeStepAdvice advise_time_step(const Scene& s) {
   a.collision_time = w2 > 0 ? std::numbers::pi / std::sqrt(w2) : INFINITY;
   a.stability_limit = 2.0 / (std::sqrt(12.0) * a.omega0);
   a.accuracy_limit = a.collision_time / 50.0;
+  a.instability_limit = 2.0 / a.omega0;
+  a.ledger_bound = ledger_bound_factor * (a.omega0 * s.run.dt) * (a.omega0 * s.run.dt);
   a.restitution = std::exp(-0.5 * s.contact.gamma_n * a.collision_time);
   return a;
 }

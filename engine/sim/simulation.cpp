@@ -40,6 +40,13 @@ void add_weight(double* __restrict f, const double* __restrict m, double g, std:
   for (std::size_t i = 0; i < n; ++i) f[i] += m[i] * g;
 }
 
+// sum of m q over the flowing grains (q: a coordinate).
+double mass_moment(const Grains& g, const std::vector<double>& q) {
+  double s = 0;
+  for (std::size_t i = 0; i < g.n_flowing; ++i) s += g.mass[i] * q[i];
+  return s;
+}
+
 void add_floor(Grains& g, const ContactParams& c) {
   // Frictionless flat wall at z = 0, same spring-dashpot, m_eff = m (an immovable wall).
   for (std::size_t i = 0; i < g.n_flowing; ++i) {
@@ -66,17 +73,28 @@ Simulation::Simulation(Grains grains, const Physics& physics)
   // Resolve the composition once.
   const bool hertz = physics.normal == "hertz";
   if (!hertz && physics.normal != "hooke") throw std::invalid_argument("unknown normal law " + physics.normal);
+  if (physics.ledger && physics.floor) throw std::invalid_argument("the energy ledger does not book the floor wall");
   const bool fric = physics.friction, moving = physics.motion.moving();
   kernel_name_ = std::string(hertz ? "hertz" : "hooke") + (fric ? "+history" : "+frictionless") +
-                 (moving ? "+vibrated" : "+fixed");
+                 (moving ? "+vibrated" : "+fixed") + (physics.ledger ? "+ledger" : "");
   if (hertz) {
-    forces_fn_ = fric ? &forces_impl<HertzNormal, HistoryTangential> : &forces_impl<HertzNormal, NoTangential>;
-    if (fric) step_fn_ = moving ? &step_impl<HertzNormal, HistoryTangential, true> : &step_impl<HertzNormal, HistoryTangential, false>;
-    else step_fn_ = moving ? &step_impl<HertzNormal, NoTangential, true> : &step_impl<HertzNormal, NoTangential, false>;
+    if (fric) resolve<HertzNormal, HistoryTangential>(moving);
+    else resolve<HertzNormal, NoTangential>(moving);
   } else {
-    forces_fn_ = fric ? &forces_impl<HookeNormal, HistoryTangential> : &forces_impl<HookeNormal, NoTangential>;
-    if (fric) step_fn_ = moving ? &step_impl<HookeNormal, HistoryTangential, true> : &step_impl<HookeNormal, HistoryTangential, false>;
-    else step_fn_ = moving ? &step_impl<HookeNormal, NoTangential, true> : &step_impl<HookeNormal, NoTangential, false>;
+    if (fric) resolve<HookeNormal, HistoryTangential>(moving);
+    else resolve<HookeNormal, NoTangential>(moving);
+  }
+}
+
+template <class Normal, class Tangential>
+void Simulation::resolve(bool moving) {
+  if (physics_.ledger) {
+    forces_fn_ = &forces_impl<Normal, Tangential, true>;
+    step_fn_ = moving ? &step_impl<Normal, Tangential, true, true> : &step_impl<Normal, Tangential, false, true>;
+    ledger_start_fn_ = moving ? &ledger_start<Tangential, true> : &ledger_start<Tangential, false>;
+  } else {
+    forces_fn_ = &forces_impl<Normal, Tangential, false>;
+    step_fn_ = moving ? &step_impl<Normal, Tangential, true, false> : &step_impl<Normal, Tangential, false, false>;
   }
 }
 
@@ -84,33 +102,107 @@ void Simulation::set_steps(std::int64_t steps) { steps_ = steps; }
 
 void Simulation::refresh_integration_factors() { factors_ = IntegrationFactors(grains_, physics_.dt); }
 
-template <class Normal, class Tangential>
+template <class Normal, class Tangential, bool Ledger>
 void Simulation::forces_impl(Simulation& s, bool update_history) {
   Grains& g = s.grains_;
   g.zero_forces();
-  s.stats_ = add_pair_forces<Normal, Tangential>(g, s.neighbors_.pairs(), s.physics_.contact, s.physics_.dt,
-                                                 update_history, s.workspace_);
+  s.stats_ = add_pair_forces<Normal, Tangential, Ledger>(g, s.neighbors_.pairs(), s.physics_.contact, s.physics_.dt,
+                                                         update_history, s.workspace_);
   add_weight(g.fx.data(), g.mass.data(), s.gx_, g.n_flowing);
   add_weight(g.fz.data(), g.mass.data(), s.gz_, g.n_flowing);
   if (s.physics_.floor) add_floor(g, s.physics_.contact);
 }
 
-template <class Normal, class Tangential, bool Moving>
+template <class Tangential, bool Moving>
+void Simulation::ledger_powers(Simulation& s, double& base, double& damping, double& tangential) {
+  const Grains& g = s.grains_;
+  const ContactPower p = contact_power<Tangential>(g, s.workspace_);
+  damping = p.normal_damping;
+  tangential = p.tangential;
+  base = 0.0;
+  // The contact forces on the base grains (they feel nothing else) against the base's velocity:
+  // minus their power is what the base does on the grains.
+  if constexpr (Moving)
+    for (std::size_t k = g.n_flowing; k < g.size(); ++k) base -= g.fx[k] * g.vx[k] + g.fy[k] * g.vy[k] + g.fz[k] * g.vz[k];
+}
+
+template <class Tangential, bool Moving>
+void Simulation::ledger_start(Simulation& s) {
+  EnergyLedger& l = s.ledger_;
+  l = EnergyLedger{};
+  ledger_powers<Tangential, Moving>(s, l.power_base, l.power_normal_damping, l.power_tangential);
+  l.initial = s.mechanical_energy();
+  l.mass_x0 = mass_moment(s.grains_, s.grains_.x);
+  for (std::size_t k = 0; k < s.grains_.n_flowing; ++k) l.layer_weight += s.grains_.mass[k] * s.physics_.gravity;
+  l.mass_z0 = mass_moment(s.grains_, s.grains_.z);
+}
+
+double Simulation::work_of_gravity() const {
+  return gx_ * (mass_moment(grains_, grains_.x) - ledger_.mass_x0) +
+         gz_ * (mass_moment(grains_, grains_.z) - ledger_.mass_z0);
+}
+
+template <class Normal, class Tangential, bool Moving, bool Ledger>
 void Simulation::step_impl(Simulation& s) {
   constexpr bool rotation = Tangential::has_force;
   Grains& g = s.grains_;
-  initial_integrate<rotation>(g, s.factors_, s.physics_.dt);
+  const double dt = s.physics_.dt;
+  initial_integrate<rotation>(g, s.factors_, dt);
   ++s.steps_;
   if constexpr (Moving) s.physics_.motion.apply(g, s.time());
-  if (s.neighbors_.needs_rebuild(g)) s.neighbors_.build(g);
-  forces_impl<Normal, Tangential>(s, true);
+  if (s.neighbors_.needs_rebuild(g)) {
+    // The rebuild wraps positions into the box: gravity's reference moves with them.
+    if constexpr (Ledger) s.ledger_.mass_x0 -= mass_moment(g, g.x);
+    s.neighbors_.build(g);
+    if constexpr (Ledger) s.ledger_.mass_x0 += mass_moment(g, g.x);
+  }
+  forces_impl<Normal, Tangential, Ledger>(s, true);
   final_integrate<rotation>(g, s.factors_);
+  if constexpr (Ledger) {
+    // Trapezoid of each power between the last force evaluation and this one (energy_ledger.hpp).
+    EnergyLedger& l = s.ledger_;
+    double base, damping, tangential;
+    ledger_powers<Tangential, Moving>(s, base, damping, tangential);
+    const double h = 0.5 * dt;
+    l.work_base += h * (l.power_base + base);
+    l.work_normal_damping += h * (l.power_normal_damping + damping);
+    l.work_tangential += h * (l.power_tangential + tangential);
+    l.power_base = base, l.power_normal_damping = damping, l.power_tangential = tangential;
+  }
+}
+
+MechanicalEnergy Simulation::mechanical_energy() const {
+  MechanicalEnergy e;
+  const Grains& g = grains_;
+  for (std::size_t k = 0; k < g.n_flowing; ++k) {
+    e.translational += 0.5 * g.mass[k] * (g.vx[k] * g.vx[k] + g.vy[k] * g.vy[k] + g.vz[k] * g.vz[k]);
+    const double inertia = 0.4 * g.mass[k] * g.radius[k] * g.radius[k];
+    e.rotational += 0.5 * inertia * (g.wx[k] * g.wx[k] + g.wy[k] * g.wy[k] + g.wz[k] * g.wz[k]);
+  }
+  const PairList& pl = neighbors_.pairs();
+  const ContactParams& c = physics_.contact;
+  const bool hertz = physics_.normal == "hertz";
+  for (std::size_t p = 0; p < pl.size(); ++p) {
+    const std::uint32_t i = pl.i[p], j = pl.j[p];
+    const double dx = g.x[i] - g.x[j] + pl.sx[p], dy = g.y[i] - g.y[j] + pl.sy[p], dz = g.z[i] - g.z[j];
+    const double rsq = dx * dx + dy * dy + dz * dz;
+    const double radsum = g.radius[i] + g.radius[j];
+    if (rsq >= radsum * radsum) continue;
+    const double overlap = radsum - std::sqrt(rsq);
+    // F_n = kn delta p(delta): U_n = kn delta^2 / 2 (p = 1) or 2/5 kn delta^2 p (p = sqrt(delta R_eff)).
+    const double poly = hertz ? HertzNormal::factor(overlap, g.radius[i], g.radius[j], radsum) : 1.0;
+    e.normal_elastic += (hertz ? 0.4 : 0.5) * c.kn * overlap * overlap * poly;
+    if (physics_.friction)
+      e.tangential_elastic += 0.5 * c.kt * poly * (pl.hx[p] * pl.hx[p] + pl.hy[p] * pl.hy[p] + pl.hz[p] * pl.hz[p]);
+  }
+  return e;
 }
 
 void Simulation::setup() {
   if (physics_.motion.moving()) physics_.motion.apply(grains_, time());
   neighbors_.build(grains_);
   forces_fn_(*this, false);
+  if (physics_.ledger) ledger_start_fn_(*this);
 }
 
 void Simulation::step() { step_fn_(*this); }

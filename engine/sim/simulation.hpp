@@ -14,6 +14,7 @@
 #include "neighbor/neighbor_list.hpp"
 #include "scene/scene.hpp"
 #include "sim/base_motion.hpp"
+#include "sim/energy_ledger.hpp"
 
 namespace vibrochute {
 
@@ -29,6 +30,7 @@ struct Physics {
   double skin = 0.3;
   bool frozen_base = true;              // base m_eff rule: m_eff = m_flowing
   bool floor = false;                   // a flat frictionless wall at z = 0 (used by the base pour)
+  bool ledger = false;                  // keep the energy ledger (sim/energy_ledger.hpp); runs turn it on
 };
 
 // The physics a scene asks for.
@@ -57,7 +59,7 @@ class Simulation {
   void refresh_integration_factors();
   // Sets the step count (restarts): the base phase follows from it.
   void set_steps(std::int64_t steps);
-  // Which instantiation the scene resolved to, e.g. "hooke+history+vibrated".
+  // Which instantiation the scene resolved to, e.g. "hooke+history+vibrated+ledger".
   const std::string& kernel_name() const { return kernel_name_; }
   double gx() const { return gx_; }
   double gz() const { return gz_; }
@@ -65,22 +67,39 @@ class Simulation {
   // Recomputes the forces of the current state without advancing springs or time (tests, export).
   void compute_forces(bool update_history);
 
+  // The energy ledger (physics.ledger): its running sums, and the kinetic and elastic energy of the
+  // current state. set_ledger restores the sums (restarts).
+  bool ledger_enabled() const { return physics_.ledger; }
+  const EnergyLedger& ledger() const { return ledger_; }
+  void set_ledger(const EnergyLedger& l) { ledger_ = l; }
+  MechanicalEnergy mechanical_energy() const;
+  double work_of_gravity() const;  // since t = 0 (the ledger's)
+  LedgerBalance ledger_balance() const { return balance(ledger_, mechanical_energy(), work_of_gravity()); }
+
  private:
-  template <class Normal, class Tangential, bool Moving>
+  template <class Normal, class Tangential, bool Moving, bool Ledger>
   static void step_impl(Simulation& s);
-  template <class Normal, class Tangential>
+  template <class Normal, class Tangential, bool Ledger>
   static void forces_impl(Simulation& s, bool update_history);
+  template <class Tangential, bool Moving>
+  static void ledger_powers(Simulation& s, double& base, double& damping, double& tangential);
+  template <class Tangential, bool Moving>
+  static void ledger_start(Simulation& s);
+  template <class Normal, class Tangential>
+  void resolve(bool moving);
 
   Grains grains_;
   Physics physics_;
   NeighborList neighbors_;
   ContactStats stats_;
   ContactWorkspace workspace_;
+  EnergyLedger ledger_;
   IntegrationFactors factors_;
   std::int64_t steps_ = 0;
   double gx_ = 0, gz_ = 0;
   void (*step_fn_)(Simulation&) = nullptr;
   void (*forces_fn_)(Simulation&, bool) = nullptr;
+  void (*ledger_start_fn_)(Simulation&) = nullptr;
   std::string kernel_name_;
 };
 

@@ -7,6 +7,9 @@
 #include <fstream>
 #include <sys/wait.h>
 
+#include "io/base_file.hpp"
+#include "scene/scene.hpp"
+
 namespace {
 
 struct Result {
@@ -97,6 +100,37 @@ TEST(Cli, TrippedGuardStopsWithExit3AndLeavesFinishedResultsIntact) {
   std::ifstream in(out);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(text, "a finished result") << "the earlier result must survive a failed run";
+  EXPECT_TRUE(std::filesystem::exists(out + ".breach.h5"));
+  EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
+}
+
+// Planted fault: an overlapping initial pair. A base file with five base grains planted inside the
+// loose column, where the flowing grains are placed without regard to them: the run stops at step 0
+// on the overlap guard, naming the pair, with exit code 3, and a finished result survives.
+TEST(Cli, OverlappingInitialPairStopsAtStepZero) {
+  const auto dir = std::filesystem::temp_directory_path() / "vc_overlap";
+  std::filesystem::create_directories(dir);
+  const std::string out = (dir / "run.h5").string(), base_path = (dir / "base.h5").string();
+  std::ofstream(out) << "a finished result";
+  std::filesystem::remove(out + ".breach.h5");
+  vibrochute::BumpyBase base;
+  for (int ix = 0; ix < 10; ++ix)
+    for (int iy = 0; iy < 10; ++iy) {
+      base.x.push_back(ix + 0.5), base.y.push_back(iy + 0.5), base.z.push_back(0.5), base.radius.push_back(0.5);
+    }
+  base.thickness = 1.0;
+  base.keep = "whole";
+  for (const auto& [x, y, z] : {std::array{2.5, 2.5, 6.0}, {7.5, 2.5, 9.0}, {2.5, 7.5, 12.0}, {7.5, 7.5, 15.0},
+                                {5.0, 5.0, 18.0}})
+    base.x.push_back(x), base.y.push_back(y), base.z.push_back(z), base.radius.push_back(0.5);
+  vibrochute::write_base_file(base_path, base, vibrochute::load_scene(paper), vibrochute::Provenance{"test", "base"});
+  const auto r = run("run " + paper + " --set base.file=" + base_path + " --set run.duration=1 --checkpoint-every 0 --out " + out);
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("guard 'overlap' tripped at step 0 (t = 0)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("> guard.max_overlap = 0.25 (the starting state overlaps"), std::string::npos) << r.output;
+  std::ifstream in(out);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "a finished result");
   EXPECT_TRUE(std::filesystem::exists(out + ".breach.h5"));
   EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
 }

@@ -56,7 +56,8 @@ bool wait_for(const std::string& path, double seconds) {
 void expect_same_run(const std::string& a, const std::string& b) {
   const auto fa = H5File::open(a), fb = H5File::open(b);
   for (const char* d : {"/final/position", "/final/velocity", "/final/angular_velocity", "/timeseries/t",
-                        "/timeseries/mean_vx", "/timeseries/kinetic_energy", "/samples/bins/sum_vx",
+                        "/timeseries/mean_vx", "/timeseries/kinetic_energy", "/timeseries/work_gravity",
+                        "/timeseries/dissipated_friction", "/timeseries/ledger_residual", "/samples/bins/sum_vx",
                         "/samples/bins/volume", "/samples/t"})
     EXPECT_TRUE(fa.read_doubles(d) == fb.read_doubles(d)) << d << " differs";
   EXPECT_TRUE(fa.read_ints("/timeseries/neighbor_builds") == fb.read_ints("/timeseries/neighbor_builds"));

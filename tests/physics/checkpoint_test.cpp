@@ -1,6 +1,7 @@
 // A run resumed from a checkpoint continues bit for bit as if it had never stopped.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 
 #include "build/bumpy_base.hpp"
@@ -10,18 +11,21 @@
 
 using namespace vibrochute;
 
+// With the energy ledger kept, as runs keep it: its running sums continue bit for bit too.
 TEST(Checkpoint, ResumedRunIsBitIdenticalToAnUninterruptedOne) {
   const Scene s = load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml",
                              {"grains.count=300", "base.bed_count=250", "vibration.amplitude=0.1", "vibration.frequency=1"});
+  Physics physics = physics_from_scene(s);
+  physics.ledger = true;
   const BumpyBase base = build_bumpy_base(s);
   const Grains start = make_initial_grains(s, base);
   const std::int64_t total = 130000;
 
-  Simulation straight(start, physics_from_scene(s));
+  Simulation straight(start, physics);
   straight.setup();
   straight.run(total);
 
-  Simulation first(start, physics_from_scene(s));
+  Simulation first(start, physics);
   first.setup();
   first.run(100000);
   // Checkpoints are taken right after a neighbour rebuild.
@@ -35,7 +39,7 @@ TEST(Checkpoint, ResumedRunIsBitIdenticalToAnUninterruptedOne) {
   }
   ASSERT_GT(first.neighbors().open_contacts(first.grains()).size(), 10u) << "test needs open contacts";
 
-  Simulation resumed(start, physics_from_scene(s));  // a fresh process would build this from the scene
+  Simulation resumed(start, physics);  // a fresh process would build this from the scene
   read_simulation_state(H5File::open(path), "/state", resumed);
   EXPECT_EQ(resumed.steps(), first.steps());
   resumed.run(total - resumed.steps());
@@ -45,4 +49,7 @@ TEST(Checkpoint, ResumedRunIsBitIdenticalToAnUninterruptedOne) {
   EXPECT_TRUE(a.x == b.x && a.y == b.y && a.z == b.z) << "positions differ";
   EXPECT_TRUE(a.vx == b.vx && a.vy == b.vy && a.vz == b.vz) << "velocities differ";
   EXPECT_TRUE(a.wx == b.wx && a.wy == b.wy && a.wz == b.wz) << "angular velocities differ";
+  const LedgerBalance la = straight.ledger_balance(), lb = resumed.ledger_balance();
+  EXPECT_EQ(std::memcmp(&la, &lb, sizeof la), 0) << "the ledger differs";
+  EXPECT_GT(la.dissipated_friction, 0.0);
 }

@@ -57,3 +57,29 @@ TEST(Guards, RunawayAndEscapingGrainsAreCaught) {
   EXPECT_EQ(b->what, "height");
   EXPECT_EQ(b->grain, 11);
 }
+
+TEST(Guards, AStepThatFailsIsABreach) {
+  // A grain in contact jumps 3 d in one step (what an unstable run does between two checks): the
+  // neighbour list loses the open contact, the step throws, and the run reports it as a breach.
+  Physics p = paper_physics();
+  Grains g;
+  g.add(5.0, 5.0, 5.0, 0.5, sphere_mass(1.0), 10);
+  g.add(5.98, 5.0, 5.0, 0.5, sphere_mass(1.0), 11);
+  g.n_flowing = 2;
+  g.vy[0] = 1.0;  // sliding: the spring of the contact is open
+  Simulation sim(std::move(g), p);
+  sim.setup();
+  sim.run(10);
+  ASSERT_GT(sim.neighbors().open_contacts(sim.grains()).size(), 0u);
+  sim.grains().vx[1] = 3.0 / p.dt;
+  try {
+    sim.step();
+    FAIL() << "the step should have thrown";
+  } catch (const std::exception& e) {
+    const GuardBreach b = step_failure(sim, e);
+    EXPECT_EQ(b.what, "step");
+    EXPECT_EQ(b.step, 11);
+    EXPECT_NE(b.message().find("guard 'step' tripped at step 11"), std::string::npos) << b.message();
+    EXPECT_NE(b.message().find("an open contact was lost"), std::string::npos) << b.message();
+  }
+}

@@ -1,6 +1,7 @@
 // The production force loop (selection, batched law, ordered accumulation, incremental spring
 // reset) equals the one-pass reference loop bit for bit, over many calls in which contacts open,
-// close and the list is rebuilt; and it sees a planted change of the law (the test can fail).
+// close and the list is rebuilt, with the energy ledger's parts kept or not (they change no bit of a
+// force, and both loops hand the ledger the same powers); and it sees a planted change of the law.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -44,21 +45,34 @@ void expect_identical_over_steps(std::uint64_t seed, const ContactParams& c, std
   Grains g = dense_grains(seed);
   NeighborList nl(box, 1.1, 0.2);
   nl.build(g);
-  PairList ref = nl.pairs();
-  ContactWorkspace ws;
+  PairList ref = nl.pairs(), ref_ledger = nl.pairs(), prod_ledger = nl.pairs();
+  ContactWorkspace ws, ws_ledger, record;
   Rng rng(seed + 100);
   for (int step = 0; step < 60; ++step) {
-    Grains a = g, b = g;
-    a.zero_forces();
-    b.zero_forces();
-    const ContactStats sr = add_pair_forces_reference<Normal, Tangential>(a, ref, c, 5e-5, step % 7 != 0);
-    const ContactStats sp = add_pair_forces<Normal, Tangential>(b, nl.pairs(), c, 5e-5, step % 7 != 0, ws);
+    Grains a = g, b = g, al = g, bl = g;
+    for (Grains* x : {&a, &b, &al, &bl}) x->zero_forces();
+    const bool update = step % 7 != 0;
+    const ContactStats sr = add_pair_forces_reference<Normal, Tangential>(a, ref, c, 5e-5, update);
+    const ContactStats sp = add_pair_forces<Normal, Tangential>(b, nl.pairs(), c, 5e-5, update, ws);
+    // The same two loops keeping the energy ledger's parts of the forces.
+    const ContactStats srl = add_pair_forces_reference<Normal, Tangential, true>(al, ref_ledger, c, 5e-5, update, &record);
+    const ContactStats spl = add_pair_forces<Normal, Tangential, true>(bl, prod_ledger, c, 5e-5, update, ws_ledger);
     ASSERT_EQ(sr.contacts, sp.contacts) << "step " << step;
     ASSERT_EQ(sr.max_overlap, sp.max_overlap) << "step " << step;
-    for (auto m : {&Grains::fx, &Grains::fy, &Grains::fz, &Grains::tx, &Grains::ty, &Grains::tz})
+    ASSERT_EQ(sr.contacts, srl.contacts);
+    ASSERT_EQ(sr.contacts, spl.contacts);
+    for (auto m : {&Grains::fx, &Grains::fy, &Grains::fz, &Grains::tx, &Grains::ty, &Grains::tz}) {
       ASSERT_TRUE(same_bits(a.*m, b.*m)) << "forces or torques differ at step " << step;
-    for (auto m : {&PairList::hx, &PairList::hy, &PairList::hz})
+      ASSERT_TRUE(same_bits(a.*m, al.*m)) << "the ledger changed the reference's forces at step " << step;
+      ASSERT_TRUE(same_bits(a.*m, bl.*m)) << "the ledger changed the production forces at step " << step;
+    }
+    for (auto m : {&PairList::hx, &PairList::hy, &PairList::hz}) {
       ASSERT_TRUE(same_bits(ref.*m, nl.pairs().*m)) << "springs differ at step " << step;
+      ASSERT_TRUE(same_bits(ref.*m, ref_ledger.*m) && same_bits(ref.*m, prod_ledger.*m)) << "step " << step;
+    }
+    // Both loops hand the ledger the same contacts and parts: the powers agree bit for bit.
+    const ContactPower pr = contact_power<Tangential>(a, record), pp = contact_power<Tangential>(a, ws_ledger);
+    ASSERT_EQ(std::memcmp(&pr, &pp, sizeof pr), 0) << "ledger powers differ at step " << step;
     *contacts_seen += sp.contacts;
     // Move every flowing grain so contacts open and close; rebuild now and then.
     for (std::size_t k = 0; k < g.n_flowing; ++k) {
@@ -67,9 +81,9 @@ void expect_identical_over_steps(std::uint64_t seed, const ContactParams& c, std
       g.z[k] += rng.uniform(-0.01, 0.01);
     }
     if (nl.needs_rebuild(g) || step % 20 == 19) {
-      nl.pairs() = ref;  // the rebuild carries the springs, identical in both lists
+      nl.pairs() = ref;  // the rebuild carries the springs, identical in every list
       nl.build(g);
-      ref = nl.pairs();
+      ref = ref_ledger = prod_ledger = nl.pairs();
     }
   }
 }
