@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   bool no_ledger = false;
   run->add_flag("--no-ledger", no_ledger,
-                "do not keep the energy ledger (its /timeseries columns; 2-8 % of the step time, make bench)");
+                "do not keep the energy ledger (its /timeseries columns: 2-7 % of a step, make bench)");
   run->footer("Exit codes: 0 done, 1 runtime error, 2 bad input (file, key, reason), 3 a guard tripped "
               "(OUT.breach.h5 holds the states), 75 stopped by a signal after writing the checkpoint.");
 
