@@ -79,6 +79,30 @@ TEST(Ledger, GlancingCollisionBooksFriction) {
   EXPECT_GT(sim.mechanical_energy().rotational, 0.0);
 }
 
+// The other instantiations keep the same books: Hertz (its elastic energy 2/5 kn delta^2 p) and a
+// frictionless scene (no history, no rotation).
+TEST(Ledger, HertzAndFrictionlessCollisionsClose) {
+  Physics hertz = with_ledger(paper_physics());
+  hertz.normal = "hertz";
+  Physics frictionless = with_ledger(paper_physics());
+  frictionless.friction = false;
+  for (const Physics& p : {hertz, frictionless}) {
+    Simulation sim = collision(3.0, 0.4, p);
+    const double e0 = sim.mechanical_energy().total();
+    double worst = 0, peak_elastic = 0;
+    for (int k = 0; k < 300; ++k) {
+      sim.run(10);
+      worst = std::max(worst, std::abs(sim.ledger_balance().relative_residual()));
+      peak_elastic = std::max(peak_elastic, sim.mechanical_energy().normal_elastic);
+    }
+    const LedgerBalance b = sim.ledger_balance();
+    EXPECT_GT(peak_elastic, 0.1 * e0) << sim.kernel_name() << ": the grains must collide";
+    EXPECT_GT(b.dissipated_normal, 1e-3 * e0) << sim.kernel_name();
+    const double omega_dt = std::sqrt(p.contact.kn / 0.5) * p.dt;
+    EXPECT_LT(worst, ledger_bound_factor * omega_dt * omega_dt) << sim.kernel_name();
+  }
+}
+
 namespace {
 
 // The largest ledger residual of a short paper run, as a multiple of the bound at its dt.
