@@ -2,10 +2,6 @@
 
 namespace vibrochute::detail {
 
-void kick(double* __restrict v, const double* __restrict f, const double* __restrict h, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i) v[i] += h[i] * f[i];
-}
-
 void kick3(double* __restrict vx, double* __restrict vy, double* __restrict vz, const double* __restrict fx,
            const double* __restrict fy, const double* __restrict fz, const double* __restrict h, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) {

@@ -25,8 +25,7 @@ struct IntegrationFactors {
 namespace detail {
 // The loops as functions of restrict-qualified arguments, so the compiler vectorises them without
 // aliasing checks (restrict on locals is lost when the caller is inlined).
-void kick(double* __restrict v, const double* __restrict f, const double* __restrict h, std::size_t n);
-// The three components in one pass (one read of h instead of three).
+// v += h f for the three components in one pass (one read of h instead of three).
 void kick3(double* __restrict vx, double* __restrict vy, double* __restrict vz, const double* __restrict fx,
            const double* __restrict fy, const double* __restrict fz, const double* __restrict h, std::size_t n);
 void drift(double* __restrict x, const double* __restrict v, double dt, std::size_t n);
