@@ -10,9 +10,13 @@ DEB_PACKAGES := cmake g++ make git pkg-config libeigen3-dev libhdf5-dev hdf5-too
 
 FIDELITY ?= quick
 FIGS := fig-1 fig-2 fig-3 fig-4 fig-5 fig-6 fig-7 fig-8 fig-A1 fig-A2
+# Studies beyond the paper's figures (not part of `make figures`): the accuracy-cost study.
+STUDIES := fig-cost
+# A figure's manifest: campaigns/<figure>.toml, except the studies'.
+manifest = campaigns/$(if $(filter fig-cost,$(1)),accuracy-cost,$(1)).toml
 CASE_JOBS ?= $(JOBS)
 
-.PHONY: help deps build test test-asan test-long clean figures status references bench $(FIGS)
+.PHONY: help deps build test test-asan test-long clean figures status references bench $(FIGS) $(STUDIES)
 
 help:
 	@echo "make deps       install the Debian packages the project needs (when missing)"
@@ -22,6 +26,7 @@ help:
 	@echo "make test-long  the opt-in long tests (label long): 1e6-step energy drift, hard cases for 500 cycles"
 	@echo "make figures    every figure of the paper at FIDELITY=$(FIDELITY) (smoke | quick | paper)"
 	@echo "make fig-N      one figure: figures/out/fig-N.png (fig-1 ... fig-8, fig-A1, fig-A2)"
+	@echo "make fig-cost   what accuracy costs in time: error against wall time per knob (campaigns/accuracy-cost.toml)"
 	@echo "make bench      speed against LAMMPS (ratio, breakdown, roofline, memory), then the cost of each effect"
 	@echo "make validate   the long LAMMPS steady-flow comparison (tests/lammps/README.md)"
 	@echo "make references regenerate the CI reference curves (figures/reference/)"
@@ -62,7 +67,7 @@ clean:
 # missing case ($(CASE_JOBS) at a time), reduces and plots. Runs shared by figures run once.
 define plan_figures
 	@mkdir -p build/plan
-	@for f in $(1); do $(BIN) campaign plan campaigns/$$f.toml --tier $(FIDELITY) --makefile build/plan/$$f.$(FIDELITY).mk || exit 1; done
+	@$(foreach f,$(1),$(BIN) campaign plan $(call manifest,$(f)) --tier $(FIDELITY) --makefile build/plan/$(f).$(FIDELITY).mk &&) true
 	@start=$$(date +%s); \
 	$(MAKE) --no-print-directory -j $(CASE_JOBS) -f campaigns/campaign.mk FIGS="$(1)" FIDELITY=$(FIDELITY) VIBROCHUTE=$(abspath $(BIN)) \
 	  && echo "[figures] $(1) at $(FIDELITY) fidelity: $$(( $$(date +%s) - start )) s"
@@ -71,7 +76,7 @@ endef
 figures: build
 	$(call plan_figures,$(FIGS))
 
-$(FIGS): build
+$(FIGS) $(STUDIES): build
 	$(call plan_figures,$@)
 
 # The engine against LAMMPS on the identical state (alternating, 1 thread each), its breakdown, the
@@ -86,7 +91,7 @@ references: build
 	tests/regression/run_regression.sh $(abspath $(BIN)) $(CURDIR) $(CURDIR)/build/references store
 
 status: build
-	@$(BIN) campaign status $(foreach f,$(FIGS),campaigns/$(f).toml) --tier $(FIDELITY)
+	@$(BIN) campaign status $(foreach f,$(FIGS) $(STUDIES),$(call manifest,$(f))) --tier $(FIDELITY)
 
 # LAMMPS validation (tests/lammps/README.md): the steady-flow comparison with a real `lmp` at the
 # paper's dt = 5e-5, fixed and vibrated base; prints the table (quantity, vibrochute, LAMMPS,

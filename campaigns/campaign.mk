@@ -22,8 +22,8 @@ runs/bases/%.h5: runs/bases/%.toml
 	@$(VIBROCHUTE) base $< --set run.progress=off --out $@
 
 .SECONDEXPANSION:
-$(DATA)/%/cases.dat: $$($$*_$(FIDELITY)_RUNS) campaigns/%.toml
-	@$(VIBROCHUTE) campaign data campaigns/$*.toml --tier $(FIDELITY) --to $(@D)
+$(DATA)/%/cases.dat: $$($$*_$(FIDELITY)_RUNS) $$($$*_MANIFEST)
+	@$(VIBROCHUTE) campaign data $($*_MANIFEST) --tier $(FIDELITY) --to $(@D)
 
 $(OUT)/$(FIDELITY)/%.png: $(DATA)/%/cases.dat figures/%.gp figures/style.gp
 	@mkdir -p $(@D)

@@ -1,13 +1,17 @@
 #include "campaign/figure_data.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <stdexcept>
+#include <tuple>
 
 #include "app/reduce.hpp"
+#include "campaign/cost_study.hpp"
 #include "campaign/status.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/version.hpp"
@@ -57,6 +61,45 @@ void write_snapshot(const H5File& f, const std::string& path, const Plan& plan, 
     out << base[3 * k] << " " << base[3 * k + 1] << " " << base[3 * k + 2] + offset << " " << brad[k] << " 1\n";
 }
 
+// The accuracy-cost table: every case of a [study] against its scene's reference.
+void write_cost_tables(const Plan& plan, const std::vector<ReducedRun>& reduced, const std::vector<std::string>& stems,
+                       const std::string& dir) {
+  std::map<std::string, std::size_t> reference;
+  for (std::size_t n = 0; n < plan.cases.size(); ++n)
+    if (plan.cases[n].spec.study_knob == "reference") reference[plan.cases[n].spec.study_scene] = n;
+  std::vector<CostRow> rows;
+  std::map<std::string, double> ref_wall;
+  for (std::size_t n = 0; n < plan.cases.size(); ++n) {
+    const auto& spec = plan.cases[n].spec;
+    const auto it = reference.find(spec.study_scene);
+    if (it == reference.end()) throw std::runtime_error(plan.manifest.path + ": scene '" + spec.study_scene + "' has no reference case");
+    CostRow row = compare_with_reference(reduced[n], reduced[it->second]);
+    row.scene = spec.study_scene;
+    row.knob = spec.study_knob;
+    row.value = spec.study_value.empty() ? "-" : spec.study_value;
+    row.stem = stems[n];
+    row.wall_seconds = H5File::open(run_file(plan.cases[n].dir)).read_double_attr("/", "wall_seconds");
+    if (spec.study_knob == "reference") ref_wall[spec.study_scene] = row.wall_seconds;
+    rows.push_back(row);
+  }
+  // Curves are drawn in file order: by scene, knob, then cost.
+  std::stable_sort(rows.begin(), rows.end(), [](const CostRow& a, const CostRow& b) {
+    return std::tie(a.scene, a.knob, a.wall_seconds) < std::tie(b.scene, b.knob, b.wall_seconds);
+  });
+  auto out = open_table(dir + "/cost.dat", "accuracy against cost: every case against its scene's reference", plan);
+  out << "# wall: the case's wall time on this machine (s, the base pour not counted); err: |case - reference| / "
+         "|reference| (Q, v_s), or the L2 norm of the difference of the profile over the bins from z = 1.75 d to the "
+         "reference's free surface over that of the reference (vx, phi); noise: the standard error of that difference "
+         "(case and reference together); floor: the reference's own standard error on the same scale\n"
+      << "# scene knob value wall Q_err Q_noise Q_floor vs_err vs_noise vs_floor vx_err vx_noise vx_floor phi_err "
+         "phi_noise phi_floor stem\n";
+  for (const auto& r : rows) {
+    out << r.scene << " " << r.knob << " " << r.value << " " << Num{r.wall_seconds};
+    for (const auto* c : {&r.Q, &r.v_s, &r.vx, &r.phi}) out << " " << Num{c->err} << " " << Num{c->noise} << " " << Num{c->floor};
+    out << " " << r.stem << "\n";
+  }
+}
+
 }  // namespace
 
 void write_figure_data(const Plan& plan, const std::string& dir) {
@@ -81,11 +124,13 @@ void write_figure_data(const Plan& plan, const std::string& dir) {
         << "# units: theta deg, A d, f f_g, Q and Q_se rho d^3 sqrt(g/d), v_s sqrt(gd), H d\n"
         << "# series k theta A f S Gamma Q Q_se Q_n Q_n_se v_s v_s_se H H_se mean_vx mean_vx_se verdict stem case_id\n";
   bool first = true;
+  std::vector<std::string> stems;
   for (std::size_t n = 0; n < plan.cases.size(); ++n) {
     const auto& c = plan.cases[n];
     const auto& r = reduced[n];
     const int k = ++index_in_series[c.spec.series];
     const std::string stem = c.spec.series + "-" + std::to_string(k);
+    stems.push_back(stem);
     const auto f = H5File::open(run_file(c.dir));
     write_timeseries(f, dir + "/" + stem + ".ts.dat", plan, c);
     if (first) write_snapshot(f, dir + "/snapshot.dat", plan, c);
@@ -103,11 +148,17 @@ void write_figure_data(const Plan& plan, const std::string& dir) {
           << (r.verdict.empty() ? "none" : r.verdict) << " " << stem << " " << c.id
           << "\n";
   }
+  if (plan.manifest.has_study) write_cost_tables(plan, reduced, stems, dir);
   std::ofstream gp(dir + "/figure.gp");
   gp << "# generated: variables for figures/" << plan.manifest.figure << ".gp\n";
   gp << "tier = '" << plan.tier.name << "'\n";
   gp << "version = '" << engine_version() << " " << std::string(git_hash()).substr(0, 8) << "'\n";
-  for (const auto& [series, n] : index_in_series) gp << "n_" << series << " = " << n << "\n";
+  for (const auto& [series, n] : index_in_series) {
+    std::string var = "n_" + series;  // a gnuplot name: letters, digits, '_'
+    for (auto& ch : var)
+      if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+    gp << var << " = " << n << "\n";
+  }
 }
 
 }  // namespace vibrochute

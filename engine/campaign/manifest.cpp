@@ -2,12 +2,12 @@
 
 #include <charconv>
 #include <filesystem>
-#include <toml++/toml.h>
+
+#include "campaign/toml_values.hpp"
 
 namespace vibrochute {
-namespace {
 
-toml::table parse_file(const std::string& path) {
+toml::table parse_toml_file(const std::string& path) {
   if (!std::filesystem::exists(path)) throw SceneError(path, "", "no such file");
   try {
     return toml::parse_file(path);
@@ -17,8 +17,7 @@ toml::table parse_file(const std::string& path) {
   }
 }
 
-// A scalar as a TOML literal that parses back to the same value.
-std::string literal(const toml::node& n, const std::string& file, const std::string& key) {
+std::string toml_literal(const toml::node& n, const std::string& file, const std::string& key) {
   if (auto v = n.as_floating_point()) {
     char buf[64];
     auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v->get());
@@ -32,6 +31,8 @@ std::string literal(const toml::node& n, const std::string& file, const std::str
   throw SceneError(file, key, "values must be numbers or strings");
 }
 
+namespace {
+
 struct Column {
   std::string key;
   std::vector<std::string> values;
@@ -44,7 +45,7 @@ std::vector<Column> columns(const toml::table& t, const std::string& file, const
     const auto* arr = node.as_array();
     if (!arr || arr->empty()) throw SceneError(file, where + "." + key, "must be a non-empty list of values");
     Column c{key, {}};
-    for (const auto& v : *arr) c.values.push_back(literal(v, file, where + "." + key));
+    for (const auto& v : *arr) c.values.push_back(toml_literal(v, file, where + "." + key));
     out.push_back(std::move(c));
   }
   return out;
@@ -53,14 +54,14 @@ std::vector<Column> columns(const toml::table& t, const std::string& file, const
 }  // namespace
 
 Manifest load_manifest(const std::string& path) {
-  const auto t = parse_file(path);
+  const auto t = parse_toml_file(path);
   Manifest m;
   m.path = path;
   for (auto&& [k, node] : t) {
     const std::string key(k.str());
-    if (key != "figure" && key != "description" && key != "scene" && key != "series" && key != "plot" &&
-        key != "notes")
-      throw SceneError(path, key, "unknown manifest key (figure, description, scene, series, plot, notes)");
+    if (key != "figure" && key != "description" && key != "scene" && key != "series" && key != "study" &&
+        key != "plot" && key != "notes")
+      throw SceneError(path, key, "unknown manifest key (figure, description, scene, series, study, plot, notes)");
   }
   m.figure = t["figure"].value_or(std::string());
   if (m.figure.empty()) throw SceneError(path, "figure", "missing: name the figure, e.g. \"fig-4\"");
@@ -68,10 +69,13 @@ Manifest load_manifest(const std::string& path) {
   const std::string scene = t["scene"].value_or(std::string());
   if (scene.empty()) throw SceneError(path, "scene", "missing: the scene file the cases override");
   m.scene = (std::filesystem::path(path).parent_path() / scene).lexically_normal().string();
+  m.has_study = t.contains("study");  // campaign/cost_study.hpp expands it at plan time
   const auto* series = t["series"].as_array();
-  if (!series || series->empty()) throw SceneError(path, "series", "missing: at least one [[series]] of cases");
+  if ((!series || series->empty()) && !m.has_study)
+    throw SceneError(path, "series", "missing: at least one [[series]] of cases (or a [study])");
   int index = 0;
-  for (const auto& s : *series) {
+  const toml::array none;
+  for (const auto& s : series ? *series : none) {
     const auto* st = s.as_table();
     const std::string where = "series[" + std::to_string(index++) + "]";
     if (!st) throw SceneError(path, where, "must be a table ([[series]])");
@@ -83,7 +87,7 @@ Manifest load_manifest(const std::string& path) {
     const std::string name = (*st)["name"].value_or(where);
     std::vector<std::string> constant;
     if (const auto* set = (*st)["set"].as_table())
-      for (auto&& [k, node] : *set) constant.push_back(std::string(k.str()) + "=" + literal(node, path, where + ".set"));
+      for (auto&& [k, node] : *set) constant.push_back(std::string(k.str()) + "=" + toml_literal(node, path, where + ".set"));
     // Rows of the zip (parallel lists of equal length) ...
     std::vector<std::vector<std::string>> rows{{}};
     if (const auto* zip = (*st)["zip"].as_table()) {
@@ -125,7 +129,7 @@ Manifest load_manifest(const std::string& path) {
 }
 
 Tier load_tier(const std::string& tiers_path, const std::string& name) {
-  const auto t = parse_file(tiers_path);
+  const auto t = parse_toml_file(tiers_path);
   const auto* tier = t[name].as_table();
   if (!tier) {
     std::string known;
@@ -139,7 +143,7 @@ Tier load_tier(const std::string& tiers_path, const std::string& name) {
   out.name = name;
   out.description = (*tier)["description"].value_or(std::string());
   if (const auto* set = (*tier)["set"].as_table())
-    for (auto&& [k, node] : *set) out.sets.push_back(std::string(k.str()) + "=" + literal(node, tiers_path, name + ".set"));
+    for (auto&& [k, node] : *set) out.sets.push_back(std::string(k.str()) + "=" + toml_literal(node, tiers_path, name + ".set"));
   return out;
 }
 

@@ -13,6 +13,8 @@ struct CaseSpec {
   std::string series;              // the [[series]] name
   std::vector<std::string> sets;   // "key=value" overrides, TOML literals
   std::string label;               // human-readable, e.g. "gravity.angle=23 vibration.frequency=3"
+  // Cases of a [study] only (campaign/cost_study.hpp): which scene, which knob, which value.
+  std::string study_scene, study_knob, study_value;
 };
 
 struct Manifest {
@@ -21,6 +23,7 @@ struct Manifest {
   std::string description;
   std::string scene;        // scene file, resolved against the manifest's folder
   std::vector<CaseSpec> cases;
+  bool has_study = false;   // a [study] table: its cases depend on the tier (campaign/cost_study.hpp)
 };
 
 struct Tier {
