@@ -59,8 +59,18 @@ struct ContactBatch {
 
 // Scratch of the force loop, owned by the simulation so the step loop never allocates.
 struct ContactWorkspace {
-  std::vector<std::uint8_t> touch;          // per candidate pair: 1 when in contact (selection pass)
+  std::vector<std::uint8_t> touch;          // per candidate pair: flags of the selection pass (detail::kTouchFlag)
   std::vector<std::uint32_t> touching;      // the pairs in contact, ascending
+  // The near list: the candidates closer than r_i + r_j + near_skin when it was made, ascending.
+  // While no grain has moved near_skin / 2 since, every pair in contact is in it, so the selection
+  // tests these instead of every candidate (a second-level Verlet list inside the first: the
+  // neighbour list's skin keeps builds rare, this one keeps the per-step test short). Remade when
+  // the pair list changes (generation) or a grain has moved too far; the result is the same bits.
+  double near_skin = 0.1;                   // d; 0 turns the near list off
+  std::vector<std::uint32_t> near;
+  std::vector<double> near_x0, near_y0, near_z0;
+  std::uint64_t near_generation = 0;
+  std::size_t near_builds = 0;
   std::vector<std::uint32_t> was_touching;  // the pairs in contact at the previous call
   std::uint64_t generation = 0;             // the pair list's generation was_touching refers to
   std::size_t count = 0;                    // contacts in touching[0, count) and batch, last call
@@ -247,8 +257,10 @@ void batch_law(ContactBatch& b, std::size_t m, const ContactParams& c, double dt
   }
 }
 
-// The selection pass: flags the candidates in contact (ws.touch) and lists them in order
+// The selection pass: flags the candidates in contact (ws.touch & kTouchFlag; valid for every
+// candidate after a new pair list, else for those of the near list) and lists them in order
 // (ws.touching); returns how many. Not a template: it depends on no law.
+inline constexpr std::uint8_t kTouchFlag = 2;
 std::size_t select_contacts(const Grains& g, const PairList& pl, ContactWorkspace& ws);
 
 }  // namespace detail
@@ -315,10 +327,10 @@ ContactStats add_pair_forces(Grains& g, PairList& pl, const ContactParams& c, do
     const std::uint8_t* touch = ws.touch.data();
     if (ws.generation == pl.generation) {
       for (std::uint32_t p : ws.was_touching)
-        if (!touch[p]) pl.hx[p] = pl.hy[p] = pl.hz[p] = 0.0;
+        if (!(touch[p] & detail::kTouchFlag)) pl.hx[p] = pl.hy[p] = pl.hz[p] = 0.0;
     } else {
       for (std::size_t p = 0; p < n; ++p)
-        if (!touch[p]) pl.hx[p] = pl.hy[p] = pl.hz[p] = 0.0;
+        if (!(touch[p] & detail::kTouchFlag)) pl.hx[p] = pl.hy[p] = pl.hz[p] = 0.0;
     }
     ws.was_touching.assign(touching, touching + m);
     ws.generation = pl.generation;

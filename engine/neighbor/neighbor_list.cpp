@@ -5,6 +5,8 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "neighbor/displacement.hpp"
+
 namespace vibrochute {
 
 NeighborList::NeighborList(const Box& box, double reach, double skin) : box_(box), reach_(reach), skin_(skin) {
@@ -14,22 +16,6 @@ NeighborList::NeighborList(const Box& box, double reach, double skin) : box_(box
   if (nx_ < 3 || ny_ < 3)
     throw std::invalid_argument("neighbour list: the box must hold at least 3 x 3 cell columns");
 }
-
-namespace {
-// Largest squared displacement since the last build: a max reduction without early exit, which the
-// compiler vectorises (max is exact, so the order does not matter).
-double max_displacement_sq(const double* __restrict x, const double* __restrict y, const double* __restrict z,
-                           const double* __restrict x0, const double* __restrict y0, const double* __restrict z0,
-                           std::size_t n) {
-  double m = 0.0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const double dx = x[k] - x0[k], dy = y[k] - y0[k], dz = z[k] - z0[k];
-    const double d2 = dx * dx + dy * dy + dz * dz;
-    m = d2 > m ? d2 : m;
-  }
-  return m;
-}
-}  // namespace
 
 bool NeighborList::needs_rebuild(const Grains& g) const {
   if (builds_ == 0 || x0_.size() != g.size()) return true;

@@ -86,6 +86,9 @@ void expect_identical_over_steps(std::uint64_t seed, const ContactParams& c, std
       ref = ref_ledger = prod_ledger = nl.pairs();
     }
   }
+  // Grains move ~0.017 a step: the near list (skin 0.1) was remade every few calls, and used between.
+  EXPECT_GT(ws.near_builds, 5u);
+  EXPECT_LT(ws.near_builds, 45u);
 }
 
 }  // namespace
