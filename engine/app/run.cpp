@@ -227,7 +227,6 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   double last_checkpoint = 0;
-  std::size_t builds = sim.neighbors().builds();
   const std::int64_t first = sim.steps();
   auto stop_on = [&](const GuardBreach& breach) {
     const std::string path = options.out + ".breach.h5";
@@ -248,12 +247,10 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
       last_good = sim.grains();
       last_good_step = sim.steps();
     }
-    // Checkpoints go right after a neighbour rebuild (io/checkpoint.hpp): on schedule, or when a
-    // stop signal (SIGTERM from Slurm, SIGINT) asks for one.
-    const bool rebuilt = sim.neighbors().builds() != builds;
-    builds = sim.neighbors().builds();
+    // Checkpoints (io/checkpoint.hpp; any step resumes bit for bit): on schedule, or at once when a
+    // stop signal (SIGTERM from Slurm, SIGINT, SIGUSR1) asks for one.
     const bool stop = stop_requested();
-    if (rebuilt && options.checkpoint_seconds > 0 &&
+    if (options.checkpoint_seconds > 0 &&
         (stop || elapsed() - last_checkpoint >= options.checkpoint_seconds)) {
       write_checkpoint(checkpoint, scene_text, wall_before + elapsed(), sim, series, sampler, snaps);
       last_checkpoint = elapsed();

@@ -36,6 +36,10 @@ void write_simulation_state(H5File& f, const std::string& group, const Simulatio
     ids.insert(ids.end(), {c.a, c.b});
     springs.insert(springs.end(), {c.hx, c.hy, c.hz});
   }
+  const NeighborList& nl = sim.neighbors();
+  f.write(group + "/neighbor/x0", nl.reference_x(), {g.size()}, "d");
+  f.write(group + "/neighbor/y0", nl.reference_y(), {g.size()}, "d");
+  f.write(group + "/neighbor/z0", nl.reference_z(), {g.size()}, "d");
   f.write(group + "/contacts/ids", ids, {open.size(), 2});
   f.write(group + "/contacts/spring", springs, {open.size(), 3}, "d");
   if (sim.ledger_enabled()) {
@@ -62,7 +66,13 @@ void read_simulation_state(const H5File& f, const std::string& group, Simulation
   std::vector<NeighborList::OpenContact> open(cid.size() / 2);
   for (std::size_t k = 0; k < open.size(); ++k)
     open[k] = {cid[2 * k], cid[2 * k + 1], spring[3 * k], spring[3 * k + 1], spring[3 * k + 2]};
-  sim.neighbors().build(g);
+  // The list as the last build made it (checkpoints of any step); older checkpoints were taken
+  // right after a build, so building from the positions themselves gives the same list.
+  if (f.exists(group + "/neighbor/x0"))
+    sim.neighbors().rebuild_from_reference(g, f.read_doubles(group + "/neighbor/x0"),
+                                           f.read_doubles(group + "/neighbor/y0"), f.read_doubles(group + "/neighbor/z0"));
+  else
+    sim.neighbors().build(g);
   sim.neighbors().restore_contacts(g, open);
   sim.neighbors().set_builds(static_cast<std::size_t>(f.read_int_attr(group, "neighbor_builds")));
   if (sim.ledger_enabled() && ledger) {

@@ -1,9 +1,9 @@
 #pragma once
 // A simulation's full dynamical state, enough to continue it bit for bit: every grain (flowing and
 // base), the step count, the open contacts' springs by grain id, and the energy ledger's running sums
-// when the simulation keeps one (<group>/ledger). Written only right after a
-// neighbour-list rebuild, so that the positions are already wrapped into the box and the resumed
-// run rebuilds on the same schedule as an uninterrupted one.
+// when the simulation keeps one (<group>/ledger), and the neighbour list's reference positions
+// (<group>/neighbor): the resumed run rebuilds the same list and then rebuilds, and wraps
+// positions, on the same schedule as an uninterrupted one, so a checkpoint may be taken at any step.
 #include <string>
 
 #include "io/hdf5_file.hpp"

@@ -145,6 +145,21 @@ void NeighborList::build(Grains& g) {
   ++builds_;
 }
 
+void NeighborList::rebuild_from_reference(Grains& g, const std::vector<double>& x0, const std::vector<double>& y0,
+                                          const std::vector<double>& z0) {
+  if (x0.size() != g.size() || y0.size() != g.size() || z0.size() != g.size())
+    throw std::runtime_error("neighbour list: reference positions for another number of grains");
+  std::vector<double> x = x0, y = y0, z = z0;
+  std::swap(g.x, x);
+  std::swap(g.y, y);
+  std::swap(g.z, z);
+  pairs_.clear();  // nothing to carry: the springs come from the checkpoint
+  build(g);         // the reference was wrapped when it was taken: the build leaves it as it is
+  std::swap(g.x, x);
+  std::swap(g.y, y);
+  std::swap(g.z, z);
+}
+
 std::vector<NeighborList::OpenContact> NeighborList::open_contacts(const Grains& g) const {
   std::vector<OpenContact> out;
   for (std::size_t p = 0; p < pairs_.size(); ++p) {

@@ -30,6 +30,16 @@ class NeighborList {
   // After build(): sets the springs of listed pairs from saved open contacts; throws if one is not listed.
   void restore_contacts(const Grains& g, const std::vector<OpenContact>& contacts);
 
+  // The positions of the last build, the rebuild test's reference. Checkpoints keep them: a run
+  // resumed at any step then rebuilds (and wraps) on the uninterrupted run's schedule.
+  const std::vector<double>& reference_x() const { return x0_; }
+  const std::vector<double>& reference_y() const { return y0_; }
+  const std::vector<double>& reference_z() const { return z0_; }
+  // The list as its last build made it from those positions, and them as the reference; the grains
+  // stay where they are (not wrapped). Springs start at zero (restore_contacts sets them).
+  void rebuild_from_reference(Grains& g, const std::vector<double>& x0, const std::vector<double>& y0,
+                              const std::vector<double>& z0);
+
   PairList& pairs() { return pairs_; }
   const PairList& pairs() const { return pairs_; }
   std::size_t builds() const { return builds_; }

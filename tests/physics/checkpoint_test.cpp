@@ -12,7 +12,11 @@
 using namespace vibrochute;
 
 // With the energy ledger kept, as runs keep it: its running sums continue bit for bit too.
-TEST(Checkpoint, ResumedRunIsBitIdenticalToAnUninterruptedOne) {
+namespace {
+
+// A run checkpointed `after_build` steps after a neighbour rebuild and resumed in a fresh simulation
+// ends bit for bit where an uninterrupted run does.
+void expect_resume_identical(std::int64_t after_build) {
   const Scene s = load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml",
                              {"grains.count=300", "base.bed_count=250", "vibration.amplitude=0.1", "vibration.frequency=1"});
   Physics physics = physics_from_scene(s);
@@ -28,9 +32,10 @@ TEST(Checkpoint, ResumedRunIsBitIdenticalToAnUninterruptedOne) {
   Simulation first(start, physics);
   first.setup();
   first.run(100000);
-  // Checkpoints are taken right after a neighbour rebuild.
   const auto builds = first.neighbors().builds();
   while (first.neighbors().builds() == builds) first.step();
+  for (std::int64_t k = 0; k < after_build; ++k) first.step();
+  ASSERT_EQ(first.neighbors().builds(), builds + 1) << "the checkpoint should fall between two rebuilds";
   ASSERT_LT(first.steps(), total);
   const std::string path = (std::filesystem::temp_directory_path() / "vibrochute_checkpoint.h5").string();
   {
@@ -53,3 +58,11 @@ TEST(Checkpoint, ResumedRunIsBitIdenticalToAnUninterruptedOne) {
   EXPECT_EQ(std::memcmp(&la, &lb, sizeof la), 0) << "the ledger differs";
   EXPECT_GT(la.dissipated_friction, 0.0);
 }
+
+}  // namespace
+
+TEST(Checkpoint, ResumedRunIsBitIdenticalToAnUninterruptedOne) { expect_resume_identical(0); }
+
+// Between two rebuilds the positions are unwrapped and the list is older than the state: the
+// checkpoint keeps the list's reference positions (a flow at rest, which never rebuilds, can stop).
+TEST(Checkpoint, ResumedBetweenRebuildsIsBitIdenticalToo) { expect_resume_identical(37); }
