@@ -117,6 +117,14 @@ std::vector<CaseSpec> cost_study_cases(const CostStudy& study, const std::string
     std::vector<std::string> ref_sets = reference;
     ref_sets.insert(ref_sets.end(), scene_sets.begin(), scene_sets.end());
     const Scene ref = load_scene(scene_path, ref_sets);
+    // The knobs' runs are independent realisations of the reference's flow (another seed: another
+    // initial packing, the same base), so that the noise of a difference is sqrt(se^2 + se_ref^2).
+    // The tier points keep the scene's seed: they are the figures' own cases.
+    const std::string other_seed = "seed=" + std::to_string(ref.seed + 1);
+    auto knob = [&](const std::string& name, const std::string& value, std::vector<std::string> extra) {
+      extra.push_back(other_seed);
+      add(name, value, reference, extra);
+    };
     for (const auto& v : scale->dt) {
       const double dt = std::stod(v);
       const double steps = static_cast<double>(ref.sampling.interval_steps) * ref.run.dt / dt;
@@ -124,11 +132,11 @@ std::vector<CaseSpec> cost_study_cases(const CostStudy& study, const std::string
         throw SceneError(manifest_path, where + ".dt",
                          "dt = " + v + " does not divide the reference's time between snapshots (" +
                              std::to_string(ref.sampling.interval_steps) + " steps of " + std::to_string(ref.run.dt) + ")");
-      add("dt", v, reference, {"run.dt=" + v, "sampling.interval_steps=" + std::to_string(std::lround(steps))});
+      knob("dt", v, {"run.dt=" + v, "sampling.interval_steps=" + std::to_string(std::lround(steps))});
     }
-    for (const auto& v : scale->snapshots) add("snapshots", v, reference, {"sampling.snapshots=" + v});
-    for (const auto& v : scale->start_time) add("start_time", v, reference, {"steady.mode=fixed", "steady.start_time=" + v});
-    for (const auto& v : scale->skin) add("skin", v, reference, {"run.skin=" + v});
+    for (const auto& v : scale->snapshots) knob("snapshots", v, {"sampling.snapshots=" + v});
+    for (const auto& v : scale->start_time) knob("start_time", v, {"steady.mode=fixed", "steady.start_time=" + v});
+    for (const auto& v : scale->skin) knob("skin", v, {"run.skin=" + v});
     for (const auto& tier : scale->tier_points) add("tier", tier, load_tier(tiers_path, tier).sets, {});
   }
   return cases;

@@ -32,7 +32,8 @@ struct CostStudy {
 CostStudy load_cost_study(const std::string& manifest_path);
 
 // The study's cases at `fidelity` (series "<scene>-<knob>"; knobs reference, dt, snapshots,
-// start_time, skin, tier). A dt case keeps the reference's time between snapshots
+// start_time, skin, tier). Knob cases run with the reference's seed + 1 (independent realisations);
+// tier points keep the scene's seed (the figures' own cases). A dt case keeps the reference's time between snapshots
 // (sampling.interval_steps scaled by dt_ref / dt, which must come out whole). The sets are complete:
 // the plan applies no tier under them.
 std::vector<CaseSpec> cost_study_cases(const CostStudy& study, const std::string& fidelity,

@@ -77,14 +77,16 @@ TEST(CostStudy, EachKnobChangesOneSetting) {
   EXPECT_DOUBLE_EQ(dt.run.dt, 1e-4);
   EXPECT_EQ(dt.sampling.interval_steps, 250);  // 500 steps of 5e-5: the same 0.025 between snapshots
   EXPECT_EQ(dt.sampling.snapshots, ref.sampling.snapshots);
+  EXPECT_EQ(dt.seed, ref.seed + 1);  // an independent realisation of the same flow
+  EXPECT_EQ(find(p, "tier", "quick").scene.seed, ref.seed);
   const Scene& cut = find(p, "start_time", "30.0").scene;
   EXPECT_EQ(cut.steady.mode, "fixed");
   EXPECT_DOUBLE_EQ(cut.steady.start_time, 30.0);
   EXPECT_DOUBLE_EQ(cut.run.dt, ref.run.dt);
-  const Scene& skin = find(p, "skin", "0.6").scene;
-  EXPECT_DOUBLE_EQ(skin.run.skin, 0.6);
+  const Scene& skin = find(p, "skin", "0.15").scene;
+  EXPECT_DOUBLE_EQ(skin.run.skin, 0.15);
   // The skin does not change the base a case stands on (the pour is independent of it).
-  EXPECT_EQ(find(p, "skin", "0.6").base_id, find(p, "reference").base_id);
+  EXPECT_EQ(find(p, "skin", "0.15").base_id, find(p, "reference").base_id);
   const Scene& avg = find(p, "snapshots", "400").scene;
   EXPECT_EQ(avg.sampling.snapshots, 400);
   EXPECT_EQ(avg.steady.mode, ref.steady.mode);
