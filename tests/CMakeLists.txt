@@ -37,6 +37,12 @@ add_test(NAME regression.curves
                  ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/regression compare)
 set_tests_properties(regression.curves PROPERTIES LABELS regression TIMEOUT 1200)
 
+# The accuracy-cost study in miniature (`make fig-cost FIDELITY=smoke`): 18 short runs, the table, the figure.
+add_test(NAME regression.cost_study_smoke
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/regression/run_cost_smoke.sh $<TARGET_FILE:vibrochute>
+                 ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cost_smoke)
+set_tests_properties(regression.cost_study_smoke PROPERTIES LABELS regression TIMEOUT 900)
+
 # A campaign on a real Slurm (tests/slurm/run_slurm_test.sh): a one-node cluster on localhost from
 # Debian's slurm-wlm and munge runs the smoke tier of tests/slurm/campaign.toml as a job array, with a
 # task stopped and resumed twice, and its products equal the local make's bit for bit. About a minute.
