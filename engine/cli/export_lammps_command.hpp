@@ -27,7 +27,9 @@ class ExportLammpsCommand {
         "Run it there: lmp -in STEM.in -var steps N [-var dump_every K] [-var series_every M].\n"
         "LAMMPS ID = engine id + 1; LAMMPS step k = engine step of the state + k. Contact history is\n"
         "not carried (LAMMPS data files cannot hold it): LAMMPS starts with every tangential spring at\n"
-        "zero, and so does a fresh engine Simulation made from the same grains.");
+        "zero, and so does a fresh engine Simulation made from the same grains.\n"
+        "STEM_liggghts.in: the same run for LIGGGHTS 3.8 (liggghts -in STEM_liggghts.in -var steps N),\n"
+        "reading the same STEM.data and STEM.mass; not written for gamma_t > 0.");
     cmd_->add_option("scene", scene_path, "scene file (TOML)")->required()->check(CLI::ExistingFile);
     cmd_->add_option("--set", sets, "override a scene key: --set key.path=value (repeatable)");
     cmd_->add_option("--from", request_.from, "run file whose /final state to export")->check(CLI::ExistingFile);
@@ -55,6 +57,8 @@ class ExportLammpsCommand {
       throw std::invalid_argument("export-lammps: give --from or --time, not both");
     const auto files = export_lammps(scene, request_);
     std::fprintf(stderr, "wrote %s, %s, %s\n", files.data.c_str(), files.mass.c_str(), files.input.c_str());
+    if (!files.liggghts_input.empty()) std::fprintf(stderr, "wrote %s (LIGGGHTS 3.8)\n", files.liggghts_input.c_str());
+    else std::fprintf(stderr, "no LIGGGHTS script: %s\n", files.liggghts_skipped.c_str());
   }
 
  private:

@@ -34,7 +34,151 @@ void check_written(std::ofstream& out, const std::string& path) {
 // LAMMPS atom IDs are positive: engine id k becomes LAMMPS ID k + 1.
 std::int64_t lammps_id(const Grains& g, std::size_t k) { return g.id[k] + 1; }
 
+enum class Dialect { lammps, liggghts };
+
+struct ScriptContext {
+  const Grains& g;
+  const Physics& p;
+  std::int64_t step;
+  std::string header;
+  bool phase_zero;
+};
+
+// One `fix property/global NAME peratomtypepair 2 v v v v`: LIGGGHTS's material constants, the same
+// for every pair of the two atom types (flowing-flowing and flowing-base contacts).
+std::string liggghts_property(const std::string& name, double v) {
+  return "fix m_" + name + " all property/global " + name + " peratomtypepair 2 " + num(v) + " " + num(v) + " " +
+         num(v) + " " + num(v) + "\n";
+}
+
+// The input script, in LAMMPS's dialect (pair gran/hooke/history, 29 Sep 2021 stable) or LIGGGHTS
+// 3.8's (pair gran model hooke/stiffness tangential history): the same state, contact law, base
+// and output; the lines differ only where the two programs spell the same thing differently.
+void write_script(Dialect dialect, const ScriptContext& x, const std::string& path, const LammpsExportOptions& o) {
+  const bool lig = dialect == Dialect::liggghts;
+  const Grains& g = x.g;
+  const Physics& p = x.p;
+  const std::int64_t step = x.step;
+  const BaseMotion& motion = p.motion;
+  const double theta = p.gravity_angle;
+  const ContactParams& c = p.contact;
+  const bool hertz = p.normal == "hertz";
+  // Frictionless: xmu = 0 caps every tangential force at zero, as the engine's NoTangential law.
+  const double mu = p.friction ? c.mu : 0.0;
+  const std::string binary = lig ? "liggghts" : "lmp";
+  const std::string out_default = lig ? o.stem + "_liggghts" : o.stem;
+  const std::string script = lig ? o.stem + "_liggghts.in" : o.stem + ".in";
+  auto out = open_for_writing(path);
+  out << "# " << x.header << (lig ? " (LIGGGHTS 3.8 dialect)" : "") << "\n"
+      << "# " << g.n_flowing << " flowing (type 1) + " << g.n_base() << " base (type 2) grains; LAMMPS ID = engine id + 1.\n"
+      << "# Units: `units lj` read as lengths in d, time in sqrt(d/g), mass in m_d (grain of diameter d), g = 1.\n"
+      << "# " << (lig ? "LIGGGHTS" : "LAMMPS") << " step k is engine step " << step << " + k (t = (" << step
+      << " + k) dt).\n"
+      << "# Contact history is not carried: every tangential spring starts at zero (data files cannot hold it).\n";
+  if (lig)
+    out << "# LIGGGHTS's own tangential law differs from LAMMPS's (and the engine's) in two documented-by-test\n"
+        << "# ways (tests/lammps/README.md, \"LIGGGHTS\"): the lever arm of the contact point is r - delta/2,\n"
+        << "# not r, and a pair that parts and touches again keeps the spring of its last contact.\n";
+  out << "# Run: " << binary << " -in " << script
+      << " -var steps N [-var dump_every K] [-var series_every M] [-var out NAME]\n"
+      << "variable steps index " << o.steps << "\n"
+      << "variable dump_every index " << o.dump_every << "\n"
+      << "variable series_every index " << o.series_every << "\n"
+      << "variable out index " << out_default << "\n\n"
+      << "units lj\natom_style sphere\natom_modify map array\ndimension 3\n"
+      << "boundary p p m\n";
+  // Granular pair styles need ghost velocities (pair_gran doc); LIGGGHTS's with shear history also
+  // need `newton off`, set before the box exists.
+  if (lig) out << "newton off\ncommunicate single vel yes\n";
+  else out << "comm_modify vel yes\n";
+  out << "read_data " << o.stem << ".data\n"
+      << "include " << o.stem << ".mass\n"
+      << "group flowing type 1\ngroup base type 2\n"
+      << "timestep " << num(p.dt) << "\n"
+      // The engine's rule: rebuild when a grain has moved more than skin/2; base-base pairs never exist.
+      << "neighbor " << num(p.skin) << " bin\n"
+      << "neigh_modify delay 0 every 1 check yes exclude group base base\n";
+  if (lig) {
+    // hooke/stiffness takes k_n, k_t as given and, with absolute_damping off (its default), multiplies
+    // the damping constants by m_eff: F = k_n delta - m_eff gamma_n v_n, as gran/hooke/history and the
+    // engine (gran_model_hooke_stiffness doc). gamma_t = 0 here (liggghts_cannot_express), so the
+    // tangential force is the spring alone, capped at mu |F_n| with |F_n| the total normal force.
+    out << liggghts_property("kn", c.kn) << liggghts_property("kt", c.kt) << liggghts_property("gamman", c.gamma_n)
+        << liggghts_property("gammat", c.gamma_t) << liggghts_property("coefficientFriction", mu)
+        << "pair_style gran model " << (hertz ? "hertz/stiffness" : "hooke/stiffness")
+        << " tangential history tangential_damping off absolute_damping off limitForce off\n";
+  } else {
+    out << "pair_style " << (hertz ? "gran/hertz/history " : "gran/hooke/history ") << num(c.kn) << " " << num(c.kt)
+        << " " << num(c.gamma_n) << " " << num(c.gamma_t) << " " << num(mu) << " " << (c.gamma_t > 0 ? 1 : 0) << "\n";
+  }
+  out << "pair_coeff * *\n"
+      << "fix integrate flowing nve/sphere\n"
+      << "fix gravity flowing gravity " << num(p.gravity) << " chute " << num(theta) << "\n"
+      // store/force runs before freeze (fixes act in the order defined), so it keeps the contact
+      // forces on the base grains that fix freeze then zeroes.
+      << "fix base_force base store/force\n";
+  if (p.frozen_base) out << "fix freeze base freeze\n";  // m_eff = m_flowing for base contacts (pair_gran doc)
+  if (motion.moving()) {
+    const double period = 1.0 / (motion.omega / (2 * std::numbers::pi));
+    if (x.phase_zero) {
+      out << "fix base_motion base move wiggle 0.0 0.0 " << num(motion.amplitude) << " " << num(period)
+          << " units box\n";
+    } else {
+      // z_b = A sin(omega t), t = (step0 + step) dt, on the rest positions the data file holds.
+      // LAMMPS's fix move takes its origin when the fix is defined, before displace_atoms moves the
+      // base to the current phase (for the set-up). LIGGGHTS 3.8's takes it later, after the
+      // displacement (measured: tests/lammps/README.md), so its script displaces first and states
+      // the motion relative to the current phase: A sin(omega t) - A sin(omega t0).
+      const std::string t = "((" + std::to_string(step) + "+step)*dt)";
+      const double t0 = static_cast<double>(step) * p.dt;
+      const std::string displace = "displace_atoms base move 0.0 0.0 " + num(motion.offset(t0)) + " units box\n";
+      if (lig) out << displace;
+      out << "variable base_zero equal 0.0\n"
+          << "variable base_z equal \"" << num(motion.amplitude) << "*sin(" << num(motion.omega) << "*" << t << ")"
+          << (lig ? "-(" + num(motion.offset(t0)) + ")" : "") << "\"\n"
+          << "variable base_vz equal \"" << num(motion.amplitude) << "*" << num(motion.omega) << "*cos("
+          << num(motion.omega) << "*" << t << ")\"\n"
+          << "fix base_motion base move variable v_base_zero v_base_zero v_base_z v_base_zero v_base_zero v_base_vz\n";
+      if (!lig) out << displace;
+    }
+  }
+  out << "\n# Output: every ${series_every} steps into ${out}.series, averages over the flowing grains (number\n"
+      << "# averages, as the paper's mean v_x(t)): v_x, translational and rotational kinetic energy\n"
+      << "# (m_d g d), height z (d). The full state every ${dump_every} steps into ${out}.dump.\n";
+  if (lig) out << "# (LIGGGHTS's fix ave/time has no format keyword: the series holds 6 significant digits.)\n";
+  out << "compute vx flowing reduce ave vx\n"
+      << "variable ke_atom atom 0.5*mass*(vx*vx+vy*vy+vz*vz)\n"
+      << "compute ke flowing reduce ave v_ke_atom\n"
+      << "compute erot_atom flowing erotate/sphere/atom\n"
+      << "compute erot flowing reduce ave c_erot_atom\n"
+      << "compute zmean flowing reduce ave z\n"
+      << "fix series flowing ave/time ${series_every} 1 ${series_every} c_vx c_ke c_erot c_zmean file ${out}.series"
+      << (lig ? "" : " format \" %.17g\"") << "\n"
+      // dump_every 0: every ${steps} steps (the first and the last), or every step for a zero-step run.
+      << "variable dump_n equal \"(v_dump_every>0)*v_dump_every + (v_dump_every<=0)*((v_steps>0)*v_steps + (v_steps<=0))\"\n"
+      << "dump state all custom " << (lig ? "${dump_n}" : "$(v_dump_n)") << " ${out}.dump id type x y z vx vy vz "
+      << "omegax omegay omegaz fx fy fz tqx tqy tqz f_base_force[1] f_base_force[2] f_base_force[3]\n";
+  if (lig) {
+    // LIGGGHTS's dump_modify format takes the whole line: 2 integers, then 18 reals.
+    out << "dump_modify state sort id format \"%d %d";
+    for (int k = 0; k < 18; ++k) out << " %.17g";
+    out << "\"\n";
+  } else {
+    out << "dump_modify state sort id format float %.17g\n";
+  }
+  out << "thermo_style custom step time c_vx\nthermo 10000\n"
+      << "run ${steps}\n";
+  check_written(out, path);
+}
+
 }  // namespace
+
+std::string liggghts_cannot_express(const Physics& p) {
+  if (p.friction && p.contact.gamma_t > 0)
+    return "gamma_t > 0: LIGGGHTS drops the tangential damping while a contact slides "
+           "(gran_tangential_history doc), LAMMPS and the engine cap spring + damping together";
+  return "";
+}
 
 LammpsFiles write_lammps_export(const Grains& g, const Physics& p, std::int64_t step, const std::string& dir,
                                 const LammpsExportOptions& o) {
@@ -106,76 +250,15 @@ LammpsFiles write_lammps_export(const Grains& g, const Physics& p, std::int64_t 
     check_written(out, files.mass);
   }
 
-  const double theta = p.gravity_angle;
-  const ContactParams& c = p.contact;
-  const bool hertz = p.normal == "hertz";
-  // Frictionless: xmu = 0 caps every tangential force at zero, as the engine's NoTangential law.
-  const double mu = p.friction ? c.mu : 0.0;
-  auto out = open_for_writing(files.input);
-  out << "# " << header << "\n"
-      << "# " << g.n_flowing << " flowing (type 1) + " << g.n_base() << " base (type 2) grains; LAMMPS ID = engine id + 1.\n"
-      << "# Units: `units lj` read as lengths in d, time in sqrt(d/g), mass in m_d (grain of diameter d), g = 1.\n"
-      << "# LAMMPS step k is engine step " << step << " + k (t = (" << step << " + k) dt).\n"
-      << "# Contact history is not carried: every tangential spring starts at zero (data files cannot hold it).\n"
-      << "# Run: lmp -in " << o.stem << ".in -var steps N [-var dump_every K] [-var series_every M] [-var out NAME]\n"
-      << "variable steps index " << o.steps << "\n"
-      << "variable dump_every index " << o.dump_every << "\n"
-      << "variable series_every index " << o.series_every << "\n"
-      << "variable out index " << o.stem << "\n\n"
-      << "units lj\natom_style sphere\natom_modify map array\ndimension 3\n"
-      << "boundary p p m\n"
-      << "comm_modify vel yes\n"  // granular pair styles need ghost velocities (pair_gran doc)
-      << "read_data " << o.stem << ".data\n"
-      << "include " << o.stem << ".mass\n"
-      << "group flowing type 1\ngroup base type 2\n"
-      << "timestep " << num(p.dt) << "\n"
-      // The engine's rule: rebuild when a grain has moved more than skin/2; base-base pairs never exist.
-      << "neighbor " << num(p.skin) << " bin\n"
-      << "neigh_modify delay 0 every 1 check yes exclude group base base\n"
-      << "pair_style " << (hertz ? "gran/hertz/history " : "gran/hooke/history ") << num(c.kn) << " " << num(c.kt)
-      << " " << num(c.gamma_n) << " " << num(c.gamma_t) << " " << num(mu) << " " << (c.gamma_t > 0 ? 1 : 0) << "\n"
-      << "pair_coeff * *\n"
-      << "fix integrate flowing nve/sphere\n"
-      << "fix gravity flowing gravity " << num(p.gravity) << " chute " << num(theta) << "\n"
-      // store/force runs before freeze (fixes act in the order defined), so it keeps the contact
-      // forces on the base grains that fix freeze then zeroes.
-      << "fix base_force base store/force\n";
-  if (p.frozen_base) out << "fix freeze base freeze\n";  // m_eff = m_flowing for base contacts (pair_gran doc)
-  if (moving) {
-    const double period = 1.0 / (motion.omega / (2 * std::numbers::pi));
-    if (phase_zero) {
-      out << "fix base_motion base move wiggle 0.0 0.0 " << num(motion.amplitude) << " " << num(period)
-          << " units box\n";
-    } else {
-      // z_b = A sin(omega t), t = (step0 + step) dt, on the rest positions the data file holds.
-      const std::string t = "((" + std::to_string(step) + "+step)*dt)";
-      out << "variable base_zero equal 0.0\n"
-          << "variable base_z equal \"" << num(motion.amplitude) << "*sin(" << num(motion.omega) << "*" << t << ")\"\n"
-          << "variable base_vz equal \"" << num(motion.amplitude) << "*" << num(motion.omega) << "*cos("
-          << num(motion.omega) << "*" << t << ")\"\n"
-          << "fix base_motion base move variable v_base_zero v_base_zero v_base_z v_base_zero v_base_zero v_base_vz\n"
-          << "displace_atoms base move 0.0 0.0 " << num(motion.offset(t0)) << " units box\n";
+  const ScriptContext ctx{g, p, step, header, phase_zero};
+  write_script(Dialect::lammps, ctx, files.input, o);
+  if (o.liggghts) {
+    files.liggghts_skipped = liggghts_cannot_express(p);
+    if (files.liggghts_skipped.empty()) {
+      files.liggghts_input = (std::filesystem::path(dir) / (o.stem + "_liggghts.in")).string();
+      write_script(Dialect::liggghts, ctx, files.liggghts_input, o);
     }
   }
-  out << "\n# Output: every ${series_every} steps into ${out}.series, averages over the flowing grains (number\n"
-      << "# averages, as the paper's mean v_x(t)): v_x, translational and rotational kinetic energy\n"
-      << "# (m_d g d), height z (d). The full state every ${dump_every} steps into ${out}.dump.\n"
-      << "compute vx flowing reduce ave vx\n"
-      << "variable ke_atom atom 0.5*mass*(vx*vx+vy*vy+vz*vz)\n"
-      << "compute ke flowing reduce ave v_ke_atom\n"
-      << "compute erot_atom flowing erotate/sphere/atom\n"
-      << "compute erot flowing reduce ave c_erot_atom\n"
-      << "compute zmean flowing reduce ave z\n"
-      << "fix series flowing ave/time ${series_every} 1 ${series_every} c_vx c_ke c_erot c_zmean file ${out}.series"
-      << " format \" %.17g\"\n"
-      // dump_every 0: every ${steps} steps (the first and the last), or every step for a zero-step run.
-      << "variable dump_n equal \"(v_dump_every>0)*v_dump_every + (v_dump_every<=0)*((v_steps>0)*v_steps + (v_steps<=0))\"\n"
-      << "dump state all custom $(v_dump_n) ${out}.dump id type x y z vx vy vz omegax omegay omegaz fx fy fz "
-      << "tqx tqy tqz f_base_force[1] f_base_force[2] f_base_force[3]\n"
-      << "dump_modify state sort id format float %.17g\n"
-      << "thermo_style custom step time c_vx\nthermo 10000\n"
-      << "run ${steps}\n";
-  check_written(out, files.input);
   return files;
 }
 

@@ -10,6 +10,10 @@
 //   <stem>.mass   `set atom ID mass m` for every grain: the engine's masses bit for bit (read_data
 //                 would recompute them from a density in another floating-point order).
 //   <stem>.in     the input script; `lmp -in <stem>.in -var steps N` runs N steps.
+//   <stem>_liggghts.in  the same run in LIGGGHTS 3.8's dialect (pair gran model hooke/stiffness,
+//                 material constants through fix property/global), reading the same <stem>.data and
+//                 <stem>.mass: `liggghts -in <stem>_liggghts.in -var steps N`. The second peer of the
+//                 peer bench; its tangential law is not exactly LAMMPS's (tests/lammps/README.md).
 // What it cannot receive: the tangential springs of the open contacts. LAMMPS keeps them only in
 // binary restart files, never in data files (pair_gran doc, "Restrictions"), so LAMMPS starts with
 // every spring at zero. To continue in the engine from the same state, start a fresh Simulation
@@ -28,11 +32,17 @@ struct LammpsExportOptions {
   std::int64_t dump_every = 0;      // default of ${dump_every}: 0 dumps the first and last step only
   std::int64_t series_every = 100;  // default of ${series_every}: steps between rows of <stem>.series
   std::string source;               // where the state came from, for the files' headers
+  bool liggghts = true;             // also write <stem>_liggghts.in, where LIGGGHTS can express the physics
 };
 
 struct LammpsFiles {
   std::string data, mass, input;
+  std::string liggghts_input;    // empty when not written
+  std::string liggghts_skipped;  // why not, when LIGGGHTS cannot express the physics
 };
+
+// Empty when LIGGGHTS 3.8 can run the same contact law as the LAMMPS script; otherwise why not.
+std::string liggghts_cannot_express(const Physics& physics);
 
 // Writes the three files for the state `g` at engine step `step` (the base phase is omega step dt).
 // The LAMMPS clock is reset to `step`, so dump step numbers equal the engine's.

@@ -47,3 +47,11 @@ gtest_discover_tests(lammps_steady_tests TEST_PREFIX "lammps."
 # `make validate`: the long comparison at the paper's dt (not part of ctest).
 add_executable(lammps_validate validate.cpp)
 target_link_libraries(lammps_validate PRIVATE lammps_harness)
+
+# LIGGGHTS 3.8, the peer bench's second peer, on the exporter's LIGGGHTS script (README.md,
+# "LIGGGHTS"): under a minute; skipped loudly when no `liggghts` exists.
+add_executable(liggghts_tests liggghts_test.cpp)
+target_link_libraries(liggghts_tests PRIVATE lammps_harness GTest::gtest_main)
+gtest_discover_tests(liggghts_tests TEST_PREFIX "lammps."
+                     PROPERTIES LABELS lammps FIXTURES_REQUIRED lammps_spinup TIMEOUT 300
+                     DISCOVERY_TIMEOUT 60)

@@ -10,26 +10,40 @@
 
 namespace vibrochute::lammps_test {
 
-std::string find_lmp() {
-  if (const char* env = std::getenv("VIBROCHUTE_LMP"); env && *env) return std::filesystem::exists(env) ? env : "";
+namespace {
+
+// $<env> if set (empty when that file does not exist), else the first `name` on PATH.
+std::string find_binary(const char* env_name, const char* name) {
+  if (const char* env = std::getenv(env_name); env && *env) return std::filesystem::exists(env) ? env : "";
   const char* path = std::getenv("PATH");
   std::stringstream dirs(path ? path : "/usr/bin:/usr/local/bin");
   std::string d;
   while (std::getline(dirs, d, ':')) {
-    const auto candidate = std::filesystem::path(d.empty() ? "." : d) / "lmp";
+    const auto candidate = std::filesystem::path(d.empty() ? "." : d) / name;
     std::error_code ec;
     if (std::filesystem::is_regular_file(candidate, ec)) return candidate.string();
   }
   return "";
 }
 
-void run_lmp(const std::string& lmp, const std::string& dir, const std::string& stem,
-             const std::vector<std::pair<std::string, std::string>>& vars) {
-  std::string cmd = "cd '" + dir + "' && OMP_NUM_THREADS=1 '" + lmp + "' -in " + stem + ".in -log " + stem +
-                    ".log -screen none -nocite";
+}  // namespace
+
+std::string find_lmp() { return find_binary("VIBROCHUTE_LMP", "lmp"); }
+std::string find_liggghts() { return find_binary("VIBROCHUTE_LIGGGHTS", "liggghts"); }
+
+void run_script(const std::string& binary, const std::string& dir, const std::string& script, const std::string& log,
+                const std::vector<std::pair<std::string, std::string>>& vars) {
+  std::string cmd = "cd '" + dir + "' && OMP_NUM_THREADS=1 '" + binary + "' -in " + script + " -log " + log +
+                    " -screen none -nocite";
   for (const auto& [k, v] : vars) cmd += " -var " + k + " " + v;
   const int rc = std::system(cmd.c_str());
-  if (rc != 0) throw std::runtime_error("lmp failed (" + std::to_string(rc) + "): " + cmd + "; see " + dir + "/" + stem + ".log");
+  if (rc != 0)
+    throw std::runtime_error(binary + " failed (" + std::to_string(rc) + "): " + cmd + "; see " + dir + "/" + log);
+}
+
+void run_lmp(const std::string& lmp, const std::string& dir, const std::string& stem,
+             const std::vector<std::pair<std::string, std::string>>& vars) {
+  run_script(lmp, dir, stem + ".in", stem + ".log", vars);
 }
 
 std::map<std::int64_t, Frame> read_dump(const std::string& path) {

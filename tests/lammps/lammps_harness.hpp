@@ -14,10 +14,15 @@ namespace vibrochute::lammps_test {
 
 // Path of the LAMMPS binary: $VIBROCHUTE_LMP if set, else `lmp` on PATH; empty when absent.
 std::string find_lmp();
+// Path of the LIGGGHTS binary: $VIBROCHUTE_LIGGGHTS if set, else `liggghts` on PATH; empty when absent.
+std::string find_liggghts();
 
 // Runs `lmp -in <stem>.in -var k v ...` in `dir`, log in <dir>/<stem>.log; throws on failure.
 void run_lmp(const std::string& lmp, const std::string& dir, const std::string& stem,
              const std::vector<std::pair<std::string, std::string>>& vars);
+// The same for any LAMMPS-family binary and script: `binary -in <script>`, log in <dir>/<log>.
+void run_script(const std::string& binary, const std::string& dir, const std::string& script, const std::string& log,
+                const std::vector<std::pair<std::string, std::string>>& vars);
 
 struct GrainRow {
   std::int64_t id = 0;  // LAMMPS ID
