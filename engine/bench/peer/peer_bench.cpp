@@ -1,6 +1,6 @@
-// `vibrochute_peer_bench` (make bench): the engine against LAMMPS on
-// the identical state of the paper's scene, in alternation in one job, one thread each; the
-// engine's own breakdown, a roofline estimate, and memory. Prints ratios, not lone times.
+// `vibrochute_peer_bench` (make bench): the engine against LAMMPS and LIGGGHTS on the identical
+// state of the paper's scene, in alternation in one job, one thread each; the engine's own
+// breakdown, a roofline estimate, and memory. Prints ratios, not lone times.
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -53,12 +53,16 @@ double current_rss_mib() {
   return static_cast<double>(pages_resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
 }
 
+// A LAMMPS-family peer: its binary and the exported script it runs (io/lammps_export.hpp), which
+// reads the shared <stem>.data and <stem>.mass.
 struct Peer {
-  std::string name, binary;
+  std::string name, binary, script;
 };
 
-// One run of a LAMMPS-family binary on the exported script; returns its "Loop time" in seconds and
-// its own timing breakdown (section -> % of total).
+// One run of a LAMMPS-family binary on its exported script; returns its "Loop time" in seconds and
+// its own timing breakdown (section -> % of total). LAMMPS prints a table ("Pair | min | avg | max |
+// %varavg | %total"), LIGGGHTS 3.8 one line per section ("Pair  time (%) = 1.85 (74.9)", Modify
+// counted in Other).
 struct PeerTiming {
   double loop_seconds = 0;
   std::map<std::string, double> percent;
@@ -66,7 +70,7 @@ struct PeerTiming {
 
 PeerTiming run_peer(const Peer& peer, const std::string& dir, const std::string& stem, std::int64_t steps) {
   const std::string log = stem + "." + peer.name + ".log";
-  const std::string cmd = "cd '" + dir + "' && '" + peer.binary + "' -in " + stem + ".in -var steps " +
+  const std::string cmd = "cd '" + dir + "' && OMP_NUM_THREADS=1 '" + peer.binary + "' -in " + peer.script + " -var steps " +
                           std::to_string(steps) + " -var dump_every 0 -var series_every " + std::to_string(steps) +
                           " -var out " + stem + "_" + peer.name + " -log " + log + " -screen none > /dev/null 2>&1";
   if (std::system(cmd.c_str()) != 0) throw std::runtime_error(peer.name + " failed: see " + dir + "/" + log);
@@ -74,11 +78,13 @@ PeerTiming run_peer(const Peer& peer, const std::string& dir, const std::string&
   PeerTiming t;
   const std::regex loop(R"(Loop time of ([0-9.eE+-]+) on 1 procs for ([0-9]+) steps)");
   const std::regex row(R"(^(Pair|Neigh|Comm|Output|Modify|Other)\s*\|.*\|\s*([0-9.]+)\s*$)");
+  const std::regex liggghts_row(R"(^(Pair|Neigh|Comm|Outpt|Other)\s+time \(%\) = \S+ \(([0-9.eE+-]+)\)\s*$)");
   std::string line;
   std::smatch m;
   while (std::getline(in, line)) {
     if (std::regex_search(line, m, loop)) t.loop_seconds = std::stod(m[1]);
     if (std::regex_search(line, m, row)) t.percent[m[1]] = std::stod(m[2]);
+    if (std::regex_search(line, m, liggghts_row)) t.percent[m[1] == "Outpt" ? "Output" : std::string(m[1])] = std::stod(m[2]);
   }
   if (t.loop_seconds <= 0) throw std::runtime_error(peer.name + ": no loop time in " + dir + "/" + log);
   return t;
@@ -222,28 +228,32 @@ struct SceneCase {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"vibrochute against LAMMPS on the identical state of the paper's scene, "
+  CLI::App app{"vibrochute against LAMMPS and LIGGGHTS on the identical state of the paper's scene, "
                "in alternation, one thread each; the engine's breakdown, a roofline estimate, memory"};
   std::int64_t steps = 20000, long_steps = 1000000;
   int reps = 3;
   double settle = 20;
   std::string dir = "build/bench/peer", source = VIBROCHUTE_SOURCE_DIR;
-  std::string lmp = "lmp";
+  std::string lmp = "lmp", liggghts = "liggghts";
   app.add_option("--steps", steps, "time steps per timed run of each engine")->capture_default_str();
   app.add_option("--reps", reps, "alternating repetitions per scene")->capture_default_str();
   app.add_option("--settle", settle, "time units of flow before the state is taken (cached)")->capture_default_str();
   app.add_option("--long-steps", long_steps, "steps of the memory-growth run (0: skip)")->capture_default_str();
   app.add_option("--dir", dir, "work directory (states and peer logs)")->capture_default_str();
   app.add_option("--lmp", lmp, "LAMMPS binary ('' to skip)")->capture_default_str();
+  app.add_option("--liggghts", liggghts, "LIGGGHTS binary ('' to skip)")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   auto on_path = [](const std::string& b) {
     return !b.empty() && std::system(("command -v '" + b + "' > /dev/null 2>&1").c_str()) == 0;
   };
   std::vector<Peer> peers;
-  if (on_path(lmp)) peers.push_back({"lammps", lmp});
+  if (on_path(lmp)) peers.push_back({"lammps", lmp, "state.in"});
   else std::printf("LAMMPS (%s) not found: skipped\n", lmp.c_str());
-  // LIGGGHTS reads another input dialect (pair gran model hooke/stiffness): not compared yet.
+  // LIGGGHTS 3.8: its own dialect of the same run (pair gran model hooke/stiffness), the same data
+  // files; the same physics up to two small tangential departures (tests/lammps/README.md).
+  if (on_path(liggghts)) peers.push_back({"liggghts", liggghts, "state_liggghts.in"});
+  else std::printf("LIGGGHTS (%s) not found: skipped\n", liggghts.c_str());
 
   const std::vector<SceneCase> cases = {
       {"fixed", {"gravity.angle=26"}},
@@ -270,12 +280,21 @@ int main(int argc, char** argv) {
       export_lammps(scene, req);
       fs::rename(state + ".partial", state);
     }
-    // Both engines start from the exported state with every spring at zero (data files hold none).
+    // Every engine starts from the exported state with every spring at zero (data files hold none).
     const Simulation start = [&] {
       Simulation s = state_from_run_file(scene, state);
       s.setup();
       return s;
     }();
+    // The peers' files, rewritten from the cached state each time: a cache made before a peer's
+    // dialect existed gets it too (the round trip state file -> Simulation is exact).
+    {
+      LammpsExportOptions o;
+      o.source = state;
+      const LammpsFiles files = write_lammps_export(start.grains(), start.physics(), start.steps(), sdir, o);
+      if (files.liggghts_input.empty() && std::erase_if(peers, [](const Peer& p) { return p.name == "liggghts"; }))
+        std::printf("[%s] no LIGGGHTS script (%s): LIGGGHTS skipped\n", sc.name.c_str(), files.liggghts_skipped.c_str());
+    }
     const double grains = static_cast<double>(start.grains().size());
     std::map<std::string, std::vector<double>> ns;  // engine -> ns per particle-step, per rep
     std::map<std::string, PeerTiming> last;
