@@ -106,7 +106,8 @@ void write_script(Dialect dialect, const ScriptContext& x, const std::string& pa
     out << liggghts_property("kn", c.kn) << liggghts_property("kt", c.kt) << liggghts_property("gamman", c.gamma_n)
         << liggghts_property("gammat", c.gamma_t) << liggghts_property("coefficientFriction", mu)
         << "pair_style gran model " << (hertz ? "hertz/stiffness" : "hooke/stiffness")
-        << " tangential history tangential_damping off absolute_damping off limitForce off\n";
+        << " tangential history tangential_damping off" << (hertz ? "" : " absolute_damping off")  // hertz: m_eff always
+        << " limitForce off\n";
   } else {
     out << "pair_style " << (hertz ? "gran/hertz/history " : "gran/hooke/history ") << num(c.kn) << " " << num(c.kt)
         << " " << num(c.gamma_n) << " " << num(c.gamma_t) << " " << num(mu) << " " << (c.gamma_t > 0 ? 1 : 0) << "\n";
