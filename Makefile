@@ -5,7 +5,7 @@ JOBS ?= $(shell nproc)
 BIN := build/$(PRESET)/vibrochute
 
 DEB_PACKAGES := cmake g++ make git pkg-config libeigen3-dev libhdf5-dev hdf5-tools libtomlplusplus-dev \
-  libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3-h5py python3-numpy lammps \
+  libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3-h5py python3-numpy lammps liggghts \
   slurm-wlm munge
 
 FIDELITY ?= quick
