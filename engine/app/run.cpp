@@ -218,8 +218,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     observe();
   }
 
-  const GuardLimits limits{scene.guard.max_overlap, scene.guard.max_speed, scene.guard.max_height,
-                           scene.guard.min_height};
+  Guards guards(guard_limits(scene));
   Grains last_good = sim.grains();
   std::int64_t last_good_step = sim.steps();
   ScopedStopSignals signals;
@@ -235,7 +234,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     throw GuardError(breach.message() + "; the states before and at the breach are in " + path);
   };
   // The starting state is checked too: an overlapping initial pair stops the run at its step 0.
-  if (auto breach = check_guards(sim, limits)) stop_on(*breach);
+  if (auto breach = guards.check(sim)) stop_on(*breach);
   while (sim.steps() < total && !sampler.finished()) {
     try {
       sim.step();
@@ -244,7 +243,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     }
     observe();
     if (sim.steps() % scene.guard.check_interval == 0) {
-      if (auto breach = check_guards(sim, limits)) stop_on(*breach);
+      if (auto breach = guards.check(sim)) stop_on(*breach);
       last_good = sim.grains();
       last_good_step = sim.steps();
     }

@@ -73,6 +73,12 @@ std::vector<Field> fields(Scene& s) {
       {"guard.max_speed", &s.guard.max_speed, "stop when a grain is faster than this (sqrt(g d))"},
       {"guard.max_height", &s.guard.max_height, "stop when a grain rises above this (d)"},
       {"guard.min_height", &s.guard.min_height, "stop when a flowing grain sinks below this (d)"},
+      {"guard.max_energy_error", &s.guard.max_energy_error,
+       "energy ledger on: stop when |ledger residual| exceeds this fraction of the ledger's scale (dissipated + "
+       "held + the layer's weight x d); 7e-5 at the paper's dt, 1.5 % at the stability bound"},
+      {"guard.max_energy_jump", &s.guard.max_energy_jump,
+       "stop when the flowing grains' kinetic energy rises by more than this between two checks (m_d g d per "
+       "flowing grain); the paper's hardest vibrated cases reach 2.2"},
       {"guard.check_interval", &s.guard.check_interval, "steps between guard checks"},
       {"sampling.snapshots", &s.sampling.snapshots, "snapshots averaged at steady state (paper: 4000)"},
       {"sampling.interval_steps", &s.sampling.interval_steps, "fixed base: steps between snapshots (paper: 500)"},
@@ -319,6 +325,8 @@ void validate(const Scene& s, const std::string& file) {
   require(s.guard.max_overlap > 0, file, "guard.max_overlap", "must be > 0");
   require(s.guard.max_speed > 0, file, "guard.max_speed", "must be > 0");
   require(s.guard.max_height > s.guard.min_height, file, "guard.max_height", "must exceed guard.min_height");
+  require(s.guard.max_energy_error > 0, file, "guard.max_energy_error", "must be > 0");
+  require(s.guard.max_energy_jump > 0, file, "guard.max_energy_jump", "must be > 0");
   require(s.guard.check_interval >= 1, file, "guard.check_interval", "must be >= 1");
   require(one_of(s.run.progress, {"auto", "on", "off", "lines"}), file, "run.progress", "must be auto, on, off or lines");
   require(s.sampling.snapshots >= 1, file, "sampling.snapshots", "must be >= 1");

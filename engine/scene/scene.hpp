@@ -90,6 +90,8 @@ struct Scene {
     double max_speed = 200.0;     // sqrt(g d)
     double max_height = 1.0e4;    // d
     double min_height = -2.0;     // d: a flowing centre below has fallen through the base
+    double max_energy_error = 0.1;  // ledger on: |residual| / scale (measured 7e-5 at the paper's dt)
+    double max_energy_jump = 20.0;  // m_d g d per flowing grain: kinetic energy rise between two checks
     std::int64_t check_interval = 100;  // steps between checks
   } guard;
 

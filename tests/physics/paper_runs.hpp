@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -48,32 +49,39 @@ struct PaperRun {
   double time = 0;
 };
 
+struct PaperRunOptions {
+  bool ledger = true;                          // `vibrochute run --no-ledger`: false
+  std::optional<GuardLimits> limits;           // the scene's when empty
+  std::function<void(Simulation&)> after_step;  // a planted fault, called after every step
+};
+
 // Runs `scene` (its base, its loose grains) at time step dt for `duration`, checking the guards every
 // guard.check_interval steps (stopping at the first breach) and the ledger at every time-series row
 // (run.timeseries_interval) of the run file; the overlap is read at every step.
-inline PaperRun run_paper_scene(const Scene& scene, double dt, double duration) {
+inline PaperRun run_paper_scene(const Scene& scene, double dt, double duration, const PaperRunOptions& options = {}) {
   const BumpyBase base = paper_base(scene);
   Physics physics = physics_from_scene(scene);
   physics.dt = dt;
-  physics.ledger = true;
+  physics.ledger = options.ledger;
   Simulation sim(make_initial_grains(scene, base), physics);
   sim.setup();
-  const GuardLimits limits{scene.guard.max_overlap, scene.guard.max_speed, scene.guard.max_height,
-                           scene.guard.min_height};
+  Guards guards(options.limits ? *options.limits : guard_limits(scene));  // the energy and kinetic ones too
   PaperRun r;
+  r.breach = guards.check(sim);  // the starting state too, as `vibrochute run` checks it
   const auto total = static_cast<std::int64_t>(std::llround(duration / dt));
   const auto row_every = std::max<std::int64_t>(1, std::llround(scene.run.timeseries_interval / dt));
-  while (sim.steps() < total) {
+  while (!r.breach && sim.steps() < total) {
     try {
       sim.step();
     } catch (const std::exception& e) {
       r.breach = step_failure(sim, e);
       break;
     }
+    if (options.after_step) options.after_step(sim);
     r.max_overlap = std::max(r.max_overlap, sim.stats().max_overlap);
     if (sim.steps() % scene.guard.check_interval == 0 || sim.steps() == total)
-      if ((r.breach = check_guards(sim, limits))) break;
-    if (sim.steps() % row_every == 0 || sim.steps() == total) {
+      if ((r.breach = guards.check(sim))) break;
+    if (options.ledger && (sim.steps() % row_every == 0 || sim.steps() == total)) {
       const LedgerBalance b = sim.ledger_balance();
       if (!(std::abs(b.relative_residual()) <= r.worst_relative_residual)) {  // NaN counts as worse
         r.worst_relative_residual = std::abs(b.relative_residual());
@@ -81,7 +89,7 @@ inline PaperRun run_paper_scene(const Scene& scene, double dt, double duration) 
       }
     }
   }
-  r.balance = sim.ledger_balance();
+  if (options.ledger) r.balance = sim.ledger_balance();
   r.steps = sim.steps();
   r.time = sim.time();
   return r;

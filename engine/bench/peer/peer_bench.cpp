@@ -140,8 +140,7 @@ Breakdown breakdown(const Simulation& start, const Scene& scene, std::int64_t st
     ProfileSamples samples;
     samples.bins = DepthBins(0.0, scene.sampling.bin_width, scene.sampling.z_top);
     samples.area = scene.box.length * scene.box.width;
-    const GuardLimits limits{scene.guard.max_overlap, scene.guard.max_speed, scene.guard.max_height,
-                             scene.guard.min_height};
+    Guards guards(guard_limits(scene));
     const int n = 200;
     const auto t0 = Clock::now();
     for (int k = 0; k < n; ++k) series.record(s.time(), s.grains(), s.stats(), 0.0, 0);
@@ -152,7 +151,7 @@ Breakdown breakdown(const Simulation& start, const Scene& scene, std::int64_t st
     const auto t2 = Clock::now();
     Grains last_good;
     for (int k = 0; k < n; ++k) {
-      benchmark_keep(check_guards(s, limits).has_value());
+      benchmark_keep(guards.check(s).has_value());
       last_good = s.grains();
     }
     const double guard = seconds_since(t2) / n;
