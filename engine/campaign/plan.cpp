@@ -20,9 +20,9 @@ std::string hash_hex(const std::string& text) {
 }
 
 std::string case_id(const Scene& scene) {
-  Scene s = scene;
-  s.run.progress = "auto";  // how a run reports itself is not part of what it computes
-  return hash_hex(std::string(kPhysicsVersion) + "\n" + to_toml(s));
+  // Neither the guards (they only stop a run) nor how a run reports itself are part of what it
+  // computes: identity_toml leaves them out, so new guard keys or thresholds rerun nothing.
+  return hash_hex(std::string(kPhysicsVersion) + "\n" + identity_toml(scene));
 }
 
 Scene base_scene(const Scene& scene) {
@@ -73,7 +73,7 @@ Plan make_plan(const std::string& manifest_path, const std::string& tiers_path, 
     ResolvedCase rc;
     rc.spec = spec;
     const Scene b = base_scene(scene);
-    rc.base_id = hash_hex(std::string(kPhysicsVersion) + "\n" + to_toml(b));
+    rc.base_id = hash_hex(std::string(kPhysicsVersion) + "\n" + identity_toml(b));  // as case_id
     plan.bases.emplace(rc.base_id, b);
     scene.base.file = root + "/bases/" + rc.base_id + ".h5";
     rc.scene = scene;

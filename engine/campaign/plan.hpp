@@ -32,7 +32,7 @@ struct Plan {
 
 // 64-bit FNV-1a of the text, as 16 hex digits.
 std::string hash_hex(const std::string& text);
-// The identity of a resolved scene.
+// The identity of a resolved scene: the hash of identity_toml (no [guard] keys, no run.progress).
 std::string case_id(const Scene& scene);
 // The scene that builds a case's base: only the keys the pour depends on.
 Scene base_scene(const Scene& scene);

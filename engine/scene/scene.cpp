@@ -240,11 +240,13 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   return parse_impl(ss.str(), path, overrides);
 }
 
-std::string to_toml(const Scene& scene) {
+namespace {
+std::string toml_text(const Scene& scene, bool identity_only) {
   Scene copy = scene;
   std::ostringstream out;
   std::string section;
   for (const auto& f : fields(copy)) {
+    if (identity_only && (f.key.rfind("guard.", 0) == 0 || f.key == "run.progress")) continue;
     const auto dot = f.key.rfind('.');
     const std::string sec = dot == std::string::npos ? "" : f.key.substr(0, dot);
     const std::string name = dot == std::string::npos ? f.key : f.key.substr(dot + 1);
@@ -256,6 +258,11 @@ std::string to_toml(const Scene& scene) {
   }
   return out.str();
 }
+}  // namespace
+
+std::string to_toml(const Scene& scene) { return toml_text(scene, false); }
+
+std::string identity_toml(const Scene& scene) { return toml_text(scene, true); }
 
 std::string describe_keys() {
   Scene defaults;

@@ -104,8 +104,12 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
 // Parses scene text (file is used in messages only).
 Scene parse_scene(const std::string& text, const std::string& file,
                   const std::vector<std::string>& overrides = {});
-// The fully resolved scene as TOML text: the run's identity and its provenance.
+// The fully resolved scene as TOML text: the run's provenance (and its checkpoint's match).
 std::string to_toml(const Scene& scene);
+// to_toml without the keys that never change a trajectory: the [guard] section (guards only stop a
+// run) and run.progress (how a run reports itself). A campaign case's identity (campaign/plan.hpp):
+// a guard key added or a threshold changed reruns no finished case.
+std::string identity_toml(const Scene& scene);
 // Every key with its type, default and meaning, for `vibrochute keys`.
 std::string describe_keys();
 // Checks ranges and consistency; throws SceneError naming the key.

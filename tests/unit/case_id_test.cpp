@@ -1,0 +1,52 @@
+// A campaign case's identity (campaign/plan.hpp): what changes a trajectory changes it; the guards
+// (they only stop a run) and how a run reports itself do not, so a new guard key or a changed
+// threshold reruns no finished case.
+#include <gtest/gtest.h>
+
+#include "campaign/plan.hpp"
+
+using namespace vibrochute;
+
+namespace {
+Scene paper(const std::vector<std::string>& sets = {}) {
+  return load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml", sets);
+}
+}  // namespace
+
+TEST(CaseId, GuardKeysAndProgressAreNotPartOfIt) {
+  const std::string id = case_id(paper());
+  for (const char* set : {"guard.max_overlap=0.3", "guard.max_speed=50", "guard.max_height=100", "guard.min_height=-1",
+                          "guard.max_energy_error=0.5", "guard.max_energy_jump=100", "guard.check_interval=7",
+                          "run.progress=off"})
+    EXPECT_EQ(case_id(paper({set})), id) << set;
+  EXPECT_EQ(case_id(paper({"guard.max_energy_error=1e-3", "guard.max_energy_jump=1", "guard.check_interval=1000"})),
+            id);
+  // Left out, not reset to defaults: a guard key added later cannot change the text either.
+  const std::string text = identity_toml(paper());
+  EXPECT_EQ(text.find("[guard]"), std::string::npos) << text;
+  EXPECT_EQ(text.find("max_energy"), std::string::npos) << text;
+  EXPECT_EQ(text.find("progress"), std::string::npos) << text;
+  EXPECT_NE(to_toml(paper()).find("[guard]"), std::string::npos) << "the provenance keeps them";
+}
+
+TEST(CaseId, WhatChangesATrajectoryChangesIt) {
+  const std::string id = case_id(paper());
+  for (const char* set : {"run.dt=4e-5", "run.duration=400", "gravity.angle=23", "vibration.amplitude=0.1",
+                          "contact.kn=1e5", "seed=2", "base.file=runs/bases/x.h5", "sampling.snapshots=400",
+                          "run.skin=0.2"})
+    EXPECT_NE(case_id(paper({set})), id) << set;
+}
+
+TEST(CaseId, BaseIdentityIgnoresGuardsToo) {
+  // A case's id holds its base's path, runs/bases/<base id>.h5: the base id leaves the guards out too.
+  const Plan plan = make_plan(VIBROCHUTE_SOURCE_DIR "/tests/slurm/campaign.toml",
+                              VIBROCHUTE_SOURCE_DIR "/campaigns/tiers.toml", "smoke", "unused-root");
+  ASSERT_FALSE(plan.cases.empty());
+  for (const auto& c : plan.cases) {
+    const Scene b = base_scene(c.scene);
+    EXPECT_EQ(c.base_id, hash_hex(std::string(kPhysicsVersion) + "\n" + identity_toml(b)));
+    EXPECT_EQ(c.id, case_id(c.scene));
+  }
+  EXPECT_EQ(identity_toml(base_scene(paper())), identity_toml(base_scene(paper({"guard.max_overlap=0.3"}))));
+  EXPECT_NE(identity_toml(base_scene(paper())), identity_toml(base_scene(paper({"base.seed=2"}))));
+}
