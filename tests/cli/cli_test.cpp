@@ -1,14 +1,23 @@
 // The binary's behaviour on bad input: exit code and a message naming file, key and reason.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sys/wait.h>
+#include <thread>
 
 #include "io/base_file.hpp"
+#include "io/hdf5_file.hpp"
 #include "scene/scene.hpp"
+
+extern char** environ;
 
 namespace {
 
@@ -133,4 +142,63 @@ TEST(Cli, OverlappingInitialPairStopsAtStepZero) {
   EXPECT_EQ(text, "a finished result");
   EXPECT_TRUE(std::filesystem::exists(out + ".breach.h5"));
   EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
+}
+
+// Planted fault: energy from nowhere. A run is killed after its first checkpoint; every flowing
+// grain of the checkpoint is kicked by 5 sqrt(g d) along x (12.5 m_d g d each, which no force
+// brought); the resumed run stops at the checkpoint's step on the energy guard with exit code 3,
+// names the books and the bound, and writes the breach file.
+TEST(Cli, PlantedEnergyFaultStopsOnTheEnergyGuard) {
+  namespace fs = std::filesystem;
+  const auto dir = fs::temp_directory_path() / ("vc_energy_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string out = (dir / "run.h5").string(), base = (dir / "base.h5").string();
+  ASSERT_EQ(run("base " + paper + " --set base.bed_count=150 --set run.progress=off --out " + base).code, 0);
+  const std::vector<std::string> args = {VIBROCHUTE_BINARY, "run", paper, "--set", "base.file=" + base, "--set",
+                                         "grains.count=200", "--set", "run.duration=50", "--set", "run.progress=off",
+                                         "--checkpoint-every", "0.05", "--out", out};
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ), 0);
+  const std::string checkpoint = out + ".checkpoint";
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!fs::exists(checkpoint) && std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  ASSERT_TRUE(fs::exists(checkpoint)) << "no checkpoint appeared";
+  ASSERT_FALSE(fs::exists(out)) << "the run finished before it could be killed: make it longer";
+  std::int64_t step = 0;
+  {
+    auto f = vibrochute::H5File::open_rw(checkpoint);
+    step = f.read_int_attr("/state", "step");
+    const auto n = static_cast<std::size_t>(f.read_int_attr("/state", "n_flowing"));
+    auto vx = f.read_doubles("/state/grains/vx");
+    for (std::size_t k = 0; k < n; ++k) vx[k] += 5.0;
+    f.remove("/state/grains/vx");
+    f.write("/state/grains/vx", vx, {vx.size()});
+  }
+  std::string command;
+  for (std::size_t k = 1; k < args.size(); ++k) command += " " + args[k];
+  const auto r = run(command);
+  EXPECT_EQ(r.code, 3) << r.output;
+  for (const std::string& w : {std::string("resuming"), "guard 'energy' tripped at step " + std::to_string(step) + " ",
+                              std::string("of their scale > guard.max_energy_error = 0.1"),
+                              std::string("m_d g d appeared from nowhere (W_gravity "), std::string("- D_friction "),
+                              std::string("has the most kinetic energy"), out + ".breach.h5"})
+    EXPECT_NE(r.output.find(w), std::string::npos) << "missing '" << w << "' in: " << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(out + ".partial"));
+  ASSERT_TRUE(fs::exists(out + ".breach.h5"));
+  const auto breach = vibrochute::H5File::open(out + ".breach.h5");
+  EXPECT_EQ(breach.read_string_attr("/", "breach").rfind("guard 'energy' tripped", 0), 0u);
+  EXPECT_EQ(breach.read_int_attr("/before", "step"), step);
+  const auto v = breach.read_doubles("/before/velocity");
+  EXPECT_EQ(breach.read_int_attr("/before", "n_flowing"), 200);
+  ASSERT_EQ(v.size(), 3 * breach.read_doubles("/before/radius").size());
+  EXPECT_GT(v[0], 4.0) << "the state before the breach holds the kick";
+  fs::remove_all(dir);
 }
