@@ -74,11 +74,12 @@ std::vector<Field> fields(Scene& s) {
       {"guard.max_height", &s.guard.max_height, "stop when a grain rises above this (d)"},
       {"guard.min_height", &s.guard.min_height, "stop when a flowing grain sinks below this (d)"},
       {"guard.max_energy_error", &s.guard.max_energy_error,
-       "energy ledger on: stop when |ledger residual| exceeds this fraction of the ledger's scale (dissipated + "
-       "held + the layer's weight x d); 7e-5 at the paper's dt, 1.5 % at the stability bound"},
+       "energy ledger on (`run` without --no-ledger): stop when |ledger residual| exceeds this fraction of its "
+       "scale (dissipated + held energy + the layer's weight x d); measured 7e-5 at the paper's dt, 1.5 % at the "
+       "stability bound, 21-27 % at 3x it"},
       {"guard.max_energy_jump", &s.guard.max_energy_jump,
        "stop when the flowing grains' kinetic energy rises by more than this between two checks (m_d g d per "
-       "flowing grain); the paper's hardest vibrated cases reach 2.2"},
+       "flowing grain); the base kicks of the paper's hardest cases reach 2.2 at the paper's dt"},
       {"guard.check_interval", &s.guard.check_interval, "steps between guard checks"},
       {"sampling.snapshots", &s.sampling.snapshots, "snapshots averaged at steady state (paper: 4000)"},
       {"sampling.interval_steps", &s.sampling.interval_steps, "fixed base: steps between snapshots (paper: 500)"},
