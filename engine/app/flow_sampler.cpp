@@ -71,7 +71,10 @@ void FlowSampler::event(const Simulation& sim, const TimeSeries& series) {
     check_mean_.push_back(last_.mean);
     check_drift_.push_back(last_.drift);
     check_slope_.push_back(last_.slope);
-    if (last_.state != FlowState::transient) {
+    // "wait": a stopping or accelerating verdict may be a slow relaxation; keep checking until the
+    // flow is steady or the bound is reached.
+    const bool waiting = last_.state != FlowState::steady && on_unsteady_ == "wait";
+    if (last_.state != FlowState::transient && !waiting) {
       verdict_ = flow_state_name(last_.state);
       verdict_time_ = sim.time();
       if (last_.state != FlowState::steady && on_unsteady_ == "stop") {

@@ -96,7 +96,8 @@ std::vector<Field> fields(Scene& s) {
       {"steady.accel_threshold", &s.steady.accel_threshold, "detect: accelerating when dv_x/dt stays above (g)"},
       {"steady.drift_tolerance", &s.steady.drift_tolerance, "detect: relative drift between halves still steady"},
       {"steady.on_unsteady", &s.steady.on_unsteady,
-       "stopping or accelerating verdict: sample (anyway, flagged) | stop (end the run)"},
+       "stopping or accelerating verdict: sample (anyway, flagged) | stop (end the run) | wait (for a steady "
+       "verdict until the bound)"},
   };
 }
 
@@ -350,8 +351,8 @@ void validate(const Scene& s, const std::string& file) {
   require(s.steady.stop_speed >= 0, file, "steady.stop_speed", "must be >= 0");
   require(s.steady.accel_threshold > 0, file, "steady.accel_threshold", "must be > 0");
   require(s.steady.drift_tolerance >= 0, file, "steady.drift_tolerance", "must be >= 0");
-  require(one_of(s.steady.on_unsteady, {"sample", "stop"}), file, "steady.on_unsteady",
-          "must be \"sample\" or \"stop\", got \"" + s.steady.on_unsteady + "\"");
+  require(one_of(s.steady.on_unsteady, {"sample", "stop", "wait"}), file, "steady.on_unsteady",
+          "must be \"sample\", \"stop\" or \"wait\", got \"" + s.steady.on_unsteady + "\"");
   if (s.vibrated() && s.steady.mode != "off") {
     require(s.sampling.snapshots % s.sampling.phases == 0, file, "sampling.snapshots",
             "must be a whole number of cycles: a multiple of sampling.phases");

@@ -82,7 +82,7 @@ struct Scene {
     double stop_speed = 0.01;             // detect: stopped below this mean speed, sqrt(g d)
     double accel_threshold = 0.01;        // detect: accelerating above this dv/dt, g
     double drift_tolerance = 0.01;        // detect: relative drift still called steady
-    std::string on_unsteady = "sample";   // stopping/accelerating verdict: sample anyway | stop the run
+    std::string on_unsteady = "sample";   // stopping/accelerating verdict: sample anyway | stop the run | wait (until steady or the bound)
   } steady;
 
   struct GuardSpec {              // observe/guards.hpp: a breach stops the run with a clear message

@@ -24,13 +24,14 @@ struct Outcome {
   std::size_t snapshots = 0;
 };
 
-Outcome run_at(double theta) {
+Outcome run_at(double theta, const std::string& on_unsteady = "stop", double duration = 400) {
   const std::string out =
       (std::filesystem::temp_directory_path() / ("vibrochute_steady_" + std::to_string(int(theta)) + ".h5")).string();
   const Scene s = load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml",
                              {"box.length=5", "box.width=5", "grains.count=250", "base.bed_count=150", "run.dt=8e-5",
-                              "run.duration=400", "sampling.snapshots=100", "sampling.interval_steps=100",
-                              "steady.on_unsteady=stop", "run.progress=off", "gravity.angle=" + std::to_string(theta)});
+                              "run.duration=" + std::to_string(duration), "sampling.snapshots=100",
+                              "sampling.interval_steps=100", "steady.on_unsteady=" + on_unsteady, "run.progress=off",
+                              "gravity.angle=" + std::to_string(theta)});
   const RunSummary sum = run_scene(s, RunOptions{out, "test"});
   auto f = H5File::open(out);
   Outcome o;
@@ -68,6 +69,15 @@ TEST(SteadyStateRuns, ThirtyTwoDegreesAccelerates) {
   const Outcome o = run_at(32);
   EXPECT_EQ(o.verdict, "accelerating");
   EXPECT_LT(o.verdict_time, 200.0);
+}
+
+TEST(SteadyStateRuns, WaitKeepsWaitingThroughAnAcceleratingFlowUntilTheBound) {
+  // The paper tier's setting: an accelerating verdict may be a slow relaxation, so it is not taken;
+  // above the flow range no steady state comes, and sampling starts at the bound (150 - 0.8).
+  const Outcome o = run_at(32, "wait", 150);
+  EXPECT_EQ(o.verdict, "bound");
+  EXPECT_NEAR(o.verdict_time, 149.2, 0.1);
+  EXPECT_EQ(o.snapshots, 100u);
 }
 
 TEST(SteadyStateRuns, BoundIsReportedAndTheSnapshotsStillFit) {
