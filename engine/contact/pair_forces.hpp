@@ -66,9 +66,10 @@ struct ContactWorkspace {
   // tests these instead of every candidate (a second-level Verlet list inside the first: the
   // neighbour list's skin keeps builds rare, this one keeps the per-step test short). Remade when
   // the pair list changes (generation) or a grain has moved too far; the result is the same bits.
-  double near_skin = 0.1;                   // d; 0 turns the near list off
+  double near_skin = 0.02;                  // d; 0 turns the near list off
   std::vector<std::uint32_t> near;
   std::vector<double> near_x0, near_y0, near_z0;
+  std::vector<std::uint8_t> near_touch;    // per near pair: 1 when in contact
   std::uint64_t near_generation = 0;
   std::size_t near_builds = 0;
   std::vector<std::uint32_t> was_touching;  // the pairs in contact at the previous call
@@ -257,8 +258,8 @@ void batch_law(ContactBatch& b, std::size_t m, const ContactParams& c, double dt
   }
 }
 
-// The selection pass: flags the candidates in contact (ws.touch & kTouchFlag; valid for every
-// candidate after a new pair list, else for those of the near list) and lists them in order
+// The selection pass: lists the candidates in contact in order (ws.touching); flags them in ws.touch
+// (& kTouchFlag) only when it tests every candidate (a new pair list or a stale near list)
 // (ws.touching); returns how many. Not a template: it depends on no law.
 inline constexpr std::uint8_t kTouchFlag = 2;
 std::size_t select_contacts(const Grains& g, const PairList& pl, ContactWorkspace& ws);
@@ -326,8 +327,12 @@ ContactStats add_pair_forces(Grains& g, PairList& pl, const ContactParams& c, do
   if constexpr (Tangential::has_force) {
     const std::uint8_t* touch = ws.touch.data();
     if (ws.generation == pl.generation) {
-      for (std::uint32_t p : ws.was_touching)
-        if (!(touch[p] & detail::kTouchFlag)) pl.hx[p] = pl.hy[p] = pl.hz[p] = 0.0;
+      // The pairs of the last call's contact list that are not in this one: both lists ascend.
+      std::size_t k = 0;
+      for (std::uint32_t p : ws.was_touching) {
+        while (k < m && touching[k] < p) ++k;
+        if (k == m || touching[k] != p) pl.hx[p] = pl.hy[p] = pl.hz[p] = 0.0;
+      }
     } else {
       for (std::size_t p = 0; p < n; ++p)
         if (!(touch[p] & detail::kTouchFlag)) pl.hx[p] = pl.hy[p] = pl.hz[p] = 0.0;

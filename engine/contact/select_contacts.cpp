@@ -79,32 +79,38 @@ std::size_t select_contacts(const Grains& g, const PairList& pl, ContactWorkspac
     }
     return compact(flags, words, kTouch, ws.touching.data());
   }
-  // The near list only: flags of the pairs in it are rewritten (the spring reset reads only those,
-  // since a pair in contact at the last call is in the near list), the rest keep stale values.
-  const double* __restrict x = g.x.data();
-  const double* __restrict y = g.y.data();
-  const double* __restrict z = g.z.data();
-  const double* __restrict rad = g.radius.data();
-  const std::uint32_t* __restrict pi = pl.i.data();
-  const std::uint32_t* __restrict pj = pl.j.data();
-  const double* __restrict sx = pl.sx.data();
-  const double* __restrict sy = pl.sy.data();
-  const std::uint32_t* __restrict near = ws.near.data();
-  std::uint32_t* __restrict touching = ws.touching.data();
+  // The near list only, in two vectorisable passes: contact flags per near pair, then their
+  // compaction. Flags of candidates are not rewritten here: the spring reset compares the contact
+  // lists of consecutive calls instead (pair_forces.hpp).
   const std::size_t k_end = ws.near.size();
-  std::size_t m = 0;
-  for (std::size_t k = 0; k < k_end; ++k) {
-    const std::uint32_t p = near[k], i = pi[p], j = pj[p];
-    const double dx = x[i] - x[j] + sx[p];
-    const double dy = y[i] - y[j] + sy[p];
-    const double dz = z[i] - z[j];
-    const double rsq = dx * dx + dy * dy + dz * dz;
-    const double radsum = rad[i] + rad[j];
-    const bool t = rsq < radsum * radsum;
-    flags[p] = t ? kTouch : 0;
-    touching[m] = p;  // branch-free compaction: kept when in contact
-    m += t;
+  const std::size_t near_words = (k_end + 7) / 8;
+  if (ws.near_touch.size() < near_words * 8) ws.near_touch.resize(near_words * 8);
+  {
+    const double* __restrict x = g.x.data();
+    const double* __restrict y = g.y.data();
+    const double* __restrict z = g.z.data();
+    const double* __restrict rad = g.radius.data();
+    const std::uint32_t* __restrict pi = pl.i.data();
+    const std::uint32_t* __restrict pj = pl.j.data();
+    const double* __restrict sx = pl.sx.data();
+    const double* __restrict sy = pl.sy.data();
+    const std::uint32_t* __restrict near = ws.near.data();
+    std::uint8_t* __restrict nt = ws.near_touch.data();
+    for (std::size_t k = 0; k < k_end; ++k) {
+      const std::uint32_t p = near[k], i = pi[p], j = pj[p];
+      const double dx = x[i] - x[j] + sx[p];
+      const double dy = y[i] - y[j] + sy[p];
+      const double dz = z[i] - z[j];
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      const double radsum = rad[i] + rad[j];
+      nt[k] = rsq < radsum * radsum ? 1 : 0;
+    }
+    std::fill(nt + k_end, nt + near_words * 8, std::uint8_t{0});
   }
+  const std::size_t m = compact(ws.near_touch.data(), near_words, 1, ws.touching.data());
+  std::uint32_t* __restrict touching = ws.touching.data();
+  const std::uint32_t* __restrict near = ws.near.data();
+  for (std::size_t k = 0; k < m; ++k) touching[k] = near[touching[k]];
   return m;
 }
 

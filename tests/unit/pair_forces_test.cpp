@@ -47,6 +47,7 @@ void expect_identical_over_steps(std::uint64_t seed, const ContactParams& c, std
   nl.build(g);
   PairList ref = nl.pairs(), ref_ledger = nl.pairs(), prod_ledger = nl.pairs();
   ContactWorkspace ws, ws_ledger, record;
+  ws.near_skin = ws_ledger.near_skin = 0.1;  // grains move ~0.017 a call: a wider near list than the default's
   Rng rng(seed + 100);
   for (int step = 0; step < 60; ++step) {
     Grains a = g, b = g, al = g, bl = g;
