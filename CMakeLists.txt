@@ -28,6 +28,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(Threads REQUIRED)
 
 # Version and git hash are regenerated at every build, so provenance never goes stale.
 set(VERSION_CPP ${CMAKE_BINARY_DIR}/generated/version.cpp)
@@ -44,7 +45,7 @@ add_library(vibrochute_engine STATIC ${ENGINE_SOURCES} ${VERSION_CPP})
 add_dependencies(vibrochute_engine vibrochute_version)
 target_include_directories(vibrochute_engine PUBLIC ${CMAKE_SOURCE_DIR}/engine)
 target_include_directories(vibrochute_engine SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(vibrochute_engine PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus ${HDF5_C_LIBRARIES})
+target_link_libraries(vibrochute_engine PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus ${HDF5_C_LIBRARIES} Threads::Threads)
 
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/engine/cli/*.cpp)
 add_executable(vibrochute ${CLI_SOURCES})

@@ -167,6 +167,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   Physics physics = physics_from_scene(scene);
   physics.ledger = options.ledger;  // the energy ledger (sim/energy_ledger.hpp): columns of /timeseries
   Simulation sim(std::move(grains), physics);
+  sim.set_threads(options.threads);
 
   const std::int64_t total = std::llround(scene.run.duration / scene.run.dt);
   const std::int64_t ts_every = steps_for(scene.run.timeseries_interval, scene.run.dt);

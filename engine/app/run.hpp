@@ -13,6 +13,7 @@ struct RunOptions {
   std::string label = "run";  // prefix of the progress line
   double checkpoint_seconds = 300;  // wall time between checkpoints (OUT.checkpoint); 0: none
   bool ledger = true;               // keep the energy ledger (sim/energy_ledger.hpp): /timeseries columns
+  int threads = 1;                  // cores for this case (Simulation::set_threads): the same bits for any count
 };
 
 // A guard tripped (observe/guards.hpp): the run stopped, OUT was not written.

@@ -25,8 +25,9 @@ void report(benchmark::State& state, const Simulation& sim) {
 
 // With `ledger`, the same state stepped with the energy ledger kept (sim/energy_ledger.hpp), as
 // `vibrochute run` steps it: BM_Step*Ledger / BM_Step* is the ledger's cost.
-void step_scene(benchmark::State& state, const std::vector<std::string>& sets, bool ledger = false) {
+void step_scene(benchmark::State& state, const std::vector<std::string>& sets, bool ledger = false, int threads = 1) {
   auto sim = bench::flowing_state(VIBROCHUTE_SOURCE_DIR, sets, 20.0, ledger);
+  sim->set_threads(threads);
   for (auto _ : state) sim->step();
   report(state, *sim);
 }
@@ -36,6 +37,25 @@ void BM_StepFixedLedger(benchmark::State& s) { step_scene(s, kFixed, true); }
 void BM_StepVibrated(benchmark::State& s) { step_scene(s, kVibrated); }
 void BM_StepVibratedLedger(benchmark::State& s) { step_scene(s, kVibrated, true); }
 void BM_StepFrictionless(benchmark::State& s) { step_scene(s, kFrictionless); }
+// One case on several threads (Simulation::set_threads): the argument is the thread count.
+void BM_StepFixedThreads(benchmark::State& s) { step_scene(s, kFixed, true, static_cast<int>(s.range(0))); }
+void BM_StepVibratedThreads(benchmark::State& s) { step_scene(s, kVibrated, true, static_cast<int>(s.range(0))); }
+
+// The fixed-base state stepped by a simulation that composes the fixed-base kernel, and by one
+// forced through the moving-base kernel (a base oscillating by 1e-12 d: the same physics to
+// round-off, every per-step cost of a vibrated base paid). Both restart from the same grains.
+void step_fixed_through(benchmark::State& state, bool moving_kernel) {
+  auto flowing = bench::flowing_state(VIBROCHUTE_SOURCE_DIR, kFixed);
+  Physics physics = flowing->physics();
+  if (moving_kernel) physics.motion = BaseMotion{1e-12, 2 * 3.141592653589793 * 5};
+  Simulation sim(flowing->grains(), physics);
+  sim.setup();
+  for (auto _ : state) sim.step();
+  report(state, sim);
+  state.SetLabel(sim.kernel_name());
+}
+void BM_StepFixedComposed(benchmark::State& s) { step_fixed_through(s, false); }
+void BM_StepFixedThroughMovingKernel(benchmark::State& s) { step_fixed_through(s, true); }
 
 // Force evaluation alone: the production loop against the reference (unoptimised) loop, and a
 // frictionless scene run through the friction kernel (what an engine without composition pays).
@@ -77,6 +97,10 @@ BENCHMARK(BM_StepFixedLedger)->Iterations(60000);
 BENCHMARK(BM_StepVibrated)->Iterations(60000);
 BENCHMARK(BM_StepVibratedLedger)->Iterations(60000);
 BENCHMARK(BM_StepFrictionless)->MinTime(2.0);
+BENCHMARK(BM_StepFixedComposed)->Iterations(60000);
+BENCHMARK(BM_StepFixedThroughMovingKernel)->Iterations(60000);
+BENCHMARK(BM_StepFixedThreads)->Arg(1)->Arg(2)->Iterations(40000)->UseRealTime();
+BENCHMARK(BM_StepVibratedThreads)->Arg(1)->Arg(2)->Iterations(40000)->UseRealTime();
 BENCHMARK(BM_SelectContacts)->MinTime(1.0);
 BENCHMARK(BM_ForcesProduction)->MinTime(1.0);
 BENCHMARK(BM_ForcesReference)->MinTime(1.0);

@@ -77,6 +77,12 @@ int main(int argc, char** argv) {
   bool no_ledger = false;
   run->add_flag("--no-ledger", no_ledger,
                 "do not keep the energy ledger (its /timeseries columns: 2-7 % of a step, make bench)");
+  int threads = 1;
+  run->add_option("--threads", threads,
+                  "cores for this one case; the trajectory is the same bit for bit for any count. Campaigns "
+                  "run one case per core, which is faster on a 2-core machine (README, Speed)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
   run->footer("Exit codes: 0 done, 1 runtime error, 2 bad input (file, key, reason), 3 a guard tripped "
               "(OUT.breach.h5 holds the states), 75 stopped by a signal after writing the checkpoint.");
 
@@ -135,6 +141,7 @@ int main(int argc, char** argv) {
       RunOptions options{out, joined(argc, argv)};
       options.checkpoint_seconds = checkpoint_every;
       options.ledger = !no_ledger;
+      options.threads = threads;
       const auto sum = run_scene(scene, options);
       std::fprintf(stderr, "wrote %s: %zu flowing + %zu base grains, %lld steps, %.3g particle-steps/s (%s)\n",
                    out.c_str(), sum.n_flowing, sum.n_base, static_cast<long long>(sum.steps),

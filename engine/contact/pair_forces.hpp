@@ -20,6 +20,8 @@
 
 #include "contact/contact_laws.hpp"
 #include "core/grains.hpp"
+#include "core/scalar_loops.hpp"
+#include "core/team.hpp"
 #include "neighbor/pair_list.hpp"
 
 namespace vibrochute {
@@ -61,6 +63,11 @@ struct ContactBatch {
 struct ContactWorkspace {
   std::vector<std::uint8_t> touch;          // per candidate pair: flags of the selection pass (detail::kTouchFlag)
   std::vector<std::uint32_t> touching;      // the pairs in contact, ascending
+  // Each member of a team selects the contacts of its share of the tested pairs into `selected` at
+  // its share's start (and, on a full pass, the near pairs into near_selected); member_* are their counts.
+  std::vector<std::uint32_t> selected, near_selected;
+  std::vector<std::size_t> member_contacts, member_near;
+  std::vector<double> member_max_overlap;
   // The near list: the candidates closer than r_i + r_j + near_skin when it was made, ascending.
   // While no grain has moved near_skin / 2 since, every pair in contact is in it, so the selection
   // tests these instead of every candidate (a second-level Verlet list inside the first: the
@@ -206,7 +213,8 @@ template <class Tangential>
 
 // The law over a batch of m contacts: unit-stride arrays in, arrays out, independent iterations.
 template <class Normal, class Tangential, bool UpdateHistory, bool Ledger>
-void batch_law(ContactBatch& b, std::size_t m, const ContactParams& c, double dt, bool tangential_damping) {
+void batch_law(ContactBatch& b, std::size_t begin, std::size_t end, const ContactParams& c, double dt,
+               bool tangential_damping) {
   const double* __restrict dx = b.dx.data();
   const double* __restrict dy = b.dy.data();
   const double* __restrict dz = b.dz.data();
@@ -236,7 +244,7 @@ void batch_law(ContactBatch& b, std::size_t m, const ContactParams& c, double dt
   double* __restrict fty = b.fty.data();
   double* __restrict ftz = b.ftz.data();
 #pragma GCC ivdep
-  for (std::size_t k = 0; k < m; ++k) {
+  for (std::size_t k = begin; k < end; ++k) {
     const ContactInput in{dx[k], dy[k], dz[k], rsq[k], ri[k], rj[k], vrx[k], vry[k], vrz[k],
                           wsx[k], wsy[k], wsz[k], pimi[k], pimj[k]};
     double sx = hx[k], sy = hy[k], sz = hz[k];
@@ -258,13 +266,98 @@ void batch_law(ContactBatch& b, std::size_t m, const ContactParams& c, double dt
   }
 }
 
-// The selection pass: lists the candidates in contact in order (ws.touching); flags them in ws.touch
-// (& kTouchFlag) only when it tests every candidate (a new pair list or a stale near list)
-// (ws.touching); returns how many. Not a template: it depends on no law.
+// The selection of the pairs in contact, in three parts so a team can share the middle one:
+//  - prepare_selection (one thread): tests either every candidate (a new pair list, or the near
+//    list stale) or only the near list; returns which (true: every candidate, flagged in ws.touch
+//    & kTouchFlag), and sizes every buffer so the members allocate nothing;
+//  - select_share (member t of `members`): its share of the tested pairs, its contacts ascending in
+//    ws.selected from selected_share(...).begin; returns how many;
+//  - finish_selection (one thread): on a full pass, joins the members' near pairs into the near list.
+// select_contacts is the three for one thread, the contacts in ws.touching. Not templates: they
+// depend on no law.
 inline constexpr std::uint8_t kTouchFlag = 2;
+bool prepare_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws, int members);
+std::size_t select_share(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int t, int members);
+void finish_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int members);
+Range selected_share(const PairList& pl, const ContactWorkspace& ws, bool full, int t, int members);
 std::size_t select_contacts(const Grains& g, const PairList& pl, ContactWorkspace& ws);
 
+// Gathers contacts' state into the batch at [out, out + count): contact k is pair selected[k].
+template <class Tangential, bool Ledger>
+VIBROCHUTE_SCALAR void gather_batch(const Grains& g, const PairList& pl, const std::uint32_t* selected,
+                                    std::size_t count, std::uint32_t* touching, ContactBatch& b, std::size_t out) {
+  for (std::size_t c = 0; c < count; ++c) {
+    const std::size_t k = out + c;
+    const std::uint32_t p = selected[c], i = pl.i[p], j = pl.j[p];
+    touching[k] = p;
+    const double dx = g.x[i] - g.x[j] + pl.sx[p];
+    const double dy = g.y[i] - g.y[j] + pl.sy[p];
+    const double dz = g.z[i] - g.z[j];
+    const double rsq = dx * dx + dy * dy + dz * dz;
+    const ContactInput in = gather_contact(g, i, j, dx, dy, dz, rsq);
+    b.dx[k] = in.dx, b.dy[k] = in.dy, b.dz[k] = in.dz, b.rsq[k] = in.rsq, b.ri[k] = in.ri, b.rj[k] = in.rj;
+    b.vrx[k] = in.vrx, b.vry[k] = in.vry, b.vrz[k] = in.vrz;
+    b.wsx[k] = in.wsx, b.wsy[k] = in.wsy, b.wsz[k] = in.wsz, b.pimi[k] = in.pimi, b.pimj[k] = in.pimj;
+    if constexpr (Tangential::has_force) b.hx[k] = pl.hx[p], b.hy[k] = pl.hy[p], b.hz[k] = pl.hz[p];
+    if constexpr (Ledger) b.gi[k] = i, b.gj[k] = j;
+  }
+}
+
+// Adds contacts [0, m) to the grains [g0, g1) only, in the contacts' order, so every grain sums its
+// contacts as the reference does whoever owns it. The contacts ascend by i (the pair list is
+// ordered by (i, j)), and j > i: before the first contact with i >= g0 only j sides can be ours,
+// and from the first with i >= g1 none.
+template <class Tangential>
+VIBROCHUTE_SCALAR void accumulate_owned(Grains& g, const PairList& pl, const std::uint32_t* touching, std::size_t m,
+                                        const ContactBatch& b, std::size_t g0, std::size_t g1) {
+  const std::uint32_t* pi = pl.i.data();
+  const auto first_with_i_from = [&](std::size_t grain) {
+    return static_cast<std::size_t>(
+        std::partition_point(touching, touching + m, [&](std::uint32_t p) { return pi[p] < grain; }) - touching);
+  };
+  const std::size_t k0 = g0 == 0 ? 0 : first_with_i_from(g0);
+  const std::size_t k1 = g1 >= g.size() ? m : first_with_i_from(g1);
+  const auto sub_j = [&](std::uint32_t j, std::size_t k) {
+    g.fx[j] -= b.fx[k];
+    g.fy[j] -= b.fy[k];
+    g.fz[j] -= b.fz[k];
+    if constexpr (Tangential::has_force) {
+      const double rj = g.radius[j];
+      g.tx[j] -= rj * b.lx[k];
+      g.ty[j] -= rj * b.ly[k];
+      g.tz[j] -= rj * b.lz[k];
+    }
+  };
+  for (std::size_t k = 0; k < k0; ++k) {
+    const std::uint32_t j = pl.j[touching[k]];
+    if (j >= g0 && j < g1) sub_j(j, k);
+  }
+  for (std::size_t k = k0; k < k1; ++k) {
+    const std::uint32_t p = touching[k], i = pi[p], j = pl.j[p];
+    g.fx[i] += b.fx[k];
+    g.fy[i] += b.fy[k];
+    g.fz[i] += b.fz[k];
+    if constexpr (Tangential::has_force) {
+      const double ri = g.radius[i];
+      g.tx[i] -= ri * b.lx[k];
+      g.ty[i] -= ri * b.ly[k];
+      g.tz[i] -= ri * b.lz[k];
+    }
+    if (j < g1) sub_j(j, k);
+  }
+}
+
+// Zeroes the springs of the pairs that stopped touching, member t's share: after a new pair list
+// (generation) every candidate not flagged in contact, else the previous call's contacts that are
+// not in this call's (both lists ascend). Disjoint from the pairs whose springs the law advances.
+void reset_springs_share(PairList& pl, const ContactWorkspace& ws, std::size_t m, int t, int members);
+
 }  // namespace detail
+
+// Does nothing with a member's grains (add_pair_forces' default hook).
+struct NoGrainHook {
+  void operator()(int, std::size_t, std::size_t) const {}
+};
 
 // The reference force loop: every candidate pair in one pass, law and accumulation together. Kept
 // as the unoptimised path that the production loop must equal bit for bit
@@ -314,58 +407,65 @@ ContactStats add_pair_forces_reference(Grains& g, PairList& pl, const ContactPar
   return stats;
 }
 
-// The production loop (see the top of the file). Springs of pairs that stopped touching are zeroed
-// from the previous call's contact list instead of a sweep over every candidate; after a rebuild (a
-// new list generation) the sweep is done once.
-template <class Normal, class Tangential, bool Ledger = false>
+// The production loop (see the top of the file), shared by a team when one is given (members' work
+// by fixed ranges, every grain's sum in the reference's order: the same bits for any team size).
+// The grains' forces and torques must be zero on entry (the caller zeroes them where it is
+// cheapest). Once member t has accumulated the contacts of its grains [begin, end) (a share of all
+// slots, base grains included), it calls hook(t, begin, end): per-grain work that needs the
+// finished contact forces (gravity, the second half kick) runs there without another barrier.
+// Springs of pairs that stopped touching are zeroed from the previous call's contact list instead
+// of a sweep over every candidate; after a rebuild (a new list generation) the sweep is done once.
+template <class Normal, class Tangential, bool Ledger = false, class GrainHook = NoGrainHook>
 ContactStats add_pair_forces(Grains& g, PairList& pl, const ContactParams& c, double dt, bool update_history,
-                             ContactWorkspace& ws) {
-  const std::size_t n = pl.size();
-  const std::size_t m = detail::select_contacts(g, pl, ws);
-  ws.count = m;
-  const std::uint32_t* touching = ws.touching.data();
-  if constexpr (Tangential::has_force) {
-    const std::uint8_t* touch = ws.touch.data();
-    if (ws.generation == pl.generation) {
-      // The pairs of the last call's contact list that are not in this one: both lists ascend.
-      std::size_t k = 0;
-      for (std::uint32_t p : ws.was_touching) {
-        while (k < m && touching[k] < p) ++k;
-        if (k == m || touching[k] != p) pl.hx[p] = pl.hy[p] = pl.hz[p] = 0.0;
-      }
-    } else {
-      for (std::size_t p = 0; p < n; ++p)
-        if (!(touch[p] & detail::kTouchFlag)) pl.hx[p] = pl.hy[p] = pl.hz[p] = 0.0;
-    }
-    ws.was_touching.assign(touching, touching + m);
-    ws.generation = pl.generation;
-  }
-  ContactBatch& b = ws.batch;
-  b.reserve(m);
-  // Gather the contacts' state into the batch (the same operations as the reference's gather).
-  for (std::size_t k = 0; k < m; ++k) {
-    const std::uint32_t p = touching[k], i = pl.i[p], j = pl.j[p];
-    const double dx = g.x[i] - g.x[j] + pl.sx[p];
-    const double dy = g.y[i] - g.y[j] + pl.sy[p];
-    const double dz = g.z[i] - g.z[j];
-    const double rsq = dx * dx + dy * dy + dz * dz;
-    const detail::ContactInput in = detail::gather_contact(g, i, j, dx, dy, dz, rsq);
-    b.dx[k] = in.dx, b.dy[k] = in.dy, b.dz[k] = in.dz, b.rsq[k] = in.rsq, b.ri[k] = in.ri, b.rj[k] = in.rj;
-    b.vrx[k] = in.vrx, b.vry[k] = in.vry, b.vrz[k] = in.vrz;
-    b.wsx[k] = in.wsx, b.wsy[k] = in.wsy, b.wsz[k] = in.wsz, b.pimi[k] = in.pimi, b.pimj[k] = in.pimj;
-    if constexpr (Tangential::has_force) b.hx[k] = pl.hx[p], b.hy[k] = pl.hy[p], b.hz[k] = pl.hz[p];
-    if constexpr (Ledger) b.gi[k] = i, b.gj[k] = j;
-  }
+                             ContactWorkspace& ws, Team* team = nullptr, const GrainHook& hook = {}) {
+  const int members = vibrochute::members(team);
+  const bool full = detail::prepare_selection(g, pl, ws, members);
   const bool tangential_damping = c.gamma_t != 0.0;
-  if (update_history) detail::batch_law<Normal, Tangential, true, Ledger>(b, m, c, dt, tangential_damping);
-  else detail::batch_law<Normal, Tangential, false, Ledger>(b, m, c, dt, tangential_damping);
-  // Springs back, and accumulation in the reference's order, so every grain sums its contacts identically.
+  const bool same_list = ws.generation == pl.generation;
+  ContactBatch& b = ws.batch;
+  run_members(team, [&](int t) {
+    const auto member = static_cast<std::size_t>(t);
+    const std::size_t mine = detail::select_share(g, pl, ws, full, t, members);
+    sync_members(team);
+    // This member's contacts follow those of the members before it in one ascending list.
+    std::size_t out = 0;
+    for (std::size_t u = 0; u < member; ++u) out += ws.member_contacts[u];
+    const Range sel = detail::selected_share(pl, ws, full, t, members);
+    detail::gather_batch<Tangential, Ledger>(g, pl, ws.selected.data() + sel.begin, mine, ws.touching.data(), b, out);
+    if (update_history) detail::batch_law<Normal, Tangential, true, Ledger>(b, out, out + mine, c, dt, tangential_damping);
+    else detail::batch_law<Normal, Tangential, false, Ledger>(b, out, out + mine, c, dt, tangential_damping);
+    double max_overlap = 0.0;
+    for (std::size_t k = out; k < out + mine; ++k) {
+      const std::uint32_t p = ws.touching[k];
+      if constexpr (Tangential::has_force) pl.hx[p] = b.hx[k], pl.hy[p] = b.hy[k], pl.hz[p] = b.hz[k];
+      max_overlap = std::max(max_overlap, b.overlap[k]);
+    }
+    ws.member_max_overlap[member] = max_overlap;
+    sync_members(team);
+    std::size_t m = 0;
+    for (std::size_t u = 0; u < static_cast<std::size_t>(members); ++u) m += ws.member_contacts[u];
+    if constexpr (Tangential::has_force) {
+      if (same_list) detail::reset_springs_share(pl, ws, m, t, members);
+      else {
+        const Range r = share(pl.size(), t, members);
+        const std::uint8_t* touch = ws.touch.data();
+        for (std::size_t p = r.begin; p < r.end; ++p)
+          if (!(touch[p] & detail::kTouchFlag)) pl.hx[p] = pl.hy[p] = pl.hz[p] = 0.0;
+      }
+    }
+    const Range own = share(g.size(), t, members);
+    detail::accumulate_owned<Tangential>(g, pl, ws.touching.data(), m, b, own.begin, own.end);
+    hook(t, own.begin, own.end);
+  });
+  detail::finish_selection(g, pl, ws, full, members);
+  std::size_t m = 0;
   double max_overlap = 0.0;
-  for (std::size_t k = 0; k < m; ++k) {
-    const std::uint32_t p = touching[k];
-    if constexpr (Tangential::has_force) pl.hx[p] = b.hx[k], pl.hy[p] = b.hy[k], pl.hz[p] = b.hz[k];
-    max_overlap = std::max(max_overlap, b.overlap[k]);
-    detail::accumulate<Tangential>(g, pl.i[p], pl.j[p], b.fx[k], b.fy[k], b.fz[k], b.lx[k], b.ly[k], b.lz[k]);
+  for (std::size_t u = 0; u < static_cast<std::size_t>(members); ++u)
+    m += ws.member_contacts[u], max_overlap = std::max(max_overlap, ws.member_max_overlap[u]);
+  ws.count = m;
+  if constexpr (Tangential::has_force) {
+    ws.was_touching.assign(ws.touching.begin(), ws.touching.begin() + static_cast<std::ptrdiff_t>(m));
+    ws.generation = pl.generation;
   }
   return ContactStats{max_overlap, m};
 }

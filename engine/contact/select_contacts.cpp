@@ -1,6 +1,7 @@
 #include <algorithm>
 
 #include "contact/pair_forces.hpp"
+#include "core/scalar_loops.hpp"
 #include "neighbor/displacement.hpp"
 
 namespace vibrochute::detail {
@@ -9,9 +10,9 @@ namespace {
 // Flags per candidate: bit 0 within r_i + r_j + near_skin, bit 1 in contact.
 constexpr std::uint8_t kNear = 1, kTouch = kTouchFlag;
 
-// Every candidate: contact flags (and near flags) for all of them. Vectorised by the compiler.
-void flag_all(const Grains& g, const PairList& pl, double near_skin, std::uint8_t* __restrict flags) {
-  const std::size_t n = pl.size();
+// Candidates [begin, end): contact flags (and near flags).
+VIBROCHUTE_SCALAR void flag_all(const Grains& g, const PairList& pl, double near_skin, std::size_t begin,
+                                std::size_t end, std::uint8_t* __restrict flags) {
   const double* __restrict x = g.x.data();
   const double* __restrict y = g.y.data();
   const double* __restrict z = g.z.data();
@@ -20,7 +21,7 @@ void flag_all(const Grains& g, const PairList& pl, double near_skin, std::uint8_
   const std::uint32_t* __restrict pj = pl.j.data();
   const double* __restrict sx = pl.sx.data();
   const double* __restrict sy = pl.sy.data();
-  for (std::size_t p = 0; p < n; ++p) {
+  for (std::size_t p = begin; p < end; ++p) {
     const std::uint32_t i = pi[p], j = pj[p];
     const double dx = x[i] - x[j] + sx[p];
     const double dy = y[i] - y[j] + sy[p];
@@ -32,16 +33,40 @@ void flag_all(const Grains& g, const PairList& pl, double near_skin, std::uint8_
   }
 }
 
-// The indices whose flag has `bit`, ascending, eight flags a word: most words hold none.
-std::size_t compact(const std::uint8_t* flags, std::size_t words, std::uint8_t bit, std::uint32_t* __restrict out) {
+// Near pairs [begin, end): contact flags (1 = touching).
+VIBROCHUTE_SCALAR void flag_near(const Grains& g, const PairList& pl, const std::uint32_t* __restrict near,
+                                 std::size_t begin, std::size_t end, std::uint8_t* __restrict flags) {
+  const double* __restrict x = g.x.data();
+  const double* __restrict y = g.y.data();
+  const double* __restrict z = g.z.data();
+  const double* __restrict rad = g.radius.data();
+  const std::uint32_t* __restrict pi = pl.i.data();
+  const std::uint32_t* __restrict pj = pl.j.data();
+  const double* __restrict sx = pl.sx.data();
+  const double* __restrict sy = pl.sy.data();
+  for (std::size_t k = begin; k < end; ++k) {
+    const std::uint32_t p = near[k], i = pi[p], j = pj[p];
+    const double dx = x[i] - x[j] + sx[p];
+    const double dy = y[i] - y[j] + sy[p];
+    const double dz = z[i] - z[j];
+    const double rsq = dx * dx + dy * dy + dz * dz;
+    const double radsum = rad[i] + rad[j];
+    flags[k] = rsq < radsum * radsum ? 1 : 0;
+  }
+}
+
+// The indices in [begin, end) whose flag has `bit`, ascending, written from out[0]; eight flags a
+// word (begin is a multiple of 8 and the flags are zero-padded to whole words): most words hold none.
+std::size_t compact(const std::uint8_t* flags, std::size_t begin, std::size_t end, std::uint8_t bit,
+                    std::uint32_t* __restrict out) {
   const std::uint64_t mask = 0x0101010101010101ULL * bit;
   std::size_t m = 0;
-  for (std::size_t w = 0; w < words; ++w) {
+  for (std::size_t w = begin; w < end; w += 8) {
     std::uint64_t bits;
-    std::memcpy(&bits, flags + 8 * w, 8);
+    std::memcpy(&bits, flags + w, 8);
     bits &= mask;
     while (bits) {
-      out[m++] = static_cast<std::uint32_t>(8 * w + (std::countr_zero(bits) >> 3));
+      out[m++] = static_cast<std::uint32_t>(w + (std::countr_zero(bits) >> 3));
       bits &= bits - 1;
     }
   }
@@ -56,61 +81,99 @@ bool near_list_stale(const Grains& g, const PairList& pl, const ContactWorkspace
                              ws.near_z0.data(), g.size()) > half * half;
 }
 
+// Member t's share of n flags, in whole words of 8 (compact reads words).
+Range word_share(std::size_t n, int t, int members) {
+  const Range w = share((n + 7) / 8, t, members);
+  return {std::min(8 * w.begin, n), std::min(8 * w.end, n)};
+}
+
 }  // namespace
 
-std::size_t select_contacts(const Grains& g, const PairList& pl, ContactWorkspace& ws) {
+bool prepare_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws, int members) {
   const std::size_t n = pl.size();
-  // Padded to whole 8-byte words so the compaction can read the flags a word at a time.
-  const std::size_t words = (n + 7) / 8;
-  if (ws.touch.size() < words * 8) ws.touch.resize(words * 8);
-  if (ws.touching.size() < n) ws.touching.resize(n);
-  std::uint8_t* flags = ws.touch.data();
-  if (ws.near_skin <= 0.0 || near_list_stale(g, pl, ws)) {
-    flag_all(g, pl, std::max(ws.near_skin, 0.0), flags);
-    std::fill(flags + n, flags + words * 8, std::uint8_t{0});
-    if (ws.near_skin > 0.0) {
-      if (ws.near.size() < n) ws.near.resize(n);
-      ws.near.resize(compact(flags, words, kNear, ws.near.data()));
-      ws.near_x0.assign(g.x.begin(), g.x.end());
-      ws.near_y0.assign(g.y.begin(), g.y.end());
-      ws.near_z0.assign(g.z.begin(), g.z.end());
-      ws.near_generation = pl.generation;
-      ++ws.near_builds;
-    }
-    return compact(flags, words, kTouch, ws.touching.data());
+  const bool full = ws.near_skin <= 0.0 || near_list_stale(g, pl, ws);
+  const std::size_t tested = full ? n : ws.near.size();
+  // Flags padded to whole 8-byte words, the padding zero, so the compaction reads a word at a time.
+  std::vector<std::uint8_t>& flags = full ? ws.touch : ws.near_touch;
+  const std::size_t padded = (tested + 7) / 8 * 8;
+  if (flags.size() < padded) flags.resize(padded);
+  std::fill(flags.begin() + static_cast<std::ptrdiff_t>(tested), flags.begin() + static_cast<std::ptrdiff_t>(padded),
+            std::uint8_t{0});
+  if (ws.selected.size() < tested) ws.selected.resize(tested);
+  if (ws.touching.size() < tested) ws.touching.resize(tested);
+  if (full && ws.near_skin > 0.0 && ws.near_selected.size() < n) ws.near_selected.resize(n);
+  ws.batch.reserve(tested);
+  ws.member_contacts.assign(static_cast<std::size_t>(members), 0);
+  ws.member_near.assign(static_cast<std::size_t>(members), 0);
+  ws.member_max_overlap.assign(static_cast<std::size_t>(members), 0.0);
+  return full;
+}
+
+std::size_t select_share(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int t, int members) {
+  const auto member = static_cast<std::size_t>(t);
+  if (full) {
+    const Range r = word_share(pl.size(), t, members);
+    std::uint8_t* flags = ws.touch.data();
+    flag_all(g, pl, std::max(ws.near_skin, 0.0), r.begin, r.end, flags);
+    const std::size_t end = (r.end + 7) / 8 * 8;
+    if (ws.near_skin > 0.0) ws.member_near[member] = compact(flags, r.begin, end, kNear, ws.near_selected.data() + r.begin);
+    return ws.member_contacts[member] = compact(flags, r.begin, end, kTouch, ws.selected.data() + r.begin);
   }
-  // The near list only, in two vectorisable passes: contact flags per near pair, then their
-  // compaction. Flags of candidates are not rewritten here: the spring reset compares the contact
-  // lists of consecutive calls instead (pair_forces.hpp).
-  const std::size_t k_end = ws.near.size();
-  const std::size_t near_words = (k_end + 7) / 8;
-  if (ws.near_touch.size() < near_words * 8) ws.near_touch.resize(near_words * 8);
-  {
-    const double* __restrict x = g.x.data();
-    const double* __restrict y = g.y.data();
-    const double* __restrict z = g.z.data();
-    const double* __restrict rad = g.radius.data();
-    const std::uint32_t* __restrict pi = pl.i.data();
-    const std::uint32_t* __restrict pj = pl.j.data();
-    const double* __restrict sx = pl.sx.data();
-    const double* __restrict sy = pl.sy.data();
-    const std::uint32_t* __restrict near = ws.near.data();
-    std::uint8_t* __restrict nt = ws.near_touch.data();
-    for (std::size_t k = 0; k < k_end; ++k) {
-      const std::uint32_t p = near[k], i = pi[p], j = pj[p];
-      const double dx = x[i] - x[j] + sx[p];
-      const double dy = y[i] - y[j] + sy[p];
-      const double dz = z[i] - z[j];
-      const double rsq = dx * dx + dy * dy + dz * dz;
-      const double radsum = rad[i] + rad[j];
-      nt[k] = rsq < radsum * radsum ? 1 : 0;
-    }
-    std::fill(nt + k_end, nt + near_words * 8, std::uint8_t{0});
-  }
-  const std::size_t m = compact(ws.near_touch.data(), near_words, 1, ws.touching.data());
-  std::uint32_t* __restrict touching = ws.touching.data();
+  // The near list only: contact flags per near pair, their compaction, then near index -> pair.
+  // Flags of candidates are not rewritten here: the spring reset compares the contact lists of
+  // consecutive calls instead (pair_forces.hpp).
+  const Range r = word_share(ws.near.size(), t, members);
+  flag_near(g, pl, ws.near.data(), r.begin, r.end, ws.near_touch.data());
+  std::uint32_t* __restrict out = ws.selected.data() + r.begin;
+  const std::size_t m = compact(ws.near_touch.data(), r.begin, (r.end + 7) / 8 * 8, 1, out);
   const std::uint32_t* __restrict near = ws.near.data();
-  for (std::size_t k = 0; k < m; ++k) touching[k] = near[touching[k]];
+  for (std::size_t k = 0; k < m; ++k) out[k] = near[out[k]];
+  return ws.member_contacts[member] = m;
+}
+
+void finish_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int members) {
+  if (!full || ws.near_skin <= 0.0) return;
+  // The members' near segments, end to end: the near list, ascending.
+  std::size_t k = 0;
+  if (ws.near.size() < pl.size()) ws.near.resize(pl.size());
+  for (int t = 0; t < members; ++t) {
+    const Range r = word_share(pl.size(), t, members);
+    const std::size_t c = ws.member_near[static_cast<std::size_t>(t)];
+    std::copy_n(ws.near_selected.begin() + static_cast<std::ptrdiff_t>(r.begin), c,
+                ws.near.begin() + static_cast<std::ptrdiff_t>(k));
+    k += c;
+  }
+  ws.near.resize(k);
+  ws.near_x0.assign(g.x.begin(), g.x.end());
+  ws.near_y0.assign(g.y.begin(), g.y.end());
+  ws.near_z0.assign(g.z.begin(), g.z.end());
+  ws.near_generation = pl.generation;
+  ++ws.near_builds;
+}
+
+Range selected_share(const PairList& pl, const ContactWorkspace& ws, bool full, int t, int members) {
+  const Range r = word_share(full ? pl.size() : ws.near.size(), t, members);
+  return {r.begin, r.begin + ws.member_contacts[static_cast<std::size_t>(t)]};
+}
+
+void reset_springs_share(PairList& pl, const ContactWorkspace& ws, std::size_t m, int t, int members) {
+  const Range r = share(ws.was_touching.size(), t, members);
+  const std::uint32_t* touching = ws.touching.data();
+  const std::uint32_t* was = ws.was_touching.data();
+  if (r.begin == r.end) return;
+  std::size_t k = static_cast<std::size_t>(std::lower_bound(touching, touching + m, was[r.begin]) - touching);
+  for (std::size_t q = r.begin; q < r.end; ++q) {
+    const std::uint32_t p = was[q];
+    while (k < m && touching[k] < p) ++k;
+    if (k == m || touching[k] != p) pl.hx[p] = pl.hy[p] = pl.hz[p] = 0.0;
+  }
+}
+
+std::size_t select_contacts(const Grains& g, const PairList& pl, ContactWorkspace& ws) {
+  const bool full = prepare_selection(g, pl, ws, 1);
+  const std::size_t m = select_share(g, pl, ws, full, 0, 1);
+  finish_selection(g, pl, ws, full, 1);
+  std::copy_n(ws.selected.begin(), m, ws.touching.begin());
   return m;
 }
 

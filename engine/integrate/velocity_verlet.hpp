@@ -4,6 +4,8 @@
 // I = 0.4 m r^2 (solid sphere). Base grains (slots >= n_flowing) are never integrated.
 #include "core/grains.hpp"
 
+#include <algorithm>
+#include <cstdint>
 #include <vector>
 
 namespace vibrochute {
@@ -31,32 +33,40 @@ void kick3(double* __restrict vx, double* __restrict vy, double* __restrict vz, 
 void drift(double* __restrict x, const double* __restrict v, double dt, std::size_t n);
 }  // namespace detail
 
+// The loops below take a range of slots [b, e) (clipped to the flowing grains), so a team can share
+// them: each grain's update is independent of every other's.
 // Half kick: v += dt/2 F/m and, with rotation, w += dt/2 T/I.
 template <bool Rotation>
-void half_kick(Grains& g, const IntegrationFactors& k) {
-  const std::size_t n = g.n_flowing;
-  const double* hm = k.half_dt_over_mass.data();
-  detail::kick3(g.vx.data(), g.vy.data(), g.vz.data(), g.fx.data(), g.fy.data(), g.fz.data(), hm, n);
+void half_kick(Grains& g, const IntegrationFactors& k, std::size_t b = 0, std::size_t e = SIZE_MAX) {
+  e = std::min(e, g.n_flowing);
+  if (b >= e) return;
+  const std::size_t n = e - b;
+  const double* hm = k.half_dt_over_mass.data() + b;
+  detail::kick3(g.vx.data() + b, g.vy.data() + b, g.vz.data() + b, g.fx.data() + b, g.fy.data() + b, g.fz.data() + b, hm,
+                n);
   if constexpr (Rotation) {
-    const double* hi = k.half_dt_over_inertia.data();
-    detail::kick3(g.wx.data(), g.wy.data(), g.wz.data(), g.tx.data(), g.ty.data(), g.tz.data(), hi, n);
+    const double* hi = k.half_dt_over_inertia.data() + b;
+    detail::kick3(g.wx.data() + b, g.wy.data() + b, g.wz.data() + b, g.tx.data() + b, g.ty.data() + b, g.tz.data() + b,
+                  hi, n);
   }
 }
 
 // Each grain's updates are independent, so kicking all grains and then drifting them gives the
 // same numbers as nve/sphere's per-grain order.
 template <bool Rotation>
-void initial_integrate(Grains& g, const IntegrationFactors& k, double dt) {
-  half_kick<Rotation>(g, k);
-  const std::size_t n = g.n_flowing;
-  detail::drift(g.x.data(), g.vx.data(), dt, n);
-  detail::drift(g.y.data(), g.vy.data(), dt, n);
-  detail::drift(g.z.data(), g.vz.data(), dt, n);
+void initial_integrate(Grains& g, const IntegrationFactors& k, double dt, std::size_t b = 0, std::size_t e = SIZE_MAX) {
+  half_kick<Rotation>(g, k, b, e);
+  e = std::min(e, g.n_flowing);
+  if (b >= e) return;
+  const std::size_t n = e - b;
+  detail::drift(g.x.data() + b, g.vx.data() + b, dt, n);
+  detail::drift(g.y.data() + b, g.vy.data() + b, dt, n);
+  detail::drift(g.z.data() + b, g.vz.data() + b, dt, n);
 }
 
 template <bool Rotation>
-void final_integrate(Grains& g, const IntegrationFactors& k) {
-  half_kick<Rotation>(g, k);
+void final_integrate(Grains& g, const IntegrationFactors& k, std::size_t b = 0, std::size_t e = SIZE_MAX) {
+  half_kick<Rotation>(g, k, b, e);
 }
 
 }  // namespace vibrochute

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 #include <stdexcept>
 
 #include "integrate/velocity_verlet.hpp"
@@ -40,6 +41,12 @@ void add_weight(double* __restrict f, const double* __restrict m, double g, std:
   for (std::size_t i = 0; i < n; ++i) f[i] += m[i] * g;
 }
 
+// Zeroes the forces and torques of slots [b, e).
+void zero_forces(Grains& g, std::size_t b, std::size_t e) {
+  for (auto* v : {&g.fx, &g.fy, &g.fz, &g.tx, &g.ty, &g.tz})
+    std::fill(v->begin() + static_cast<std::ptrdiff_t>(b), v->begin() + static_cast<std::ptrdiff_t>(e), 0.0);
+}
+
 // sum of m q over the flowing grains (q: a coordinate).
 double mass_moment(const Grains& g, const std::vector<double>& q) {
   double s = 0;
@@ -47,12 +54,21 @@ double mass_moment(const Grains& g, const std::vector<double>& q) {
   return s;
 }
 
-void add_floor(Grains& g, const ContactParams& c) {
+void add_floor(Grains& g, const ContactParams& c, std::size_t b, std::size_t e) {
   // Frictionless flat wall at z = 0, same spring-dashpot, m_eff = m (an immovable wall).
-  for (std::size_t i = 0; i < g.n_flowing; ++i) {
+  for (std::size_t i = b; i < std::min(e, g.n_flowing); ++i) {
     const double overlap = g.radius[i] - g.z[i];
     if (overlap > 0) g.fz[i] += c.kn * overlap - g.mass[i] * c.gamma_n * g.vz[i];
   }
+}
+
+// Gravity (and the floor) on the flowing grains among slots [b, e).
+void add_body_forces(Grains& g, double gx, double gz, bool floor, const ContactParams& c, std::size_t b, std::size_t e) {
+  e = std::min(e, g.n_flowing);
+  if (b >= e) return;
+  add_weight(g.fx.data() + b, g.mass.data() + b, gx, e - b);
+  add_weight(g.fz.data() + b, g.mass.data() + b, gz, e - b);
+  if (floor) add_floor(g, c, b, e);
 }
 }  // namespace
 
@@ -100,17 +116,23 @@ void Simulation::resolve(bool moving) {
 
 void Simulation::set_steps(std::int64_t steps) { steps_ = steps; }
 
+void Simulation::set_threads(int threads) {
+  if (threads < 1) throw std::invalid_argument("threads must be at least 1, got " + std::to_string(threads));
+  if (threads == this->threads()) return;
+  team_ = TeamHandle(threads);
+}
+
 void Simulation::refresh_integration_factors() { factors_ = IntegrationFactors(grains_, physics_.dt); }
 
 template <class Normal, class Tangential, bool Ledger>
 void Simulation::forces_impl(Simulation& s, bool update_history) {
   Grains& g = s.grains_;
   g.zero_forces();
+  const auto body = [&s, &g](int, std::size_t b, std::size_t e) {
+    add_body_forces(g, s.gx_, s.gz_, s.physics_.floor, s.physics_.contact, b, e);
+  };
   s.stats_ = add_pair_forces<Normal, Tangential, Ledger>(g, s.neighbors_.pairs(), s.physics_.contact, s.physics_.dt,
-                                                         update_history, s.workspace_);
-  add_weight(g.fx.data(), g.mass.data(), s.gx_, g.n_flowing);
-  add_weight(g.fz.data(), g.mass.data(), s.gz_, g.n_flowing);
-  if (s.physics_.floor) add_floor(g, s.physics_.contact);
+                                                         update_history, s.workspace_, s.team_.get(), body);
 }
 
 template <class Tangential, bool Moving>
@@ -147,7 +169,15 @@ void Simulation::step_impl(Simulation& s) {
   constexpr bool rotation = Tangential::has_force;
   Grains& g = s.grains_;
   const double dt = s.physics_.dt;
-  initial_integrate<rotation>(g, s.factors_, dt);
+  Team* team = s.team_.get();
+  const int members = vibrochute::members(team);
+  // The first half kick and drift, then the forces are zeroed for the force loop (they are not needed
+  // again this step): each member its share of the slots.
+  run_members(team, [&](int t) {
+    const Range r = share(g.size(), t, members);
+    initial_integrate<rotation>(g, s.factors_, dt, r.begin, r.end);
+    zero_forces(g, r.begin, r.end);
+  });
   ++s.steps_;
   if constexpr (Moving) s.physics_.motion.apply(g, s.time());
   if (s.neighbors_.needs_rebuild(g)) {
@@ -156,8 +186,13 @@ void Simulation::step_impl(Simulation& s) {
     s.neighbors_.build(g);
     if constexpr (Ledger) s.ledger_.mass_x0 += mass_moment(g, g.x);
   }
-  forces_impl<Normal, Tangential, Ledger>(s, true);
-  final_integrate<rotation>(g, s.factors_);
+  // Forces, then per member, once its grains' contact forces are summed: gravity and the second half kick.
+  const auto finish = [&](int, std::size_t b, std::size_t e) {
+    add_body_forces(g, s.gx_, s.gz_, s.physics_.floor, s.physics_.contact, b, e);
+    final_integrate<rotation>(g, s.factors_, b, e);
+  };
+  s.stats_ = add_pair_forces<Normal, Tangential, Ledger>(g, s.neighbors_.pairs(), s.physics_.contact, dt, true,
+                                                         s.workspace_, team, finish);
   if constexpr (Ledger) {
     // Trapezoid of each power between the last force evaluation and this one (energy_ledger.hpp).
     EnergyLedger& l = s.ledger_;

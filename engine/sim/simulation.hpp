@@ -10,6 +10,7 @@
 #include "contact/pair_forces.hpp"
 #include "core/box.hpp"
 #include "core/grains.hpp"
+#include "core/team.hpp"
 #include "integrate/velocity_verlet.hpp"
 #include "neighbor/neighbor_list.hpp"
 #include "scene/scene.hpp"
@@ -59,6 +60,10 @@ class Simulation {
   void refresh_integration_factors();
   // Sets the step count (restarts): the base phase follows from it.
   void set_steps(std::int64_t steps);
+  // Runs each step on `threads` cores (1: this thread alone). The trajectory is the same bit for
+  // bit whatever the count (core/team.hpp): it is how the run is computed, not part of the scene.
+  void set_threads(int threads);
+  int threads() const { return members(team_.get()); }
   // Which instantiation the scene resolved to, e.g. "hooke+history+vibrated+ledger".
   const std::string& kernel_name() const { return kernel_name_; }
   double gx() const { return gx_; }
@@ -93,6 +98,7 @@ class Simulation {
   NeighborList neighbors_;
   ContactStats stats_;
   ContactWorkspace workspace_;
+  TeamHandle team_;  // no team: one thread
   EnergyLedger ledger_;
   IntegrationFactors factors_;
   std::int64_t steps_ = 0;

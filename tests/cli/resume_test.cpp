@@ -8,6 +8,8 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <string>
 #include <thread>
 
 #include "io/hdf5_file.hpp"
@@ -53,6 +55,19 @@ bool wait_for(const std::string& path, double seconds) {
   return false;
 }
 
+// Waits until process `pid` catches SIGTERM (its handler installed: /proc/PID/status, SigCgt), so
+// the signal is sent during the run on any machine, however fast.
+bool wait_for_term_handler(pid_t pid, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+    for (std::string line; std::getline(status, line);)
+      if (line.rfind("SigCgt:", 0) == 0 && (std::stoull(line.substr(7), nullptr, 16) >> (SIGTERM - 1)) & 1u) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return false;
+}
+
 void expect_same_run(const std::string& a, const std::string& b) {
   const auto fa = H5File::open(a), fb = H5File::open(b);
   for (const char* d : {"/final/position", "/final/velocity", "/final/angular_velocity", "/timeseries/t",
@@ -94,12 +109,21 @@ TEST_F(Resume, KilledRunResumesBitForBit) {
   expect_same_run(kTmp + "/straight.h5", out);
 }
 
+TEST_F(Resume, OneCaseOnTwoThreadsWritesTheSameRunFile) {
+  const std::string out = kTmp + "/two_threads.h5";
+  fs::remove(out);
+  auto args = run_args(out, 0);
+  args.insert(args.end(), {"--threads", "2"});
+  ASSERT_EQ(wait_exit(spawn(args)), 0);
+  expect_same_run(kTmp + "/straight.h5", out);
+}
+
 TEST_F(Resume, StopSignalCheckpointsAndExits75) {
   const std::string out = kTmp + "/stopped.h5";
   fs::remove(out);
   fs::remove(out + ".checkpoint");
   const pid_t pid = spawn(run_args(out, 1000));  // no scheduled checkpoint before the signal
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  ASSERT_TRUE(wait_for_term_handler(pid, 60)) << "the run never installed its stop-signal handler";
   kill(pid, SIGTERM);
   EXPECT_EQ(wait_exit(pid), 75);
   EXPECT_TRUE(fs::exists(out + ".checkpoint"));

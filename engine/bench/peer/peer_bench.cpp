@@ -16,6 +16,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "app/export_lammps.hpp"
@@ -100,6 +101,33 @@ struct Breakdown {
   double step = 0, forces = 0, build = 0, rebuild_rate = 0, integrate = 0, observe = 0;  // us per step
   std::size_t candidates = 0, contacts = 0;
 };
+
+// One case on two threads (Simulation::set_threads) against one thread, and two cases side by
+// side, one thread each (what a campaign does with two cores), in alternation.
+struct ThreadsResult {
+  std::vector<double> one, two_threads, side_by_side;  // ns per particle-step of one case, per rep
+};
+
+ThreadsResult compare_threads(const Simulation& start, std::int64_t steps, int reps) {
+  ThreadsResult r;
+  const double work = static_cast<double>(steps) * static_cast<double>(start.grains().size());
+  for (int rep = 0; rep < reps; ++rep) {
+    for (int threads : {1, 2}) {
+      Simulation s = start;
+      s.set_threads(threads);
+      const auto t0 = Clock::now();
+      s.run(steps);
+      (threads == 1 ? r.one : r.two_threads).push_back(1e9 * seconds_since(t0) / work);
+    }
+    Simulation a = start, b = start;
+    const auto t0 = Clock::now();
+    std::thread other([&] { b.run(steps); });
+    a.run(steps);
+    other.join();
+    r.side_by_side.push_back(1e9 * seconds_since(t0) / work);  // per case: both finished in this time
+  }
+  return r;
+}
 
 Breakdown breakdown(const Simulation& start, const Scene& scene, std::int64_t steps) {
   Breakdown b;
@@ -332,9 +360,28 @@ int main(int argc, char** argv) {
                 "observe (at the paper's rates) %.3f\n",
                 b.step, b.forces, build_per_step, b.build, b.rebuild_rate > 0 ? 1 / b.rebuild_rate : 0.0, b.integrate,
                 b.step - b.forces - build_per_step - b.integrate, b.observe);
-    std::printf("  candidates %zu, contacts %zu, peak RSS of the bench so far %.1f MiB\n\n", b.candidates, b.contacts,
+    std::printf("  candidates %zu, contacts %zu, peak RSS of the bench so far %.1f MiB\n", b.candidates, b.contacts,
                 peak_rss_mib());
     if (sc.name == "fixed") fixed_breakdown = b, fixed_grains = start.grains().size();
+    {
+      const ThreadsResult t = compare_threads(start, steps / 2, reps);
+      std::vector<double> speedup, campaign;
+      for (int r = 0; r < reps; ++r) {
+        speedup.push_back(t.one[r] / t.two_threads[r]);
+        campaign.push_back(2 * t.two_threads[r] / t.side_by_side[r]);  // two cases: one after the other on 2 threads vs side by side
+      }
+      const auto [slo, shi] = std::minmax_element(speedup.begin(), speedup.end());
+      const auto [clo, chi] = std::minmax_element(campaign.begin(), campaign.end());
+      std::printf("  threads: one case on 2 threads %.1f ns/p-step against %.1f on 1: speed-up %.2f [%.2f, %.2f] "
+                  "(the same bits); two cases side by side, one thread each, finish in %.1f ns/p-step: for a "
+                  "campaign one case per core is %.2fx [%.2f, %.2f] faster than each case on both cores\n\n",
+                  median(t.two_threads), median(t.one), median(speedup), *slo, *shi, median(t.side_by_side),
+                  median(campaign), *clo, *chi);
+      std::ostringstream line;
+      line << sc.name << " threads-speedup " << median(speedup) << ";  " << sc.name << " one-case-per-core/threads "
+           << median(campaign);
+      summary.push_back(line.str());
+    }
   }
   {
     const Breakdown& b = fixed_breakdown;
