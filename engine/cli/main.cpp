@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   bool no_ledger = false;
   run->add_flag("--no-ledger", no_ledger,
-                "do not keep the energy ledger (its /timeseries columns: 2-7 % of a step, make bench)");
+                "do not keep the energy ledger (its /timeseries columns: 2-19 % of a step, make bench)");
   int threads = 1;
   run->add_option("--threads", threads,
                   "cores for this one case; the trajectory is the same bit for bit for any count. Campaigns "

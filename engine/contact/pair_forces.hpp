@@ -478,7 +478,7 @@ ContactStats add_pair_forces(Grains& g, PairList& pl, const ContactParams& c, do
 // A base grain moves at the base velocity (its vx, vy, vz), so the work the base does through the
 // contact is not part of either power (sim/energy_ledger.hpp).
 template <class Tangential>
-ContactPower contact_power(const Grains& g, ContactWorkspace& ws) {
+VIBROCHUTE_SCALAR ContactPower contact_power(const Grains& g, ContactWorkspace& ws) {
   ContactBatch& b = ws.batch;
   const std::size_t m = ws.count;
   b.reserve_power(m);
