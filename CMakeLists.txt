@@ -11,6 +11,9 @@ option(VIBROCHUTE_TESTS "Build the test suite" ON)
 # The release preset turns this on: the engine is built where it runs. With FMA contraction off,
 # wider vectors change no result (IEEE +, -, *, /, sqrt are exact-rounded lane by lane).
 option(VIBROCHUTE_NATIVE "Compile for this machine's instruction set (-march=native)" OFF)
+# Loops that read grains through pair indices stay scalar (engine/core/scalar_loops.hpp): measured
+# faster on AMD Zen 4; OFF lets the vectoriser use gathers (try it with make bench on other cores).
+option(VIBROCHUTE_SCALAR_INDEXED "Keep the pair-indexed loops scalar" ON)
 
 # No FMA contraction: the same source gives the same trajectory bit for bit whatever -march is,
 # and the physics stays comparable with LAMMPS built without it. No errno from sqrt: the results are
@@ -19,6 +22,9 @@ add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno)
 if(VIBROCHUTE_NATIVE)
   # GCC 12 reports maybe-uninitialized inside its own AVX-512 headers (a known false positive).
   add_compile_options(-march=native -Wno-maybe-uninitialized)
+endif()
+if(NOT VIBROCHUTE_SCALAR_INDEXED)
+  add_compile_definitions(VIBROCHUTE_VECTOR_INDEXED)
 endif()
 if(VIBROCHUTE_WERROR)
   add_compile_options(-Werror)

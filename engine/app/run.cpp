@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -66,6 +67,12 @@ struct Snapshots {
 
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void on_stop_signal(int) { g_stop = 1; }
+
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 bool stop_requested() { return g_stop != 0; }
 
 // SIGTERM (Slurm's time limit, `scancel`), SIGINT and SIGUSR1 ask the run to checkpoint and stop.
@@ -101,14 +108,16 @@ void load_series(const H5File& f, const std::string& g, TimeSeries& series) {
   });
 }
 
-void write_checkpoint(const std::string& path, const std::string& scene_text, double wall_seconds, const Simulation& sim,
-                      const TimeSeries& series, const FlowSampler& sampler, const Snapshots& snaps) {
+void write_checkpoint(const std::string& path, const std::string& scene_text, double wall_seconds, double cpu_seconds,
+                      const Simulation& sim, const TimeSeries& series, const FlowSampler& sampler,
+                      const Snapshots& snaps) {
   const std::string partial = path + ".partial";
   {
     auto f = H5File::create(partial);
     f.attr("/", "format", std::string("vibrochute-checkpoint-1"));
     f.attr("/", "scene", scene_text);
     f.attr("/", "wall_seconds", wall_seconds);
+    f.attr("/", "cpu_seconds", cpu_seconds);
     write_simulation_state(f, "/state", sim);
     save_series(f, "/timeseries", series);
     sampler.save(f, "/sampler");
@@ -196,7 +205,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   // Resume from this run's checkpoint if it holds the same scene; otherwise start at t = 0.
   const std::string checkpoint = options.out + ".checkpoint";
   const std::string scene_text = to_toml(scene);
-  double wall_before = 0;
+  double wall_before = 0, cpu_before = 0;
   bool resumed = false;
   if (options.checkpoint_seconds > 0 && std::filesystem::exists(checkpoint)) {
     try {
@@ -204,6 +213,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
       if (f.read_string_attr("/", "scene") == scene_text) {
         read_checkpoint(f, sim, series, sampler, snaps);
         wall_before = f.read_double_attr("/", "wall_seconds");
+        cpu_before = f.has_attr("/", "cpu_seconds") ? f.read_double_attr("/", "cpu_seconds") : 0.0;
         resumed = true;
         std::fprintf(stderr, "resuming %s from its checkpoint at t = %g (step %lld)\n", options.out.c_str(), sim.time(),
                      static_cast<long long>(sim.steps()));
@@ -226,6 +236,9 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   ProgressLine line(options.label, scene.run.duration, scene.run.progress);
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  // CPU time of the process (every thread), the cost measure that other jobs on the machine do not inflate.
+  const double cpu_start = process_cpu_seconds();
+  auto cpu_elapsed = [&] { return process_cpu_seconds() - cpu_start; };
   double last_checkpoint = 0;
   const std::int64_t first = sim.steps();
   auto stop_on = [&](const GuardBreach& breach) {
@@ -252,7 +265,8 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     const bool stop = stop_requested();
     if (options.checkpoint_seconds > 0 &&
         (stop || elapsed() - last_checkpoint >= options.checkpoint_seconds)) {
-      write_checkpoint(checkpoint, scene_text, wall_before + elapsed(), sim, series, sampler, snaps);
+      write_checkpoint(checkpoint, scene_text, wall_before + elapsed(), cpu_before + cpu_elapsed(), sim, series, sampler,
+                       snaps);
       last_checkpoint = elapsed();
       if (stop) throw RunInterrupted("stopped by a signal at t = " + std::to_string(sim.time()) +
                                      "; the checkpoint " + checkpoint + " resumes it");
@@ -288,6 +302,8 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     write_provenance(f, scene, Provenance{options.command_line, "run"});
     f.attr("/", "kernel", sum.kernel);
     f.attr("/", "wall_seconds", wall_before + sum.wall_seconds);
+    f.attr("/", "cpu_seconds", cpu_before + cpu_elapsed());
+    f.attr("/", "threads", static_cast<std::int64_t>(sim.threads()));
     f.attr("/", "steps_per_second", sum.steps_per_second);
     f.attr("/", "particle_steps_per_second", sum.particle_steps_per_second);
     f.attr("/", "collision_time", advice.collision_time);

@@ -50,6 +50,7 @@ struct CostComparison {
 struct CostRow {
   std::string scene, knob, value, label, stem;
   double wall_seconds = 0;
+  double cpu_seconds = 0;  // 0: the run file predates the attribute
   CostComparison Q, v_s, vx, phi;
 };
 CostRow compare_with_reference(const ReducedRun& run, const ReducedRun& reference, double z_min = 1.75);

@@ -78,7 +78,11 @@ void write_cost_tables(const Plan& plan, const std::vector<ReducedRun>& reduced,
     row.knob = spec.study_knob;
     row.value = spec.study_value.empty() ? "-" : spec.study_value;
     row.stem = stems[n];
-    row.wall_seconds = H5File::open(run_file(plan.cases[n].dir)).read_double_attr("/", "wall_seconds");
+    {
+      const auto f = H5File::open(run_file(plan.cases[n].dir));
+      row.wall_seconds = f.read_double_attr("/", "wall_seconds");
+      row.cpu_seconds = f.has_attr("/", "cpu_seconds") ? f.read_double_attr("/", "cpu_seconds") : 0.0;
+    }
     if (spec.study_knob == "reference") ref_wall[spec.study_scene] = row.wall_seconds;
     rows.push_back(row);
   }
@@ -90,13 +94,14 @@ void write_cost_tables(const Plan& plan, const std::vector<ReducedRun>& reduced,
   out << "# wall: the case's wall time on this machine (s, the base pour not counted); err: |case - reference| / "
          "|reference| (Q, v_s), or the L2 norm of the difference of the profile over the bins from z = 1.75 d to the "
          "reference's free surface over that of the reference (vx, phi); noise: the standard error of that difference "
-         "(case and reference together); floor: the reference's own standard error on the same scale\n"
+         "(case and reference together); floor: the reference's own standard error on the same scale; cpu: the "
+         "case's CPU time (s, all its threads; not inflated by other jobs on the machine; 0: not recorded)\n"
       << "# scene knob value wall Q_err Q_noise Q_floor vs_err vs_noise vs_floor vx_err vx_noise vx_floor phi_err "
-         "phi_noise phi_floor stem\n";
+         "phi_noise phi_floor stem cpu\n";
   for (const auto& r : rows) {
     out << r.scene << " " << r.knob << " " << r.value << " " << Num{r.wall_seconds};
     for (const auto* c : {&r.Q, &r.v_s, &r.vx, &r.phi}) out << " " << Num{c->err} << " " << Num{c->noise} << " " << Num{c->floor};
-    out << " " << r.stem << "\n";
+    out << " " << r.stem << " " << Num{r.cpu_seconds} << "\n";
   }
 }
 

@@ -82,9 +82,12 @@ Plan make_plan(const std::string& manifest_path, const std::string& tiers_path, 
     const Scene b = base_scene(scene);
     rc.base_id = hash_hex(std::string(kPhysicsVersion) + "\n" + identity_toml(b));  // as case_id
     plan.bases.emplace(rc.base_id, b);
+    // The id names the base by its identity, not by where this root keeps it: the same case planned
+    // under two roots is one case, with one id.
+    scene.base.file = "bases/" + rc.base_id + ".h5";
+    rc.id = case_id(scene);
     scene.base.file = root + "/bases/" + rc.base_id + ".h5";
     rc.scene = scene;
-    rc.id = case_id(scene);
     rc.dir = root + "/" + tier + "/" + rc.id;
     plan.cases.push_back(std::move(rc));
   }

@@ -10,24 +10,31 @@ namespace {
 // Flags per candidate: bit 0 within r_i + r_j + near_skin, bit 1 in contact.
 constexpr std::uint8_t kNear = 1, kTouch = kTouchFlag;
 
-// Candidates [begin, end): contact flags (and near flags).
-VIBROCHUTE_SCALAR void flag_all(const Grains& g, const PairList& pl, double near_skin, std::size_t begin,
-                                std::size_t end, std::uint8_t* __restrict flags) {
-  const double* __restrict x = g.x.data();
-  const double* __restrict y = g.y.data();
-  const double* __restrict z = g.z.data();
-  const double* __restrict rad = g.radius.data();
-  const std::uint32_t* __restrict pi = pl.i.data();
-  const std::uint32_t* __restrict pj = pl.j.data();
-  const double* __restrict sx = pl.sx.data();
-  const double* __restrict sy = pl.sy.data();
-  for (std::size_t p = begin; p < end; ++p) {
+// What the contact tests read: the grains' positions and radii, the list's pairs and image shifts.
+struct PairView {
+  const double *x, *y, *z, *rad, *sx, *sy;
+  const std::uint32_t *pi, *pj;
+  PairView(const Grains& g, const PairList& pl)
+      : x(g.x.data()), y(g.y.data()), z(g.z.data()), rad(g.radius.data()), sx(pl.sx.data()), sy(pl.sy.data()),
+        pi(pl.i.data()), pj(pl.j.data()) {}
+  // |x_i - x_j|^2 of pair p at its periodic image, and r_i + r_j.
+  [[gnu::always_inline]] void separation(std::size_t p, double& rsq, double& radsum) const {
     const std::uint32_t i = pi[p], j = pj[p];
     const double dx = x[i] - x[j] + sx[p];
     const double dy = y[i] - y[j] + sy[p];
     const double dz = z[i] - z[j];
-    const double rsq = dx * dx + dy * dy + dz * dz;
-    const double radsum = rad[i] + rad[j];
+    rsq = dx * dx + dy * dy + dz * dz;
+    radsum = rad[i] + rad[j];
+  }
+};
+
+// Candidates [begin, end): contact flags (and near flags).
+VIBROCHUTE_SCALAR void flag_all(const Grains& g, const PairList& pl, double near_skin, std::size_t begin,
+                                std::size_t end, std::uint8_t* __restrict flags) {
+  const PairView v(g, pl);
+  for (std::size_t p = begin; p < end; ++p) {
+    double rsq, radsum;
+    v.separation(p, rsq, radsum);
     const double reach = radsum + near_skin;
     flags[p] = static_cast<std::uint8_t>((rsq < radsum * radsum ? kTouch : 0) | (rsq < reach * reach ? kNear : 0));
   }
@@ -36,21 +43,10 @@ VIBROCHUTE_SCALAR void flag_all(const Grains& g, const PairList& pl, double near
 // Near pairs [begin, end): contact flags (1 = touching).
 VIBROCHUTE_SCALAR void flag_near(const Grains& g, const PairList& pl, const std::uint32_t* __restrict near,
                                  std::size_t begin, std::size_t end, std::uint8_t* __restrict flags) {
-  const double* __restrict x = g.x.data();
-  const double* __restrict y = g.y.data();
-  const double* __restrict z = g.z.data();
-  const double* __restrict rad = g.radius.data();
-  const std::uint32_t* __restrict pi = pl.i.data();
-  const std::uint32_t* __restrict pj = pl.j.data();
-  const double* __restrict sx = pl.sx.data();
-  const double* __restrict sy = pl.sy.data();
+  const PairView v(g, pl);
   for (std::size_t k = begin; k < end; ++k) {
-    const std::uint32_t p = near[k], i = pi[p], j = pj[p];
-    const double dx = x[i] - x[j] + sx[p];
-    const double dy = y[i] - y[j] + sy[p];
-    const double dz = z[i] - z[j];
-    const double rsq = dx * dx + dy * dy + dz * dz;
-    const double radsum = rad[i] + rad[j];
+    double rsq, radsum;
+    v.separation(near[k], rsq, radsum);
     flags[k] = rsq < radsum * radsum ? 1 : 0;
   }
 }

@@ -8,6 +8,9 @@ with h5py.File(sys.argv[1], "r") as f:
     for key in ("engine_version", "git_hash", "scene", "seed", "command_line", "kernel"):
         assert key in f.attrs, f"missing provenance attribute {key}"
     assert "[gravity]" in f.attrs["scene"]
+    # The cost of the run: wall and CPU seconds (one thread: CPU time cannot much exceed wall time).
+    assert f.attrs["threads"] == 1
+    assert 0 < f.attrs["cpu_seconds"] <= 1.5 * f.attrs["wall_seconds"] + 0.1, (f.attrs["cpu_seconds"], f.attrs["wall_seconds"])
     t = f["timeseries/t"][:]
     vx = f["timeseries/mean_vx"][:]
     assert len(t) == len(vx) > 10 and np.all(np.diff(t) > 0)

@@ -12,7 +12,8 @@ import h5py
 import numpy as np
 
 # Provenance of the process, not of the physics (docs/hdf5-layout.md, "/ (root attributes)").
-PROCESS_ATTRIBUTES = {"command_line", "created_utc", "wall_seconds", "steps_per_second", "particle_steps_per_second"}
+PROCESS_ATTRIBUTES = {"command_line", "created_utc", "wall_seconds", "cpu_seconds", "threads", "steps_per_second",
+                      "particle_steps_per_second"}
 
 
 def same_value(a, b):

@@ -45,8 +45,26 @@ TEST(CaseId, BaseIdentityIgnoresGuardsToo) {
   for (const auto& c : plan.cases) {
     const Scene b = base_scene(c.scene);
     EXPECT_EQ(c.base_id, hash_hex(std::string(kPhysicsVersion) + "\n" + identity_toml(b)));
-    EXPECT_EQ(c.id, case_id(c.scene));
+    Scene identity = c.scene;
+    identity.base.file = "bases/" + c.base_id + ".h5";
+    EXPECT_EQ(c.id, case_id(identity));
   }
   EXPECT_EQ(identity_toml(base_scene(paper())), identity_toml(base_scene(paper({"guard.max_overlap=0.3"}))));
   EXPECT_NE(identity_toml(base_scene(paper())), identity_toml(base_scene(paper({"base.seed=2"}))));
+}
+
+TEST(CaseId, TheSameCaseUnderTwoRootsHasOneId) {
+  // The base's path inside the case depends on the root; the id must not (a cache moved or shared
+  // between roots reruns nothing).
+  const auto plan_at = [](const std::string& root) {
+    return make_plan(VIBROCHUTE_SOURCE_DIR "/tests/slurm/campaign.toml", VIBROCHUTE_SOURCE_DIR "/campaigns/tiers.toml",
+                     "smoke", root);
+  };
+  const Plan a = plan_at("runs"), b = plan_at("/somewhere/else/runs");
+  ASSERT_EQ(a.cases.size(), b.cases.size());
+  ASSERT_FALSE(a.cases.empty());
+  for (std::size_t k = 0; k < a.cases.size(); ++k) {
+    EXPECT_EQ(a.cases[k].id, b.cases[k].id) << a.cases[k].spec.label;
+    EXPECT_NE(a.cases[k].scene.base.file, b.cases[k].scene.base.file);
+  }
 }
