@@ -31,6 +31,13 @@ struct ContactStats {
   std::size_t contacts = 0;   // pairs in contact
 };
 
+// Grows v to at least n elements, with headroom: sizes that creep up (contacts, pairs) then reach a
+// capacity that lasts, and the step loop stops allocating.
+template <class T>
+void grow_to(std::vector<T>& v, std::size_t n) {
+  if (v.size() < n) v.resize(n + n / 4 + 16);
+}
+
 // The state of the touching contacts, one array per quantity (the law's loop reads them with unit
 // stride, so it vectorises): gathered from the grains, then the law writes the outputs.
 struct ContactBatch {
@@ -48,10 +55,11 @@ struct ContactBatch {
   std::vector<double> power_damping, power_tangential;  // contact_power's scratch
   std::vector<std::uint32_t> gi, gj;    // ledger only: the contact's grains (contact_power reads them)
   void reserve_power(std::size_t n) {
-    if (power_damping.size() < n) power_damping.resize(n), power_tangential.resize(n);
+    grow_to(power_damping, n), grow_to(power_tangential, n);
   }
   void reserve(std::size_t n) {
     if (dx.size() >= n) return;
+    n += n / 4 + 16;  // headroom, as grow_to
     gi.resize(n), gj.resize(n);
     for (auto* v : {&dx, &dy, &dz, &rsq, &ri, &rj, &vrx, &vry, &vrz, &wsx, &wsy, &wsz, &pimi, &pimj, &hx, &hy, &hz,
                     &fx, &fy, &fz, &lx, &ly, &lz, &overlap, &damp, &ftx, &fty, &ftz})
@@ -79,7 +87,8 @@ struct ContactWorkspace {
   std::vector<std::uint8_t> near_touch;    // per near pair: 1 when in contact
   std::uint64_t near_generation = 0;
   std::size_t near_builds = 0;
-  std::vector<std::uint32_t> was_touching;  // the pairs in contact at the previous call
+  std::vector<std::uint32_t> was_touching;  // the pairs in contact at the previous call: [0, was_count)
+  std::size_t was_count = 0;
   std::uint64_t generation = 0;             // the pair list's generation was_touching refers to
   std::size_t count = 0;                    // contacts in touching[0, count) and batch, last call
   ContactBatch batch;
@@ -372,7 +381,7 @@ ContactStats add_pair_forces_reference(Grains& g, PairList& pl, const ContactPar
   const bool tangential_damping = c.gamma_t != 0.0;
   const std::size_t n = pl.size();
   if constexpr (Ledger) {
-    if (record->touching.size() < n) record->touching.resize(n);
+    grow_to(record->touching, n);
     record->batch.reserve(n);
   }
   for (std::size_t p = 0; p < n; ++p) {
@@ -464,7 +473,9 @@ ContactStats add_pair_forces(Grains& g, PairList& pl, const ContactParams& c, do
     m += ws.member_contacts[u], max_overlap = std::max(max_overlap, ws.member_max_overlap[u]);
   ws.count = m;
   if constexpr (Tangential::has_force) {
-    ws.was_touching.assign(ws.touching.begin(), ws.touching.begin() + static_cast<std::ptrdiff_t>(m));
+    grow_to(ws.was_touching, m);
+    std::copy_n(ws.touching.begin(), m, ws.was_touching.begin());
+    ws.was_count = m;
     ws.generation = pl.generation;
   }
   return ContactStats{max_overlap, m};

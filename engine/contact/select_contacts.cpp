@@ -92,12 +92,15 @@ bool prepare_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws
   // Flags padded to whole 8-byte words, the padding zero, so the compaction reads a word at a time.
   std::vector<std::uint8_t>& flags = full ? ws.touch : ws.near_touch;
   const std::size_t padded = (tested + 7) / 8 * 8;
-  if (flags.size() < padded) flags.resize(padded);
+  grow_to(flags, padded);
   std::fill(flags.begin() + static_cast<std::ptrdiff_t>(tested), flags.begin() + static_cast<std::ptrdiff_t>(padded),
             std::uint8_t{0});
-  if (ws.selected.size() < tested) ws.selected.resize(tested);
-  if (ws.touching.size() < tested) ws.touching.resize(tested);
-  if (full && ws.near_skin > 0.0 && ws.near_selected.size() < n) ws.near_selected.resize(n);
+  grow_to(ws.selected, tested);
+  grow_to(ws.touching, tested);
+  if (full && ws.near_skin > 0.0) {
+    grow_to(ws.near_selected, n);
+    if (ws.near.capacity() < n) ws.near.reserve(n + n / 4 + 16);  // finish_selection fills it up to n
+  }
   ws.batch.reserve(tested);
   ws.member_contacts.assign(static_cast<std::size_t>(members), 0);
   ws.member_near.assign(static_cast<std::size_t>(members), 0);
@@ -153,7 +156,7 @@ Range selected_share(const PairList& pl, const ContactWorkspace& ws, bool full, 
 }
 
 void reset_springs_share(PairList& pl, const ContactWorkspace& ws, std::size_t m, int t, int members) {
-  const Range r = share(ws.was_touching.size(), t, members);
+  const Range r = share(ws.was_count, t, members);
   const std::uint32_t* touching = ws.touching.data();
   const std::uint32_t* was = ws.was_touching.data();
   if (r.begin == r.end) return;
