@@ -2,8 +2,9 @@
 // A fixed team of threads that run one function together and return together (fork-join): one
 // simulation's step on several cores. Work is always shared by fixed index ranges (share()), never
 // by whoever is free first, and every sum keeps its serial order, so a result does not depend on
-// the number of threads, bit for bit. Members wait by spinning for a while (a step's parallel
-// parts are microseconds apart), then sleep on the atomic (futex), so an idle team costs nothing.
+// the number of threads, bit for bit. Members wait by spinning briefly (a step's parallel parts are
+// microseconds apart), then yielding (threads may outnumber free cores), then sleeping on the
+// atomic (futex), so an idle team costs nothing.
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
