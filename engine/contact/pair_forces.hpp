@@ -199,25 +199,27 @@ template <class Normal, class Tangential>
   return out;
 }
 
-// Adds one contact's result to its two grains.
+// Adds one contact's result to one of its grains: the force on i (+F) or on j (-F); the torque on
+// grain k of the pair is -R_k l for both.
+template <class Tangential, bool OnI>
+[[gnu::always_inline]] inline void accumulate_side(Grains& g, std::uint32_t k, double fx, double fy, double fz,
+                                                   double lx, double ly, double lz) {
+  if constexpr (OnI) g.fx[k] += fx, g.fy[k] += fy, g.fz[k] += fz;
+  else g.fx[k] -= fx, g.fy[k] -= fy, g.fz[k] -= fz;
+  if constexpr (Tangential::has_force) {
+    const double r = g.radius[k];
+    g.tx[k] -= r * lx;
+    g.ty[k] -= r * ly;
+    g.tz[k] -= r * lz;
+  }
+}
+
+// Adds one contact's result to its two grains (i's sums, then j's: each grain's order is the contacts').
 template <class Tangential>
 [[gnu::always_inline]] inline void accumulate(Grains& g, std::uint32_t i, std::uint32_t j, double fx, double fy,
                                               double fz, double lx, double ly, double lz) {
-  g.fx[i] += fx;
-  g.fy[i] += fy;
-  g.fz[i] += fz;
-  g.fx[j] -= fx;
-  g.fy[j] -= fy;
-  g.fz[j] -= fz;
-  if constexpr (Tangential::has_force) {
-    const double ri = g.radius[i], rj = g.radius[j];
-    g.tx[i] -= ri * lx;
-    g.ty[i] -= ri * ly;
-    g.tz[i] -= ri * lz;
-    g.tx[j] -= rj * lx;
-    g.ty[j] -= rj * ly;
-    g.tz[j] -= rj * lz;
-  }
+  accumulate_side<Tangential, true>(g, i, fx, fy, fz, lx, ly, lz);
+  accumulate_side<Tangential, false>(g, j, fx, fy, fz, lx, ly, lz);
 }
 
 // The law over a batch of m contacts: unit-stride arrays in, arrays out, independent iterations.
@@ -279,16 +281,15 @@ void batch_law(ContactBatch& b, std::size_t begin, std::size_t end, const Contac
 //  - prepare_selection (one thread): tests either every candidate (a new pair list, or the near
 //    list stale) or only the near list; returns which (true: every candidate, flagged in ws.touch
 //    & kTouchFlag), and sizes every buffer so the members allocate nothing;
-//  - select_share (member t of `members`): its share of the tested pairs, its contacts ascending in
-//    ws.selected from selected_share(...).begin; returns how many;
+//  - select_share (member t of `members`): its share of the tested pairs; returns where its
+//    contacts lie, ascending, in ws.selected;
 //  - finish_selection (one thread): on a full pass, joins the members' near pairs into the near list.
 // select_contacts is the three for one thread, the contacts in ws.touching. Not templates: they
 // depend on no law.
 inline constexpr std::uint8_t kTouchFlag = 2;
 bool prepare_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws, int members);
-std::size_t select_share(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int t, int members);
+Range select_share(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int t, int members);
 void finish_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int members);
-Range selected_share(const PairList& pl, const ContactWorkspace& ws, bool full, int t, int members);
 std::size_t select_contacts(const Grains& g, const PairList& pl, ContactWorkspace& ws);
 
 // Gathers contacts' state into the batch at [out, out + count): contact k is pair selected[k].
@@ -326,33 +327,15 @@ VIBROCHUTE_SCALAR void accumulate_owned(Grains& g, const PairList& pl, const std
   };
   const std::size_t k0 = g0 == 0 ? 0 : first_with_i_from(g0);
   const std::size_t k1 = g1 >= g.size() ? m : first_with_i_from(g1);
-  const auto sub_j = [&](std::uint32_t j, std::size_t k) {
-    g.fx[j] -= b.fx[k];
-    g.fy[j] -= b.fy[k];
-    g.fz[j] -= b.fz[k];
-    if constexpr (Tangential::has_force) {
-      const double rj = g.radius[j];
-      g.tx[j] -= rj * b.lx[k];
-      g.ty[j] -= rj * b.ly[k];
-      g.tz[j] -= rj * b.lz[k];
-    }
-  };
   for (std::size_t k = 0; k < k0; ++k) {
     const std::uint32_t j = pl.j[touching[k]];
-    if (j >= g0 && j < g1) sub_j(j, k);
+    if (j >= g0 && j < g1)
+      accumulate_side<Tangential, false>(g, j, b.fx[k], b.fy[k], b.fz[k], b.lx[k], b.ly[k], b.lz[k]);
   }
   for (std::size_t k = k0; k < k1; ++k) {
     const std::uint32_t p = touching[k], i = pi[p], j = pl.j[p];
-    g.fx[i] += b.fx[k];
-    g.fy[i] += b.fy[k];
-    g.fz[i] += b.fz[k];
-    if constexpr (Tangential::has_force) {
-      const double ri = g.radius[i];
-      g.tx[i] -= ri * b.lx[k];
-      g.ty[i] -= ri * b.ly[k];
-      g.tz[i] -= ri * b.lz[k];
-    }
-    if (j < g1) sub_j(j, k);
+    accumulate_side<Tangential, true>(g, i, b.fx[k], b.fy[k], b.fz[k], b.lx[k], b.ly[k], b.lz[k]);
+    if (j < g1) accumulate_side<Tangential, false>(g, j, b.fx[k], b.fy[k], b.fz[k], b.lx[k], b.ly[k], b.lz[k]);
   }
 }
 
@@ -434,12 +417,12 @@ ContactStats add_pair_forces(Grains& g, PairList& pl, const ContactParams& c, do
   ContactBatch& b = ws.batch;
   run_members(team, [&](int t) {
     const auto member = static_cast<std::size_t>(t);
-    const std::size_t mine = detail::select_share(g, pl, ws, full, t, members);
+    const Range sel = detail::select_share(g, pl, ws, full, t, members);
+    const std::size_t mine = sel.end - sel.begin;
     sync_members(team);
     // This member's contacts follow those of the members before it in one ascending list.
     std::size_t out = 0;
     for (std::size_t u = 0; u < member; ++u) out += ws.member_contacts[u];
-    const Range sel = detail::selected_share(pl, ws, full, t, members);
     detail::gather_batch<Tangential, Ledger>(g, pl, ws.selected.data() + sel.begin, mine, ws.touching.data(), b, out);
     if (update_history) detail::batch_law<Normal, Tangential, true, Ledger>(b, out, out + mine, c, dt, tangential_damping);
     else detail::batch_law<Normal, Tangential, false, Ledger>(b, out, out + mine, c, dt, tangential_damping);

@@ -108,7 +108,7 @@ bool prepare_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws
   return full;
 }
 
-std::size_t select_share(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int t, int members) {
+Range select_share(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int t, int members) {
   const auto member = static_cast<std::size_t>(t);
   if (full) {
     const Range r = word_share(pl.size(), t, members);
@@ -116,7 +116,8 @@ std::size_t select_share(const Grains& g, const PairList& pl, ContactWorkspace& 
     flag_all(g, pl, std::max(ws.near_skin, 0.0), r.begin, r.end, flags);
     const std::size_t end = (r.end + 7) / 8 * 8;
     if (ws.near_skin > 0.0) ws.member_near[member] = compact(flags, r.begin, end, kNear, ws.near_selected.data() + r.begin);
-    return ws.member_contacts[member] = compact(flags, r.begin, end, kTouch, ws.selected.data() + r.begin);
+    ws.member_contacts[member] = compact(flags, r.begin, end, kTouch, ws.selected.data() + r.begin);
+    return {r.begin, r.begin + ws.member_contacts[member]};
   }
   // The near list only: contact flags per near pair, their compaction, then near index -> pair.
   // Flags of candidates are not rewritten here: the spring reset compares the contact lists of
@@ -127,7 +128,8 @@ std::size_t select_share(const Grains& g, const PairList& pl, ContactWorkspace& 
   const std::size_t m = compact(ws.near_touch.data(), r.begin, (r.end + 7) / 8 * 8, 1, out);
   const std::uint32_t* __restrict near = ws.near.data();
   for (std::size_t k = 0; k < m; ++k) out[k] = near[out[k]];
-  return ws.member_contacts[member] = m;
+  ws.member_contacts[member] = m;
+  return {r.begin, r.begin + m};
 }
 
 void finish_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int members) {
@@ -150,11 +152,6 @@ void finish_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws,
   ++ws.near_builds;
 }
 
-Range selected_share(const PairList& pl, const ContactWorkspace& ws, bool full, int t, int members) {
-  const Range r = word_share(full ? pl.size() : ws.near.size(), t, members);
-  return {r.begin, r.begin + ws.member_contacts[static_cast<std::size_t>(t)]};
-}
-
 void reset_springs_share(PairList& pl, const ContactWorkspace& ws, std::size_t m, int t, int members) {
   const Range r = share(ws.was_count, t, members);
   const std::uint32_t* touching = ws.touching.data();
@@ -170,10 +167,11 @@ void reset_springs_share(PairList& pl, const ContactWorkspace& ws, std::size_t m
 
 std::size_t select_contacts(const Grains& g, const PairList& pl, ContactWorkspace& ws) {
   const bool full = prepare_selection(g, pl, ws, 1);
-  const std::size_t m = select_share(g, pl, ws, full, 0, 1);
+  const Range sel = select_share(g, pl, ws, full, 0, 1);
   finish_selection(g, pl, ws, full, 1);
-  std::copy_n(ws.selected.begin(), m, ws.touching.begin());
-  return m;
+  std::copy(ws.selected.begin() + static_cast<std::ptrdiff_t>(sel.begin),
+            ws.selected.begin() + static_cast<std::ptrdiff_t>(sel.end), ws.touching.begin());
+  return sel.end - sel.begin;
 }
 
 }  // namespace vibrochute::detail

@@ -27,8 +27,11 @@ std::size_t Grains::add(double px, double py, double pz, double r, double m, std
   return i;
 }
 
-void Grains::zero_forces() {
-  for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz}) std::fill(v->begin(), v->end(), 0.0);
+void Grains::zero_forces(std::size_t begin, std::size_t end) {
+  end = std::min(end, size());
+  if (begin >= end) return;
+  for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz})
+    std::fill(v->begin() + static_cast<std::ptrdiff_t>(begin), v->begin() + static_cast<std::ptrdiff_t>(end), 0.0);
 }
 
 }  // namespace vibrochute

@@ -29,7 +29,8 @@ struct Grains {
   void resize(std::size_t n);
   // Appends one grain at rest; returns its slot.
   std::size_t add(double px, double py, double pz, double r, double m, std::int64_t grain_id);
-  void zero_forces();
+  // Forces and torques of slots [begin, end) to zero (a team member zeroes its own share).
+  void zero_forces(std::size_t begin = 0, std::size_t end = SIZE_MAX);
 };
 
 }  // namespace vibrochute

@@ -16,7 +16,7 @@ inline void cpu_relax() {
 #endif
 }
 
-// Waits until `a` differs from `old`: spins, then sleeps on the atomic.
+// Waits until `a` differs from `old`: spins, yields, then sleeps on the atomic.
 template <class T>
 T await_change(const std::atomic<T>& a, T old) {
   for (int k = 0; k < kSpins; ++k) {

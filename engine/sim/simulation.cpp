@@ -41,12 +41,6 @@ void add_weight(double* __restrict f, const double* __restrict m, double g, std:
   for (std::size_t i = 0; i < n; ++i) f[i] += m[i] * g;
 }
 
-// Zeroes the forces and torques of slots [b, e).
-void zero_forces(Grains& g, std::size_t b, std::size_t e) {
-  for (auto* v : {&g.fx, &g.fy, &g.fz, &g.tx, &g.ty, &g.tz})
-    std::fill(v->begin() + static_cast<std::ptrdiff_t>(b), v->begin() + static_cast<std::ptrdiff_t>(e), 0.0);
-}
-
 // sum of m q over the flowing grains (q: a coordinate).
 double mass_moment(const Grains& g, const std::vector<double>& q) {
   double s = 0;
@@ -176,7 +170,7 @@ void Simulation::step_impl(Simulation& s) {
   run_members(team, [&](int t) {
     const Range r = share(g.size(), t, members);
     initial_integrate<rotation>(g, s.factors_, dt, r.begin, r.end);
-    zero_forces(g, r.begin, r.end);
+    g.zero_forces(r.begin, r.end);
   });
   ++s.steps_;
   if constexpr (Moving) s.physics_.motion.apply(g, s.time());
