@@ -11,12 +11,15 @@ DEB_PACKAGES := cmake g++ make git pkg-config libeigen3-dev libhdf5-dev hdf5-too
 FIDELITY ?= quick
 FIGS := fig-1 fig-2 fig-3 fig-4 fig-5 fig-6 fig-7 fig-8 fig-A1 fig-A2
 # Studies beyond the paper's figures (not part of `make figures`): the accuracy-cost study.
-STUDIES := fig-cost
+STUDIES := fig-cost flow-range
 # A figure's manifest: campaigns/<figure>.toml, except the studies'.
 manifest = campaigns/$(if $(filter fig-cost,$(1)),accuracy-cost,$(1)).toml
 CASE_JOBS ?= $(JOBS)
 
-.PHONY: help deps build test test-asan test-long clean figures status references bench $(FIGS) $(STUDIES)
+# The figures whose tables `make claims` reads, and the flow-range cases (campaigns/flow-range.toml).
+CLAIM_FIGS := fig-2 fig-4 fig-5 fig-6 fig-7 fig-8 fig-A1 fig-A2 flow-range
+
+.PHONY: help deps build test test-asan test-long clean figures status references bench claims $(FIGS) $(STUDIES)
 
 help:
 	@echo "make deps       install the Debian packages the project needs (when missing)"
@@ -26,6 +29,7 @@ help:
 	@echo "make test-long  the opt-in long tests (label long): 1e6-step energy drift, hard cases for 500 cycles"
 	@echo "make figures    every figure of the paper at FIDELITY=$(FIDELITY) (smoke | quick | paper)"
 	@echo "make fig-N      one figure: figures/out/fig-N.png (fig-1 ... fig-8, fig-A1, fig-A2)"
+	@echo "make claims     the paper's claims against our numbers at FIDELITY: figures/out/claims.md (runs what is missing)"
 	@echo "make fig-cost   what accuracy costs in time: error against wall time per knob (campaigns/accuracy-cost.toml)"
 	@echo "make bench      speed against LAMMPS (ratio, breakdown, roofline, memory), then the cost of each effect"
 	@echo "make validate   the long LAMMPS steady-flow comparison (tests/lammps/README.md)"
@@ -78,6 +82,11 @@ figures: build
 
 $(FIGS) $(STUDIES): build
 	$(call plan_figures,$@)
+
+# Every claim of the paper, evaluated from the figures' tables at this tier (figures/claims.py).
+claims: build
+	$(call plan_figures,$(CLAIM_FIGS))
+	@/usr/bin/python3 figures/claims.py figures/data/$(FIDELITY) --out figures/out/claims.md
 
 # The engine against LAMMPS on the identical state (alternating, 1 thread each), its breakdown, the
 # roofline estimate and memory; then the Google Benchmark cases of each effect's cost (engine/bench/).

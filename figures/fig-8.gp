@@ -1,11 +1,14 @@
 # Paper Fig. 8: the scaled flow rate Q_n = Q_υ / Q_f against (a) S = A²ω²/(gd) and (b) Γ = Aω²/g at
-# θ = 23, 26, 29°, with standard errors. Filled symbols: the 5 x 7 sweep (A = 0.1 ... 0.5 d,
-# f = 1 ... 5 f_g); open symbols: the extra cases chosen at S ≈ 77 and S ≈ 200 (the paper's dashed
-# circles), whose S values are shaded in (a). Log x axes; the y axis is logarithmic when Q_n spans
+# θ = 23, 26, 29°, with standard errors. The 5 x 7 sweep (A = 0.1 ... 0.5 d, f = 1 ... 5 f_g) and,
+# larger, the extra cases chosen at S ≈ 77 and S ≈ 200 (the paper's dashed circles), whose S values
+# are shaded in (a). Filled symbols: sampled after a steady verdict; open symbols: sampled without
+# one (cases.dat's column `steady` = 0), whose values are not the steady flow's. Log x axes; the y axis is logarithmic when Q_n spans
 # more than a decade (the paper tier: Q_n up to ~100), linear otherwise (the smoke tier).
 load 'figures/style.gp'
 W = 1150; H = 540
-c_theta = 3; c_S = 6; c_Gamma = 7; c_Qn = 10; c_Qn_se = 11
+c_theta = 3; c_S = 6; c_Gamma = 7; c_Qn = 10; c_Qn_se = 11; c_steady = 22
+# A case of series s at angle th, steady (st = 1) or not (st = 0).
+sel(s, th, st) = strcol(1) eq s && column(c_theta) == th && column(c_steady) == st
 is(s, k) = strcol(1) eq s && column(2) == k
 cases = data.'/cases.dat'
 # θ of the fixed-base cases (one per angle), from cases.dat.
@@ -45,18 +48,27 @@ plot_cmd = "set multiplot layout 1,2 margins 0.075,0.985,0.13,0.95 spacing 0.075
     set label c+10 sprintf('S ≈ %.0f', CL[c]) at first CL[c], graph 0.03 left rotate by 90 font ',9' tc rgb '#777777' front offset 0.35,0 }; \
   set arrow 1 from graph 0, first 1 to graph 1, first 1 nohead dt 2 lc rgb '#888888' lw 1 back; \
   set xlabel 'S = A^2ω^2/(gd)'; set label 1 '(a)' at graph 0,1.03 left font ',12'; \
-  plot for [t=1:n_fixed] cases u ((strcol(1) eq 'sweep' && column(c_theta) == TH[t]) ? column(c_S) : NaN):(column(c_Qn)):(se_or_0(0)) \
+  plot for [t=1:n_fixed] cases u (sel('sweep', TH[t], 1) ? column(c_S) : NaN):(column(c_Qn)):(se_or_0(0)) \
          w yerrorbars ls t+1 title sprintf('θ = %g°', TH[t]), \
-       for [t=1:n_fixed] '' u ((strcol(1) eq 'extra' && column(c_theta) == TH[t]) ? column(c_S) : NaN):(column(c_Qn)):(se_or_0(0)) \
-         w yerrorbars ls t+1 pt PT[t+1]-1 lw 1 ps 1.2 notitle, \
-       NaN w p ls 1 pt 6 lw 1 ps 1.2 title 'extra cases', NaN w l dt 2 lc rgb '#888888' lw 1 title 'fixed base'; \
+       for [t=1:n_fixed] '' u (sel('sweep', TH[t], 0) ? column(c_S) : NaN):(column(c_Qn)):(se_or_0(0)) \
+         w yerrorbars ls t+1 pt PT[t+1]-1 lw 1 notitle, \
+       for [t=1:n_fixed] '' u (sel('extra', TH[t], 1) ? column(c_S) : NaN):(column(c_Qn)):(se_or_0(0)) \
+         w yerrorbars ls t+1 lw 1 ps 1.5 notitle, \
+       for [t=1:n_fixed] '' u (sel('extra', TH[t], 0) ? column(c_S) : NaN):(column(c_Qn)):(se_or_0(0)) \
+         w yerrorbars ls t+1 pt PT[t+1]-1 lw 1 ps 1.5 notitle, \
+       NaN w p ls 1 lw 1 ps 1.5 title 'extra cases (larger)', NaN w p ls 1 pt 6 lw 1 title 'open: not steady', \
+       NaN w l dt 2 lc rgb '#888888' lw 1 title 'fixed base'; \
   do for [c=1:nclu] { unset object c+10; unset label c+10 }; set key off; \
   set xlabel 'Γ = Aω^2/g'; set label 1 '(b)'; \
   set label 99 corner at screen 0.99,0.02 right font ',8' tc rgb '#777777'; \
-  plot for [t=1:n_fixed] cases u ((strcol(1) eq 'sweep' && column(c_theta) == TH[t]) ? column(c_Gamma) : NaN):(column(c_Qn)):(se_or_0(0)) \
+  plot for [t=1:n_fixed] cases u (sel('sweep', TH[t], 1) ? column(c_Gamma) : NaN):(column(c_Qn)):(se_or_0(0)) \
          w yerrorbars ls t+1 notitle, \
-       for [t=1:n_fixed] '' u ((strcol(1) eq 'extra' && column(c_theta) == TH[t]) ? column(c_Gamma) : NaN):(column(c_Qn)):(se_or_0(0)) \
-         w yerrorbars ls t+1 pt PT[t+1]-1 lw 1 ps 1.2 notitle; \
+       for [t=1:n_fixed] '' u (sel('sweep', TH[t], 0) ? column(c_Gamma) : NaN):(column(c_Qn)):(se_or_0(0)) \
+         w yerrorbars ls t+1 pt PT[t+1]-1 lw 1 notitle, \
+       for [t=1:n_fixed] '' u (sel('extra', TH[t], 1) ? column(c_Gamma) : NaN):(column(c_Qn)):(se_or_0(0)) \
+         w yerrorbars ls t+1 lw 1 ps 1.5 notitle, \
+       for [t=1:n_fixed] '' u (sel('extra', TH[t], 0) ? column(c_Gamma) : NaN):(column(c_Qn)):(se_or_0(0)) \
+         w yerrorbars ls t+1 pt PT[t+1]-1 lw 1 ps 1.5 notitle; \
   unset multiplot; unset label; unset arrow; unset logscale"
 eval render_png
 eval render_pdf

@@ -56,3 +56,7 @@ find_program(MUNGED_PROGRAM munged PATHS /usr/sbin /sbin)
 if(NOT SLURMCTLD_PROGRAM OR NOT MUNGED_PROGRAM)
   message(STATUS "slurm.job_array will be skipped: no slurmctld or munged (install slurm-wlm munge: make deps)")
 endif()
+
+# `make claims`: the machinery of figures/claims.py on hand-made tables with planted answers.
+add_test(NAME claims.machinery COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/regression/claims_test.py)
+set_tests_properties(claims.machinery PROPERTIES LABELS regression)

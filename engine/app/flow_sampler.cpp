@@ -2,25 +2,32 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <sstream>
+#include <stdexcept>
 
 #include "io/samples_file.hpp"
 
 namespace vibrochute {
 namespace {
 std::int64_t steps_of(double time, double dt) { return std::llround(time / dt); }
+// The detector reads v̄_x averaged over blocks of whole cycles about this long (sqrt(d/g)): short
+// next to v̄_x's correlation time (10-20) and the windows (50), long enough to hold 8 phases a cycle.
+constexpr double kBlockTime = 1.0;
 }  // namespace
 
 FlowSampler::FlowSampler(const Scene& s)
     : mode_(s.steady.mode), on_unsteady_(s.steady.on_unsteady), dt_(s.run.dt), duration_(s.run.duration),
       vibrated_(s.vibrated()), snapshots_(static_cast<std::size_t>(s.sampling.snapshots)),
       phases_(s.vibrated() ? static_cast<std::size_t>(s.sampling.phases) : 1),
-      interval_steps_(s.sampling.interval_steps) {
+      interval_steps_(s.sampling.interval_steps),
+      cycles_(s.vibrated() ? s.vibration.frequency : 0.0, kBlockTime, s.run.dt) {
   criteria_.start_time = s.steady.start_time;
   criteria_.check_interval = s.steady.check_interval;
   criteria_.window = s.steady.window;
   criteria_.stop_speed = s.steady.stop_speed;
   criteria_.accel_threshold = s.steady.accel_threshold;
+  criteria_.accel_decay_time = s.steady.accel_decay_time;
   criteria_.drift_tolerance = s.steady.drift_tolerance;
   if (vibrated_) {
     frequency_ = s.vibration.frequency;
@@ -31,6 +38,8 @@ FlowSampler::FlowSampler(const Scene& s)
     sampling_time_ = static_cast<double>(snapshots_) * static_cast<double>(interval_steps_) * dt_;
   }
   bound_time_ = std::max(0.0, duration_ - sampling_time_);
+  // A drift is judged over the averaging window at least: the sampled mean must not creep.
+  criteria_.drift_horizon = std::max(s.steady.drift_horizon, sampling_time_);
   check_every_ = std::max<std::int64_t>(1, steps_of(criteria_.check_interval, dt_));
   bound_step_ = steps_of(bound_time_, dt_);
   start_step_ = steps_of(criteria_.start_time, dt_);
@@ -48,7 +57,7 @@ FlowSampler::FlowSampler(const Scene& s)
   }
 }
 
-void FlowSampler::event(const Simulation& sim, const TimeSeries& series) {
+void FlowSampler::event(const Simulation& sim) {
   const std::int64_t now = sim.steps();
   if (stage_ == Stage::sampling) {
     take(sim);
@@ -63,18 +72,21 @@ void FlowSampler::event(const Simulation& sim, const TimeSeries& series) {
   }
   // detect
   if (now >= start_step_) {
-    last_ = classify_flow(series.t, series.mean_vx, criteria_);
+    last_ = classify_flow(cycles_.t(), cycles_.mean_vx(), criteria_);
     have_verdict_ = true;
     check_t_.push_back(sim.time());
     check_state_.push_back(static_cast<std::int64_t>(last_.state));
-    check_truncation_.push_back(last_.truncation_time);
+    check_record_start_.push_back(last_.record_start);
     check_mean_.push_back(last_.mean);
     check_drift_.push_back(last_.drift);
+    check_drift_bound_.push_back(last_.drift_bound);
+    check_tolerance_.push_back(last_.tolerance);
     check_slope_.push_back(last_.slope);
-    // "wait": a stopping or accelerating verdict may be a slow relaxation; keep checking until the
-    // flow is steady or the bound is reached.
+    // transient and relaxing: not yet. "wait": a stopping or accelerating verdict is not taken either;
+    // keep checking until the flow is steady or the bound is reached.
+    const bool pending = last_.state == FlowState::transient || last_.state == FlowState::relaxing;
     const bool waiting = last_.state != FlowState::steady && on_unsteady_ == "wait";
-    if (last_.state != FlowState::transient && !waiting) {
+    if (!pending && !waiting) {
       verdict_ = flow_state_name(last_.state);
       verdict_time_ = sim.time();
       if (last_.state != FlowState::steady && on_unsteady_ == "stop") {
@@ -170,34 +182,48 @@ void FlowSampler::write(H5File& f) const {
   f.attr("/steady", "sampling_time", sampling_time_);
   f.attr("/steady", "on_unsteady", on_unsteady_);
   f.attr("/steady", "criterion",
-         std::string("stopping: |mean v_x| < stop_speed over a window; accelerating: slope > accel_threshold "
-                     "(3 se) on 3 windows, the last at least 0.7 of the first; steady: MSER-5 truncation in the "
-                     "first half, at least two windows after it, no drift between its halves and no trend (3 se "
-                     "or drift_tolerance)"));
+         std::string("on v_x averaged over whole base cycles: stopping: |mean v_x| < stop_speed over a window; "
+                     "accelerating: slope > accel_threshold (3 se) on each of 3 windows, last/first slope >= "
+                     "exp(-2 window/accel_decay_time); steady: on the shortest trailing record of >= 2 windows, "
+                     "|slope x drift_horizon| + 1.645 se <= drift_tolerance |mean| (batches of >= 3 tau_int); "
+                     "relaxing: none of these"));
   f.attr("/steady", "start_time", criteria_.start_time);
   f.attr("/steady", "check_interval", criteria_.check_interval);
   f.attr("/steady", "window", criteria_.window);
   f.attr("/steady", "stop_speed", criteria_.stop_speed);
   f.attr("/steady", "accel_threshold", criteria_.accel_threshold);
+  f.attr("/steady", "accel_decay_time", criteria_.accel_decay_time);
   f.attr("/steady", "drift_tolerance", criteria_.drift_tolerance);
+  f.attr("/steady", "drift_horizon", criteria_.drift_horizon);
+  f.attr("/steady", "block_period", cycles_.block_period());
+  f.attr("/steady", "probes_per_block", static_cast<std::int64_t>(cycles_.probes_per_block()));
   if (have_verdict_) {
     f.attr("/steady", "reason", last_.reason);
-    f.attr("/steady", "truncation_time", last_.truncation_time);
+    f.attr("/steady", "last_state", std::string(flow_state_name(last_.state)));
+    f.attr("/steady", "record_start", last_.record_start);
     f.attr("/steady", "mean_vx", last_.mean);
     f.attr("/steady", "mean_vx_se", last_.se);
     f.attr("/steady", "tau_int", last_.tau);
     f.attr("/steady", "drift", last_.drift);
     f.attr("/steady", "drift_se", last_.drift_se);
+    f.attr("/steady", "drift_bound", last_.drift_bound);
+    f.attr("/steady", "tolerance", last_.tolerance);
     f.attr("/steady", "slope", last_.slope);
     f.attr("/steady", "slope_se", last_.slope_se);
   }
   const std::size_t nc = check_t_.size();
   f.write("/steady/checks/t", check_t_, {nc}, "sqrt(d/g)");
-  f.write("/steady/checks/state", check_state_, {nc}, "0 transient, 1 steady, 2 stopping, 3 accelerating");
-  f.write("/steady/checks/truncation_time", check_truncation_, {nc}, "sqrt(d/g)");
+  f.write("/steady/checks/state", check_state_, {nc},
+          "0 transient, 1 steady, 2 stopping, 3 accelerating, 4 relaxing");
+  f.write("/steady/checks/record_start", check_record_start_, {nc}, "sqrt(d/g)");
   f.write("/steady/checks/mean_vx", check_mean_, {nc}, "sqrt(g d)");
   f.write("/steady/checks/drift", check_drift_, {nc}, "sqrt(g d)");
+  f.write("/steady/checks/drift_bound", check_drift_bound_, {nc}, "sqrt(g d)");
+  f.write("/steady/checks/tolerance", check_tolerance_, {nc}, "sqrt(g d)");
   f.write("/steady/checks/slope", check_slope_, {nc}, "g");
+  const std::size_t nb = cycles_.t().size();
+  f.write("/steady/blocks/t", cycles_.t(), {nb}, "sqrt(d/g)");
+  f.write("/steady/blocks/mean_vx", cycles_.mean_vx(), {nb}, "sqrt(g d)");
   if (mode_ == "off") return;
   write_samples(f, samples_);
   f.attr("/samples", "requested", static_cast<std::int64_t>(snapshots_));
@@ -223,16 +249,20 @@ void FlowSampler::save(H5File& f, const std::string& g) const {
   f.attr(g, "first_cycle", first_cycle_);
   f.attr(g, "last_state", static_cast<std::int64_t>(last_.state));
   f.attr(g, "last_reason", last_.reason);
-  const std::vector<double> last{last_.time, last_.truncation_time, last_.mean, last_.se, last_.tau,
-                                 last_.drift, last_.drift_se, last_.slope, last_.slope_se};
+  const std::vector<double> last{last_.time,  last_.record_start, last_.mean,        last_.se,
+                                 last_.tau,   last_.drift,        last_.drift_se,    last_.drift_bound,
+                                 last_.tolerance, last_.slope,    last_.slope_se};
   f.write(g + "/last", last, {last.size()});
   const std::size_t nc = check_t_.size();
   f.write(g + "/checks/t", check_t_, {nc});
   f.write(g + "/checks/state", check_state_, {nc});
-  f.write(g + "/checks/truncation_time", check_truncation_, {nc});
+  f.write(g + "/checks/record_start", check_record_start_, {nc});
   f.write(g + "/checks/mean_vx", check_mean_, {nc});
   f.write(g + "/checks/drift", check_drift_, {nc});
+  f.write(g + "/checks/drift_bound", check_drift_bound_, {nc});
+  f.write(g + "/checks/tolerance", check_tolerance_, {nc});
   f.write(g + "/checks/slope", check_slope_, {nc});
+  cycles_.save(f, g + "/cycles");
   write_samples(f, samples_, g + "/samples");
 }
 
@@ -247,21 +277,20 @@ void FlowSampler::load(const H5File& f, const std::string& g) {
   last_.state = static_cast<FlowState>(f.read_int_attr(g, "last_state"));
   last_.reason = f.read_string_attr(g, "last_reason");
   const auto last = f.read_doubles(g + "/last");
-  last_.time = last[0];
-  last_.truncation_time = last[1];
-  last_.mean = last[2];
-  last_.se = last[3];
-  last_.tau = last[4];
-  last_.drift = last[5];
-  last_.drift_se = last[6];
-  last_.slope = last[7];
-  last_.slope_se = last[8];
+  double* fields[] = {&last_.time,      &last_.record_start, &last_.mean,        &last_.se,
+                      &last_.tau,       &last_.drift,        &last_.drift_se,    &last_.drift_bound,
+                      &last_.tolerance, &last_.slope,        &last_.slope_se};
+  if (last.size() != std::size(fields)) throw std::runtime_error("checkpoint: " + g + "/last has the wrong size");
+  for (std::size_t i = 0; i < last.size(); ++i) *fields[i] = last[i];
   check_t_ = f.read_doubles(g + "/checks/t");
   check_state_ = f.read_ints(g + "/checks/state");
-  check_truncation_ = f.read_doubles(g + "/checks/truncation_time");
+  check_record_start_ = f.read_doubles(g + "/checks/record_start");
   check_mean_ = f.read_doubles(g + "/checks/mean_vx");
   check_drift_ = f.read_doubles(g + "/checks/drift");
+  check_drift_bound_ = f.read_doubles(g + "/checks/drift_bound");
+  check_tolerance_ = f.read_doubles(g + "/checks/tolerance");
   check_slope_ = f.read_doubles(g + "/checks/slope");
+  cycles_.load(f, g + "/cycles");
   const auto bins = samples_.bins;
   samples_ = read_samples(f, g + "/samples");
   samples_.bins = bins;

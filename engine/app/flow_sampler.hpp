@@ -1,8 +1,9 @@
 #pragma once
 // The run's sampling of the paper's observables (paper Sec. II; issue 4). Before sampling it waits:
 //   steady.mode = detect: until the steady-state detector (observe/steady_state.hpp) gives a
-//                 verdict, checked every steady.check_interval from steady.start_time, or until
-//                 the bound: the latest time that still fits every snapshot into run.duration;
+//                 verdict on v̄_x averaged over whole base cycles (observe/cycle_average.hpp),
+//                 checked every steady.check_interval from steady.start_time, or until the bound:
+//                 the latest time that still fits every snapshot into run.duration;
 //   steady.mode = fixed:  until steady.start_time;
 //   steady.mode = off:    forever (no profiles; the run lasts run.duration, as before).
 // Then it takes sampling.snapshots snapshots of the flowing grains' bin sums: on a fixed base every
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "io/hdf5_file.hpp"
+#include "observe/cycle_average.hpp"
 #include "observe/depth_profile.hpp"
 #include "observe/steady_state.hpp"
 #include "observe/time_series.hpp"
@@ -28,8 +30,9 @@ class FlowSampler {
  public:
   explicit FlowSampler(const Scene& scene);
 
-  void after_step(const Simulation& sim, const TimeSeries& series) {
-    if (sim.steps() >= next_event_) event(sim, series);
+  void after_step(const Simulation& sim) {
+    if (sim.steps() >= cycles_.next_step()) cycles_.probe(mean_vx(sim.grains()));
+    if (sim.steps() >= next_event_) event(sim);
   }
   // Sampling complete, or the run was told to stop at an unsteady verdict.
   bool finished() const { return stage_ == Stage::done; }
@@ -49,7 +52,7 @@ class FlowSampler {
 
  private:
   enum class Stage { transient, sampling, done };
-  void event(const Simulation& sim, const TimeSeries& series);
+  void event(const Simulation& sim);
   void start_sampling(const Simulation& sim);
   void take(const Simulation& sim);
   std::int64_t sample_step(std::size_t k) const;
@@ -63,6 +66,7 @@ class FlowSampler {
   std::int64_t interval_steps_;
   double sampling_time_, bound_time_;
   std::int64_t check_every_, bound_step_, start_step_;
+  CycleAverage cycles_;  // the detector's input, probed from the first step to the last
 
   Stage stage_ = Stage::transient;
   std::int64_t next_event_ = std::numeric_limits<std::int64_t>::max();
@@ -74,7 +78,8 @@ class FlowSampler {
   std::int64_t first_step_ = 0, first_cycle_ = 0;
   ProfileSamples samples_;
   // The detector's checks, for the run file.
-  std::vector<double> check_t_, check_truncation_, check_mean_, check_drift_, check_slope_;
+  std::vector<double> check_t_, check_record_start_, check_mean_, check_drift_, check_drift_bound_,
+      check_tolerance_, check_slope_;
   std::vector<std::int64_t> check_state_;
 };
 

@@ -291,6 +291,7 @@ std::vector<SummaryColumn> summary_columns() {
       {"se_ok", "1", "1 when batches span >= 10 tau_int and tau_int was estimated reliably",
        [](const ReducedRun& r) { return std::string(r.flow.batches_long_enough && r.flow.tau_reliable ? "1" : "0"); }},
       {"verdict", "-", "steady-state verdict of the run", [](const ReducedRun& r) { return r.verdict; }},
+      {"verdict_time", "sqrt(d/g)", "when sampling began", [](const ReducedRun& r) { return num(r.verdict_time); }},
   };
 }
 
@@ -423,6 +424,7 @@ ReducedRun reduce_run(const std::string& path, const ReduceOptions& o) {
   const auto f = H5File::open(path);
   r.scene = parse_scene(f.read_string_attr("/", "scene"), path + " (its /@scene)");
   r.verdict = f.has_attr("/steady", "verdict") ? f.read_string_attr("/steady", "verdict") : "none";
+  r.verdict_time = f.has_attr("/steady", "verdict_time") ? f.read_double_attr("/steady", "verdict_time") : kNaN;
   r.has_samples = f.exists("/samples");
   if (!r.has_samples) {
     r.flow = summarise_flow(ProfileSamples{}, {}, 0, o.z_min);

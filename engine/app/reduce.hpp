@@ -32,6 +32,7 @@ struct ReduceOptions {
 
 struct ReducedRun {
   std::string path, label, verdict;
+  double verdict_time = 0;     // when sampling began (the verdict's time), sqrt(d/g); NaN without one
   Scene scene;
   bool has_samples = false;
   bool complete = false;

@@ -199,7 +199,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
       }
     }
     if (snap_every && sim.steps() % snap_every == 0) snaps.record(sim.time(), sim.grains());
-    sampler.after_step(sim, series);
+    sampler.after_step(sim);
   };
 
   // Resume from this run's checkpoint if it holds the same scene; otherwise start at t = 0.

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <tuple>
@@ -45,6 +46,23 @@ void write_timeseries(const H5File& f, const std::string& path, const Plan& plan
   auto out = open_table(path, "mean velocity of the flowing grains: " + c.spec.label, plan);
   out << "# t[sqrt(d/g)] mean_vx[sqrt(gd)]\n";
   for (std::size_t k = 0; k < t.size(); ++k) out << t[k] << " " << v[k] << "\n";
+}
+
+// The cycle-averaged v̄_x the detector read, and the verdict: where the figure marks it.
+void write_verdict(const H5File& f, const std::string& path, const Plan& plan, const ResolvedCase& c,
+                   const ReducedRun& r) {
+  auto out = open_table(path, "steady-state verdict of " + c.spec.label, plan);
+  out << "# verdict: " << r.verdict << "; sampled from t = " << Num{r.verdict_time} << "\n";
+  if (f.exists("/steady") && f.has_attr("/steady", "reason")) out << "# last check: " << f.read_string_attr("/steady", "reason") << "\n";
+  // The value of v̄_x at the verdict time, from the cycle-averaged blocks (the last block before it).
+  double v = std::numeric_limits<double>::quiet_NaN();
+  if (f.exists("/steady/blocks/t")) {
+    const auto t = f.read_doubles("/steady/blocks/t"), m = f.read_doubles("/steady/blocks/mean_vx");
+    for (std::size_t k = 0; k < t.size(); ++k)
+      if (t[k] <= r.verdict_time) v = m[k];
+  }
+  out << "# verdict_time[sqrt(d/g)] mean_vx_there[sqrt(gd)] steady(1/0)\n"
+      << Num{r.verdict_time} << " " << Num{v} << " " << (r.verdict == "steady" ? 1 : 0) << "\n";
 }
 
 void write_snapshot(const H5File& f, const std::string& path, const Plan& plan, const ResolvedCase& c) {
@@ -127,7 +145,10 @@ void write_figure_data(const Plan& plan, const std::string& dir) {
   auto cases = open_table(dir + "/cases.dat", plan.manifest.description, plan);
   cases << "# one row per case; file stems <series>-<k>.{ts,profile,phase,bagnold}.dat\n"
         << "# units: theta deg, A d, f f_g, Q and Q_se rho d^3 sqrt(g/d), v_s sqrt(gd), H d\n"
-        << "# series k theta A f S Gamma Q Q_se Q_n Q_n_se v_s v_s_se H H_se mean_vx mean_vx_se verdict stem case_id\n";
+        << "# steady: 1 when sampled after a steady verdict; 0 marks a row sampled without one (bound, fixed, "
+           "accelerating, stopping: its values are not the steady flow's)\n"
+        << "# series k theta A f S Gamma Q Q_se Q_n Q_n_se v_s v_s_se H H_se mean_vx mean_vx_se verdict stem case_id "
+           "verdict_time steady\n";
   bool first = true;
   std::vector<std::string> stems;
   for (std::size_t n = 0; n < plan.cases.size(); ++n) {
@@ -138,6 +159,7 @@ void write_figure_data(const Plan& plan, const std::string& dir) {
     stems.push_back(stem);
     const auto f = H5File::open(run_file(c.dir));
     write_timeseries(f, dir + "/" + stem + ".ts.dat", plan, c);
+    write_verdict(f, dir + "/" + stem + ".verdict.dat", plan, c, r);
     if (first) write_snapshot(f, dir + "/snapshot.dat", plan, c);
     first = false;
     for (const char* ext : {"profile", "phase", "bagnold"}) {
@@ -150,8 +172,8 @@ void write_figure_data(const Plan& plan, const std::string& dir) {
           << c.scene.vibration.frequency << " " << Num{S} << " " << Num{Gamma} << " " << Num{q.Q} << " " << Num{q.Q_se}
           << " " << Num{r.Q_n} << " " << Num{r.Q_n_se} << " " << Num{q.slip} << " " << Num{q.slip_se} << " "
           << Num{q.H} << " " << Num{q.H_se} << " " << Num{q.mean_vx} << " " << Num{q.mean_vx_se} << " "
-          << (r.verdict.empty() ? "none" : r.verdict) << " " << stem << " " << c.id
-          << "\n";
+          << (r.verdict.empty() ? "none" : r.verdict) << " " << stem << " " << c.id << " " << Num{r.verdict_time} << " "
+          << (r.verdict == "steady" ? 1 : 0) << "\n";
   }
   if (plan.manifest.has_study) write_cost_tables(plan, reduced, stems, dir);
   std::ofstream gp(dir + "/figure.gp");

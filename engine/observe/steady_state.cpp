@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
+
+#include <Eigen/Dense>
 
 #include "observe/batch_means.hpp"
 
@@ -13,192 +16,253 @@ const char* flow_state_name(FlowState s) {
     case FlowState::steady: return "steady";
     case FlowState::stopping: return "stopping";
     case FlowState::accelerating: return "accelerating";
+    case FlowState::relaxing: return "relaxing";
     default: return "transient";
   }
 }
 
-MserResult mser(const std::vector<double>& x, std::size_t batch, std::size_t min_tail_batches) {
-  MserResult out;
-  batch = std::max<std::size_t>(1, batch);
-  // A tail of a few batches has a tiny spread by chance and would always win (MSER's end artefact).
-  min_tail_batches = std::max<std::size_t>(5, min_tail_batches);
-  const std::size_t k = x.size() / batch;
-  out.batches = k;
-  if (k < 2 * min_tail_batches) return out;
-  // The batches are taken from the end so that the newest values are always used.
-  const std::size_t first = x.size() - k * batch;
-  std::vector<double> y(k, 0.0);
-  for (std::size_t i = 0; i < k; ++i) {
-    for (std::size_t j = 0; j < batch; ++j) y[i] += x[first + i * batch + j];
-    y[i] /= static_cast<double>(batch);
+namespace {
+struct Line {
+  double slope = 0, intercept = 0, sxx = 0, rss = 0;
+};
+// Least squares line through (t_i, x_i).
+Line fit_line(const std::vector<double>& t, const std::vector<double>& x) {
+  Line l;
+  const std::size_t n = t.size();
+  if (n < 2) return l;
+  double tm = 0, xm = 0;
+  for (std::size_t i = 0; i < n; ++i) tm += t[i], xm += x[i];
+  tm /= static_cast<double>(n);
+  xm /= static_cast<double>(n);
+  double stx = 0;
+  for (std::size_t i = 0; i < n; ++i) l.sxx += (t[i] - tm) * (t[i] - tm), stx += (t[i] - tm) * (x[i] - xm);
+  if (!(l.sxx > 0)) return l;
+  l.slope = stx / l.sxx;
+  l.intercept = xm - l.slope * tm;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = x[i] - l.intercept - l.slope * t[i];
+    l.rss += r * r;
   }
-  // Suffix sums give MSER(d) for every d in one pass.
-  double s1 = 0, s2 = 0;
-  std::vector<double> stat(k, 0.0);
-  for (std::size_t i = k; i-- > 0;) {
-    s1 += y[i];
-    s2 += y[i] * y[i];
-    const double m = static_cast<double>(k - i);
-    const double ss = std::max(0.0, s2 - s1 * s1 / m);
-    stat[i] = ss / (m * m);
-  }
-  std::size_t best = 0;
-  for (std::size_t d = 1; d + min_tail_batches <= k; ++d)
-    if (stat[d] < stat[best]) best = d;
-  out.truncation = first + best * batch;
-  out.statistic = stat[best];
-  out.accepted = best <= k / 2;
-  return out;
+  return l;
 }
+
+std::vector<double> index_times(std::size_t n, double spacing) {
+  std::vector<double> t(n);
+  for (std::size_t i = 0; i < n; ++i) t[i] = static_cast<double>(i) * spacing;
+  return t;
+}
+}  // namespace
 
 SlopeFit fit_slope(const std::vector<double>& t, const std::vector<double>& x) {
   SlopeFit out;
   const std::size_t n = t.size();
   if (n < 3) return out;
-  double tm = 0, xm = 0;
-  for (std::size_t i = 0; i < n; ++i) tm += t[i], xm += x[i];
-  tm /= static_cast<double>(n);
-  xm /= static_cast<double>(n);
-  double stt = 0, stx = 0;
-  for (std::size_t i = 0; i < n; ++i) stt += (t[i] - tm) * (t[i] - tm), stx += (t[i] - tm) * (x[i] - xm);
-  if (!(stt > 0)) return out;
-  out.slope = stx / stt;
+  const Line l = fit_line(t, x);
+  if (!(l.sxx > 0)) return out;
+  out.slope = l.slope;
   std::vector<double> r(n);
-  double rss = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    r[i] = x[i] - xm - out.slope * (t[i] - tm);
-    rss += r[i] * r[i];
-  }
+  for (std::size_t i = 0; i < n; ++i) r[i] = x[i] - l.intercept - l.slope * t[i];
   const double tau = integrated_autocorrelation_time(r).tau;
-  out.se = std::sqrt(rss / static_cast<double>(n - 2) / stt * std::max(1.0, tau));
+  out.se = std::sqrt(l.rss / static_cast<double>(n - 2) / l.sxx * std::max(1.0, tau));
   return out;
 }
 
-namespace {
-struct Range {
-  std::vector<double> t, v;
-};
-Range tail(const std::vector<double>& t, const std::vector<double>& v, double from, double to) {
-  Range r;
-  for (std::size_t i = 0; i < t.size(); ++i)
-    if (t[i] >= from && t[i] <= to) r.t.push_back(t[i]), r.v.push_back(v[i]);
-  return r;
+double reference_tau(const std::vector<double>& x, std::size_t first) {
+  const std::size_t n = x.size() - std::min(first, x.size());
+  if (n < 8) return 1.0;
+  // Residuals about a cubic in time: the slow part of a transient does not inflate tau_int.
+  Eigen::MatrixXd a(static_cast<Eigen::Index>(n), 4);
+  Eigen::VectorXd y(static_cast<Eigen::Index>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    const double u = 2.0 * static_cast<double>(i) / static_cast<double>(n - 1) - 1.0;  // in [-1, 1]
+    const auto r = static_cast<Eigen::Index>(i);
+    a(r, 0) = 1, a(r, 1) = u, a(r, 2) = u * u, a(r, 3) = u * u * u;
+    y(r) = x[first + i];
+  }
+  const Eigen::VectorXd coef = a.colPivHouseholderQr().solve(y);
+  const Eigen::VectorXd res = y - a * coef;
+  return std::max(1.0, integrated_autocorrelation_time(std::vector<double>(res.data(), res.data() + n)).tau);
 }
-double mean_of(const std::vector<double>& x) {
-  double s = 0;
-  for (double v : x) s += v;
-  return x.empty() ? 0.0 : s / static_cast<double>(x.size());
+
+RecordStats record_stats(const std::vector<double>& x, std::size_t first, double spacing, double tau_floor,
+                         const SteadyCriteria& c) {
+  RecordStats s;
+  const std::size_t n = x.size() - std::min(first, x.size());
+  s.start = static_cast<double>(first) * spacing;
+  s.length = static_cast<double>(n) * spacing;
+  if (n < 4) return s;
+  const std::vector<double> r(x.begin() + static_cast<std::ptrdiff_t>(first), x.end());
+  const std::vector<double> tr = index_times(n, 1.0);
+  const Line l = fit_line(tr, r);
+  std::vector<double> res(n);
+  for (std::size_t i = 0; i < n; ++i) res[i] = r[i] - l.intercept - l.slope * tr[i];
+  // tau_int: the record's own, or the longer record's if larger (a short record underestimates it).
+  const double tau = std::max({1.0, tau_floor, integrated_autocorrelation_time(res).tau});
+  s.tau = tau * spacing;
+  s.batch_blocks = static_cast<std::size_t>(std::ceil(c.batch_tau * tau));
+  s.batches = n / std::max<std::size_t>(1, s.batch_blocks);
+  double m = 0;
+  for (double v : r) m += v;
+  s.mean = m / static_cast<double>(n);
+  // Variances inflated by tau_int (Sokal 1997, eq. 3.19; the same factor applies to a least-squares
+  // slope with a slowly varying regressor): the equivalent of independent batches of >= tau_int.
+  const double var = l.rss / static_cast<double>(n - 2);
+  s.se = std::sqrt(var * tau / static_cast<double>(n));
+  s.slope = l.slope / spacing;
+  s.slope_se = std::sqrt(var / l.sxx * tau) / spacing;
+  return s;
 }
-}  // namespace
+
+Acceleration fit_acceleration(const std::vector<double>& x, std::size_t first, double spacing, double tau_floor) {
+  Acceleration out;
+  const std::size_t n = x.size() - std::min(first, x.size());
+  if (n < 8) return out;
+  const double half = 0.5 * static_cast<double>(n - 1) * spacing;
+  Eigen::MatrixXd a(static_cast<Eigen::Index>(n), 3);
+  Eigen::VectorXd y(static_cast<Eigen::Index>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    const double u = static_cast<double>(i) * spacing - half;  // centred time
+    const auto r = static_cast<Eigen::Index>(i);
+    a(r, 0) = 1, a(r, 1) = u, a(r, 2) = u * u;
+    y(r) = x[first + i];
+  }
+  const Eigen::MatrixXd ata = a.transpose() * a;
+  const Eigen::VectorXd coef = ata.ldlt().solve(a.transpose() * y);
+  const Eigen::VectorXd res = y - a * coef;
+  const double tau =
+      std::max({1.0, tau_floor, integrated_autocorrelation_time(std::vector<double>(res.data(), res.data() + n)).tau});
+  const Eigen::MatrixXd cov = ata.inverse() * (res.squaredNorm() / static_cast<double>(n - 3) * tau);
+  const double b = coef(1), c2 = coef(2);
+  out.start_slope = b - 2 * c2 * half;
+  out.end_slope = b + 2 * c2 * half;
+  out.slope_se = std::sqrt(cov(1, 1) + 4 * half * half * cov(2, 2));
+  if (b != 0) {
+    out.decay_rate = -2 * c2 / b;
+    // Delta method; b and c are uncorrelated for a centred, symmetric u.
+    out.decay_rate_se = std::sqrt(4 * cov(2, 2) / (b * b) + 4 * c2 * c2 * cov(1, 1) / (b * b * b * b));
+  } else {
+    out.decay_rate = 0;
+    out.decay_rate_se = std::numeric_limits<double>::infinity();
+  }
+  return out;
+}
+
+double drift_horizon(const SteadyCriteria& c, double record_start) {
+  // For a cold exponential approach v = v_inf (1 - exp(-t / tau_r)) the plateau is within tol at
+  // t = tau_r ln(1 / tol): tau_r ~ t / ln(1 / tol) there, and the distance left is slope x tau_r.
+  const double elapsed =
+      c.drift_tolerance > 0 && c.drift_tolerance < 1 ? record_start / std::log(1.0 / c.drift_tolerance) : 0.0;
+  return std::max(c.drift_horizon, elapsed);
+}
 
 SteadyVerdict classify_flow(const std::vector<double>& t, const std::vector<double>& v, const SteadyCriteria& c) {
   SteadyVerdict out;
-  if (t.size() < 8 || t.size() != v.size()) return out;
-  const double now = t.back();
+  const std::size_t n = t.size();
+  if (n < 8 || n != v.size()) {
+    out.reason = "fewer than 8 blocks";
+    return out;
+  }
+  const double spacing = (t.back() - t.front()) / static_cast<double>(n - 1);
+  const double now = t.back() + 0.5 * spacing;
   out.time = now;
   if (now < c.start_time) {
     out.reason = "before steady.start_time";
     return out;
   }
-  const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
   std::ostringstream why;
+  const auto per_window = static_cast<std::size_t>(std::max(2.0, std::round(c.window / spacing)));
+  // The first block that starts at or after start_time.
+  std::size_t i0 = 0;
+  while (i0 < n && t[i0] - 0.5 * spacing < c.start_time - 1e-9) ++i0;
+  const std::size_t available = n - i0;
 
   // Stopping: the last window's mean speed below stop_speed.
-  const Range last = tail(t, v, now - c.window, now);
-  const double last_mean = mean_of(last.v);
-  const SlopeFit last_slope = fit_slope(last.t, last.v);
-  out.slope = last_slope.slope;
-  out.slope_se = last_slope.se;
-  if (std::abs(last_mean) < c.stop_speed && now - t.front() >= c.window) {
-    out.state = FlowState::stopping;
-    out.mean = last_mean;
-    why << "|mean v_x| = " << std::abs(last_mean) << " < stop_speed " << c.stop_speed << " over the last "
-        << c.window << " time units";
+  if (n >= per_window) {
+    double m = 0;
+    for (std::size_t i = n - per_window; i < n; ++i) m += v[i];
+    m /= static_cast<double>(per_window);
+    if (std::abs(m) < c.stop_speed) {
+      out.state = FlowState::stopping;
+      out.mean = m;
+      why << "|mean v_x| = " << std::abs(m) << " < stop_speed " << c.stop_speed << " over the last " << c.window
+          << " time units";
+      out.reason = why.str();
+      return out;
+    }
+  }
+  if (available < 2 * per_window) {
+    why << "record after steady.start_time shorter than two windows (" << 2 * c.window << ")";
     out.reason = why.str();
     return out;
   }
+  out.state = FlowState::relaxing;
+  // tau_int from the longest record the test may use (short records underestimate it).
+  const std::size_t longest = std::min(available, c.max_record_windows * per_window);
+  const double tau_ref = reference_tau(v, n - longest);
 
-  // Accelerating: three windows of sustained, non-decaying growth.
-  if (now - std::max(t.front(), c.start_time) >= 3 * c.window - 1e-9) {
-    bool rising = true;
-    double first_slope = 0;
-    for (int w = 3; w >= 1; --w) {
-      const Range r = tail(t, v, now - w * c.window, now - (w - 1) * c.window);
-      const SlopeFit s = fit_slope(r.t, r.v);
-      if (w == 3) first_slope = s.slope;
-      if (!(s.slope > c.accel_threshold + 3 * s.se)) rising = false;
-    }
-    if (rising && last_slope.slope >= c.accel_persistence * first_slope) {
+  // Accelerating: over the last three windows the slope stays above accel_threshold and does not
+  // decay: a quadratic fit v = a + b u + c u^2 gives the decay rate lambda = -2 c / b of the slope
+  // (1 / tau_r for an exponential approach), and its upper confidence bound must be below
+  // 1 / accel_decay_time.
+  if (available >= 3 * per_window) {
+    const Acceleration acc = fit_acceleration(v, n - 3 * per_window, spacing, tau_ref);
+    const double max_rate = 1.0 / c.accel_decay_time;
+    const bool above = acc.start_slope > c.accel_threshold + 3 * acc.slope_se &&
+                       acc.end_slope > c.accel_threshold + 3 * acc.slope_se;
+    if (above && acc.decay_rate + 3 * acc.decay_rate_se < max_rate) {
       out.state = FlowState::accelerating;
-      out.mean = last_mean;
-      why << "dv_x/dt = " << last_slope.slope << " +- " << last_slope.se << " g on the last window (first of three: "
-          << first_slope << "), above accel_threshold " << c.accel_threshold << " on each";
+      out.slope = acc.end_slope;
+      out.slope_se = acc.slope_se;
+      out.record_start = now - 3 * c.window;
+      why << "dv_x/dt = " << acc.start_slope << " to " << acc.end_slope << " +- " << acc.slope_se
+          << " g over the last three windows, above accel_threshold " << c.accel_threshold
+          << "; its decay rate " << acc.decay_rate << " +- " << acc.decay_rate_se << " is below 1/accel_decay_time = "
+          << max_rate;
       out.reason = why.str();
       return out;
     }
   }
 
-  // Steady: MSER-5 truncation in the first half, and no drift after it.
-  const auto tail_batches =
-      static_cast<std::size_t>(std::ceil(c.window / (dt * static_cast<double>(std::max<std::size_t>(1, c.mser_batch)))));
-  const MserResult m = mser(v, c.mser_batch, tail_batches);
-  if (!m.accepted) {
-    why << "MSER truncation beyond half the record (k = " << m.batches << ")";
-    out.reason = why.str();
-    return out;
+  // Steady: the shortest trailing record of >= 2 windows whose drift over the horizon is bounded
+  // within the tolerance.
+  double horizon = c.drift_horizon;
+  bool tested = false;
+  bool significant = false;
+  for (std::size_t k = 2; k <= c.max_record_windows && k * per_window <= available; ++k) {
+    const RecordStats s = record_stats(v, n - k * per_window, spacing, tau_ref, c);
+    if (s.batches < c.min_batches) continue;  // too short for its tau_int: a longer record
+    tested = true;
+    out.record_start = now - static_cast<double>(k * per_window) * spacing;
+    horizon = drift_horizon(c, out.record_start);
+    const double drift = s.slope * horizon, drift_se = s.slope_se * horizon;
+    out.mean = s.mean;
+    out.se = s.se;
+    out.tau = s.tau;
+    out.slope = s.slope;
+    out.slope_se = s.slope_se;
+    out.drift = drift;
+    out.drift_se = drift_se;
+    out.drift_bound = std::abs(drift) + c.confidence_z * drift_se;
+    out.tolerance = c.drift_tolerance * std::abs(s.mean);
+    if (out.drift_bound <= out.tolerance) {
+      out.state = FlowState::steady;
+      why << "record t = " << out.record_start << " to " << now << " (tau_int " << s.tau << "): drift over the horizon "
+          << horizon << " = " << drift << " +- " << drift_se << ", bound " << out.drift_bound << " <= "
+          << c.drift_tolerance << " x mean " << s.mean;
+      out.reason = why.str();
+      return out;
+    }
+    significant = std::abs(s.slope) > 3 * s.slope_se;
+    if (significant) break;  // a significant drift: a longer record holds more of it
   }
-  out.truncation_time = t[m.truncation];
-  if (now - out.truncation_time < 2 * c.window - 1e-9) {
-    why << "record after the MSER truncation at t = " << out.truncation_time << " shorter than two windows";
-    out.reason = why.str();
-    return out;
+  if (!tested) {
+    why << "record too short for its correlation time (tau_int " << tau_ref * spacing << "; fewer than "
+        << c.min_batches << " batches of " << c.batch_tau << " tau_int in " << c.max_record_windows << " windows)";
+  } else {
+    why << (significant ? "still approaching: " : "drift not yet resolved: ") << "slope " << out.slope << " +- "
+        << out.slope_se << " g on t = " << out.record_start << " to " << now << ", drift over the horizon " << horizon
+        << " bound " << out.drift_bound << " > tolerance " << out.tolerance;
   }
-  const std::vector<double> kept(v.begin() + static_cast<std::ptrdiff_t>(m.truncation), v.end());
-  // Work on the MSER batch means: fewer values, the same information for a mean.
-  const std::size_t mb = std::max<std::size_t>(1, c.mser_batch);
-  std::vector<double> y;
-  for (std::size_t i = 0; i + mb <= kept.size(); i += mb) {
-    double s = 0;
-    for (std::size_t j = 0; j < mb; ++j) s += kept[i + j];
-    y.push_back(s / static_cast<double>(mb));
-  }
-  if (y.size() < 20) {
-    out.reason = "record after truncation too short";
-    return out;
-  }
-  const double tau_y = integrated_autocorrelation_time(y).tau;
-  out.tau = tau_y * dt * static_cast<double>(mb);
-  const std::size_t half = y.size() / 2;
-  const std::vector<double> y1(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(half));
-  const std::vector<double> y2(y.begin() + static_cast<std::ptrdiff_t>(half), y.end());
-  const std::size_t b = choose_batch_size(half, tau_y, 5, 50);
-  const BatchMeans b1 = batch_means(y1, b), b2 = batch_means(y2, b), ball = batch_means(y, choose_batch_size(y.size(), tau_y));
-  out.mean = ball.mean;
-  out.se = ball.se;
-  out.drift = b2.mean - b1.mean;
-  out.drift_se = std::sqrt(b1.se * b1.se + b2.se * b2.se);
-  const bool insignificant = std::abs(out.drift) <= 3 * out.drift_se;
-  const bool negligible = std::abs(out.drift) <= c.drift_tolerance * std::abs(out.mean);
-  if (!(insignificant || negligible)) {
-    why << "drift between halves " << out.drift << " +- " << out.drift_se << " after MSER truncation at t = "
-        << out.truncation_time;
-    out.reason = why.str();
-    return out;
-  }
-  // A trend across the kept record, as a change over its length, under the same two tests.
-  std::vector<double> ty(y.size());
-  for (std::size_t i = 0; i < y.size(); ++i) ty[i] = static_cast<double>(i);
-  const SlopeFit trend = fit_slope(ty, y);
-  const double change = trend.slope * static_cast<double>(y.size()), change_se = trend.se * static_cast<double>(y.size());
-  if (!(std::abs(change) <= 3 * change_se || std::abs(change) <= c.drift_tolerance * std::abs(out.mean))) {
-    why << "trend after MSER truncation at t = " << out.truncation_time << ": change " << change << " +- " << change_se
-        << " over the kept record";
-    out.reason = why.str();
-    return out;
-  }
-  out.state = FlowState::steady;
-  why << "MSER-" << mb << " truncation at t = " << out.truncation_time << " (first half of the record), drift "
-      << out.drift << " +- " << out.drift_se << (insignificant ? " within 3 se" : " within drift_tolerance");
   out.reason = why.str();
   return out;
 }

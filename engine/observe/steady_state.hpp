@@ -1,55 +1,72 @@
 #pragma once
-// Is the flow steady yet? A detector on the series v̄_x(t) (mean x-velocity of all flowing grains,
-// the paper's Fig. 2), applied every check_interval once t >= start_time. Stated criterion:
+// Is the flow steady yet? A sequential test on the trailing record of v̄_x(t), the mean x-velocity of
+// the flowing grains (paper Fig. 2), read as block means over whole base cycles
+// (observe/cycle_average.hpp) and applied every check_interval once t >= start_time.
 //
-//   stopping      the flow has ceased: |v̄_x| < stop_speed averaged over the last window
-//                 (a flow at theta below the flow range stops).
-//   accelerating  v̄_x rises without settling: on each of the last three windows the fitted slope
-//                 dv̄_x/dt exceeds accel_threshold (g) by three standard errors, and the last slope
-//                 is at least accel_persistence (0.7) of the first. Above the flow range the
-//                 acceleration tends to a constant (ratio ~1); a relaxation towards a steady value
-//                 has ratio exp(-2 window / tau) and passes only for tau > 2 window / ln(1/0.7)
-//                 = 140 time units. (A vibrated base at 26 deg, A = 0.1 d, f = 3 f_g relaxes with
-//                 ratios 0.3-0.6 over t = 40-175 and settles near t = 450; 0.5 would have called it
-//                 accelerating at t = 115.)
-//   steady        MSER-5 (White 1997; White, Cobb & Spratt 2000): batch the series in means of 5
-//                 values, pick the truncation d* that minimises the marginal standard error
-//                 MSER(d) = sum_{i>d} (y_i - ybar_d)^2 / (k - d)^2 over d <= k - (one window), and
-//                 accept only if d* <= k / 2 (the standard rule: the series is then long enough to
-//                 hold its transient twice); the record after d* spans at least two windows; and
-//                 it shows no drift: its two halves' means differ by less than 3 standard errors
-//                 (batch means) or by less than drift_tolerance of the mean, and so does the change
-//                 over the record of a straight line fitted to it (slope se inflated by tau_int).
-//   transient     none of the above yet.
-// The bound (the longest transient a scene allows) is applied by the run loop, not here.
+// Method: a trailing-window trend test with an equivalence bound (the "two one-sided tests" of
+// Schuirmann 1987, applied to the drift), in the spirit of the sequential procedures of
+// Robinson (2007, "A statistical process control approach to selecting a warm-up period") and
+// Law & Kelton (Simulation Modeling and Analysis, sec. 9.5.1): unlike MSER on the whole record, which
+// needs the record to hold its transient twice, only the last few windows are tested, so a transient
+// that ends at T is confirmed by T + two windows when the noise allows it.
+//
+// At each check, with w = window and R the trailing record of k windows (k = 2, 3, ...):
+//   statistics   tau_int from the residuals of the longest record the test may use
+//                (max_record_windows windows) about a cubic in t (Sokal's windowing; a short record underestimates
+//                tau_int), or the record's own if larger; the record must hold min_batches batches of
+//                batch_tau tau_int (else a longer one is tried). The mean, the least-squares slope s
+//                and their standard errors have their variances inflated by tau_int (Sokal 1997,
+//                eq. 3.19): the equivalent of independent batches.
+//   stopping     |mean v̄_x| over the last window < stop_speed.
+//   accelerating over the last three windows a quadratic fit gives slopes above accel_threshold (g)
+//                by three standard errors at both ends, and a slope that does not decay: the decay
+//                rate lambda = -v''/v' (1 / tau for an exponential approach with time constant tau)
+//                has its upper bound lambda + 3 se below 1 / accel_decay_time (1000): an approach
+//                with tau <= 500 (lambda >= 0.002) is accelerating only if its rate is misread by
+//                more than 0.001 + 3 se. A constant acceleration of 0.03 g on the fixed base's noise is
+//                resolved within about 300 time units.
+//   steady       the drift the record's slope makes over the horizon H, D = s H, is bounded within
+//                the tolerance at one-sided confidence z: |D| + z se(D) <= drift_tolerance |mean|.
+//                H = max(drift_horizon, t_R / ln(1 / drift_tolerance)), t_R the record's start
+//                (the latest arrival of the plateau it shows); the sampler raises
+//                drift_horizon to the averaging window, so the sampled mean cannot creep by more
+//                than the tolerance. The second term makes the test exact for a cold exponential
+//                approach v_inf (1 - exp(-t / tau_r)), whatever tau_r: the distance left to the
+//                plateau is s tau_r, and the approach comes within tol of it at t = tau_r ln(1/tol),
+//                where t / ln(1/tol) = tau_r. So a slow approach is held to a proportionally
+//                smaller slope, and a flow long on its plateau is not held to a growing one. A creep of more than drift_tolerance over H is never called steady
+//                (at 95 % confidence for z = 1.645), whatever v̄_x is. The shortest record k >= 2
+//                that passes is used; records grow (up to max_record_windows) only while the slope
+//                stays insignificant (|s| < 3 se), so a longer record buys resolution, never a
+//                transient: a transient that ends at T is confirmed by T + 2 w when two windows
+//                resolve the tolerance (se(D) <= tol |mean| / z), later by the record that does.
+//   relaxing     none of the above on a record of at least two windows: still approaching (a
+//                significant slope that is not acceleration), or a drift not yet resolved.
+//   transient    before start_time + two windows: too early to say.
+// The bound (the longest transient a scene allows) is applied by the sampler, not here.
 #include <cstddef>
 #include <string>
 #include <vector>
 
 namespace vibrochute {
 
-enum class FlowState { transient, steady, stopping, accelerating };
+enum class FlowState { transient, steady, stopping, accelerating, relaxing };
 const char* flow_state_name(FlowState s);
 
 struct SteadyCriteria {
-  double start_time = 20.0;         // no verdict before (the loose column's fall takes ~7 time units)
-  double check_interval = 5.0;      // sqrt(d/g)
-  double window = 25.0;             // sqrt(d/g)
-  double stop_speed = 0.01;         // sqrt(g d)
-  double accel_threshold = 0.01;    // g
-  double accel_persistence = 0.7;   // last / first slope of the three windows
-  double drift_tolerance = 0.01;    // relative
-  std::size_t mser_batch = 5;       // values per MSER batch
+  double start_time = 20.0;          // no verdict before (the loose column's fall takes ~7 time units)
+  double check_interval = 5.0;       // sqrt(d/g)
+  double window = 50.0;              // w, sqrt(d/g)
+  double stop_speed = 0.01;          // sqrt(g d)
+  double accel_threshold = 0.01;     // g
+  double accel_decay_time = 1000.0;  // sqrt(d/g): slower decay of the slope than this is acceleration
+  double drift_tolerance = 0.01;     // relative change allowed over the horizon
+  double drift_horizon = 100.0;      // the least H, sqrt(d/g) (the sampler raises it to the averaging window)
+  double confidence_z = 1.645;       // one-sided bound on |D|
+  double batch_tau = 3.0;            // a record holds at least min_batches batches of batch_tau tau_int
+  std::size_t min_batches = 3;
+  std::size_t max_record_windows = 12;
 };
-
-struct MserResult {
-  std::size_t truncation = 0;  // index into the original series of the first kept value
-  std::size_t batches = 0;     // k
-  bool accepted = false;       // d* <= k / 2
-  double statistic = 0;        // MSER(d*)
-};
-// MSER-m on x; min_tail_batches: the smallest record d may leave (never fewer than 5 batches).
-MserResult mser(const std::vector<double>& x, std::size_t batch = 5, std::size_t min_tail_batches = 1);
 
 struct SlopeFit {
   double slope = 0, se = 0;  // per unit of t
@@ -58,18 +75,46 @@ struct SlopeFit {
 // residuals (the noise is correlated).
 SlopeFit fit_slope(const std::vector<double>& t, const std::vector<double>& x);
 
+// The statistics of one trailing record.
+struct RecordStats {
+  double start = 0, length = 0;     // sqrt(d/g)
+  double mean = 0, se = 0;          // from batch means
+  double tau = 0;                   // tau_int, sqrt(d/g)
+  double slope = 0, slope_se = 0;   // least squares on the batch means, g
+  std::size_t batches = 0, batch_blocks = 0;
+};
+// x: block means at uniform spacing `spacing` (time units); the record is x[first, end). tau_floor
+// (in blocks): the smallest tau_int to use (from a longer record, see reference_tau).
+RecordStats record_stats(const std::vector<double>& x, std::size_t first, double spacing, double tau_floor,
+                         const SteadyCriteria& c);
+// tau_int (in blocks) of x[first, end) about a fitted cubic: the correlation time measured on a long
+// record, with the slow part of a transient removed.
+double reference_tau(const std::vector<double>& x, std::size_t first);
+// A quadratic fit to x[first, end): the slope at both ends (g) and the decay rate of the slope,
+// -v''/v' at the middle (1/sqrt(d/g)), with standard errors inflated by tau_int (>= tau_floor).
+struct Acceleration {
+  double start_slope = 0, end_slope = 0, slope_se = 0;
+  double decay_rate = 0, decay_rate_se = 0;
+};
+Acceleration fit_acceleration(const std::vector<double>& x, std::size_t first, double spacing, double tau_floor);
+// The horizon H over which the drift of a record that starts at record_start is judged (see above).
+double drift_horizon(const SteadyCriteria& c, double record_start);
+
 struct SteadyVerdict {
   FlowState state = FlowState::transient;
-  double time = 0;              // when the verdict was reached
-  double truncation_time = 0;   // MSER truncation point (steady)
-  double mean = 0, se = 0;      // v̄_x over the kept record (steady) or the last window
-  double tau = 0;               // tau_int of the kept record (sqrt(d/g))
-  double drift = 0, drift_se = 0;
-  double slope = 0, slope_se = 0;  // the last window's slope (g)
+  double time = 0;                 // when the verdict was reached (end of the last block)
+  double record_start = 0;         // start of the record the verdict rests on
+  double mean = 0, se = 0;         // v̄_x over that record
+  double tau = 0;                  // its tau_int (sqrt(d/g))
+  double drift = 0, drift_se = 0;  // D = s H and its standard error (sqrt(g d))
+  double drift_bound = 0;          // |D| + z se(D)
+  double tolerance = 0;            // drift_tolerance |mean|
+  double slope = 0, slope_se = 0;  // the record's slope (g)
   std::string reason;
 };
 
-// Classifies the series (t ascending, spacing uniform) at time now = t.back().
+// Classifies the block-mean series (t: block centres, ascending, uniform spacing) at the end of the
+// last block.
 SteadyVerdict classify_flow(const std::vector<double>& t, const std::vector<double>& v, const SteadyCriteria& c);
 
 }  // namespace vibrochute

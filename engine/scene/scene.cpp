@@ -91,10 +91,15 @@ std::vector<Field> fields(Scene& s) {
        "detect (sample once steady) | fixed (sample from steady.start_time) | off (no sampling)"},
       {"steady.start_time", &s.steady.start_time, "fixed: sampling start; detect: earliest verdict (sqrt(d/g))"},
       {"steady.check_interval", &s.steady.check_interval, "detect: time between verdicts (sqrt(d/g))"},
-      {"steady.window", &s.steady.window, "detect: window of the stop and acceleration tests (sqrt(d/g))"},
+      {"steady.window", &s.steady.window, "detect: window w; steady is tested on trailing records of >= 2 w (sqrt(d/g))"},
       {"steady.stop_speed", &s.steady.stop_speed, "detect: flow stopped when |mean v_x| < this (sqrt(g d))"},
       {"steady.accel_threshold", &s.steady.accel_threshold, "detect: accelerating when dv_x/dt stays above (g)"},
-      {"steady.drift_tolerance", &s.steady.drift_tolerance, "detect: relative drift between halves still steady"},
+      {"steady.accel_decay_time", &s.steady.accel_decay_time,
+       "detect: accelerating only if the slopes of 3 windows decay slower than this (sqrt(d/g))"},
+      {"steady.drift_tolerance", &s.steady.drift_tolerance,
+       "detect: steady when the drift over steady.drift_horizon is bounded by this fraction of v_x (95 %)"},
+      {"steady.drift_horizon", &s.steady.drift_horizon,
+       "detect: horizon of the drift test, at least the averaging window (sqrt(d/g))"},
       {"steady.on_unsteady", &s.steady.on_unsteady,
        "stopping or accelerating verdict: sample (anyway, flagged) | stop (end the run) | wait (for a steady "
        "verdict until the bound)"},
@@ -351,6 +356,8 @@ void validate(const Scene& s, const std::string& file) {
   require(s.steady.stop_speed >= 0, file, "steady.stop_speed", "must be >= 0");
   require(s.steady.accel_threshold > 0, file, "steady.accel_threshold", "must be > 0");
   require(s.steady.drift_tolerance >= 0, file, "steady.drift_tolerance", "must be >= 0");
+  require(s.steady.drift_horizon > 0, file, "steady.drift_horizon", "must be > 0");
+  require(s.steady.accel_decay_time > 0, file, "steady.accel_decay_time", "must be > 0");
   require(one_of(s.steady.on_unsteady, {"sample", "stop", "wait"}), file, "steady.on_unsteady",
           "must be \"sample\", \"stop\" or \"wait\", got \"" + s.steady.on_unsteady + "\"");
   if (s.vibrated() && s.steady.mode != "off") {

@@ -78,10 +78,12 @@ struct Scene {
     std::string mode = "detect";          // detect | fixed | off
     double start_time = 20.0;             // fixed: sampling starts here; detect: earliest verdict
     double check_interval = 5.0;          // detect: time between verdicts
-    double window = 25.0;                 // detect: window of the stop / acceleration tests
+    double window = 50.0;                 // detect: window w; the record tested is >= 2 w
     double stop_speed = 0.01;             // detect: stopped below this mean speed, sqrt(g d)
     double accel_threshold = 0.01;        // detect: accelerating above this dv/dt, g
-    double drift_tolerance = 0.01;        // detect: relative drift still called steady
+    double accel_decay_time = 1000.0;     // detect: slopes decaying slower than this are acceleration
+    double drift_tolerance = 0.01;        // detect: relative drift over the horizon still called steady
+    double drift_horizon = 100.0;         // detect: least horizon of the drift (raised to the averaging window)
     std::string on_unsteady = "sample";   // stopping/accelerating verdict: sample anyway | stop the run | wait (until steady or the bound)
   } steady;
 

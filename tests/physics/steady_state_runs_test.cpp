@@ -2,10 +2,10 @@
 // inside and above the flow range (paper Sec. III: the flow stops below 23 deg and accelerates above
 // 29 deg). Fast test fidelity, so each run takes seconds on two cores: a 5 x 5 d^2 box with N = 250
 // (the paper's 10 d static layer on a quarter of its area) and dt = 8e-5 (just under t_c / 50).
-// At the paper's fidelity (L = W = 10 d, N = 1000, dt = 5e-5) the same detector gives: 20 deg
-// stopping at t = 50, 26 deg steady at t = 160 (MSER truncation at t = 80), 32 deg accelerating at
-// t = 105 (dv_x/dt = 0.032 g); a vibrated base at 26 deg (A = 0.1 d, f = 3 f_g) relaxes until
-// t ~ 450 and is still transient at t = 600 (MSER wants the record twice its transient).
+// A quarter of the grains makes v̄_x four times noisier in variance (its 50-unit means wander by
+// 6 % at 26 deg, measured), so the drift tolerance here is 5 % instead of the paper scene's 1 %.
+// The detector on real runs of the paper's scene is tested on their recorded series
+// (tests/unit/steady_state_real_test.cpp).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -31,6 +31,7 @@ Outcome run_at(double theta, const std::string& on_unsteady = "stop", double dur
                              {"box.length=5", "box.width=5", "grains.count=250", "base.bed_count=150", "run.dt=8e-5",
                               "run.duration=" + std::to_string(duration), "sampling.snapshots=100",
                               "sampling.interval_steps=100", "steady.on_unsteady=" + on_unsteady, "run.progress=off",
+                              "steady.drift_tolerance=0.05",
                               "gravity.angle=" + std::to_string(theta)});
   const RunSummary sum = run_scene(s, RunOptions{out, "test"});
   auto f = H5File::open(out);
@@ -68,7 +69,7 @@ TEST(SteadyStateRuns, TwentySixDegreesIsSteadyAndSampled) {
 TEST(SteadyStateRuns, ThirtyTwoDegreesAccelerates) {
   const Outcome o = run_at(32);
   EXPECT_EQ(o.verdict, "accelerating");
-  EXPECT_LT(o.verdict_time, 200.0);
+  EXPECT_LT(o.verdict_time, 300.0);
 }
 
 TEST(SteadyStateRuns, WaitKeepsWaitingThroughAnAcceleratingFlowUntilTheBound) {
