@@ -2,6 +2,7 @@
 
 #include <signal.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -32,8 +33,10 @@ const char* state_name(CaseState s) {
   }
 }
 
-double particle_steps(const Scene& s) {
-  return (static_cast<double>(s.grains.count) + 105.0) * std::ceil(s.run.duration / s.run.dt);
+double particle_steps(const Scene& s) { return particle_steps(s, s.run.duration); }
+
+double particle_steps(const Scene& s, double simulated_time) {
+  return (static_cast<double>(s.grains.count) + 105.0) * std::ceil(std::min(simulated_time, s.run.duration) / s.run.dt);
 }
 
 MeasuredSpeed measured_speed(const std::vector<std::string>& run_files) {
@@ -58,8 +61,12 @@ CampaignStatus campaign_status(const Plan& plan) {
   st.figure = plan.manifest.figure;
   st.tier = plan.tier.name;
   std::vector<std::string> finished;
-  double work_left = 0;
   std::map<std::string, bool> seen;
+  // Simulated time the finished runs lasted, by kind (0 fixed, 1 vibrated): their verdict + sampling.
+  double lasted[2] = {0, 0};
+  int counted[2] = {0, 0};
+  std::vector<const ResolvedCase*> open;
+  std::vector<CaseState> open_state;
   for (const auto& c : plan.cases) {
     if (seen[c.dir]) continue;
     seen[c.dir] = true;
@@ -70,15 +77,27 @@ CampaignStatus campaign_status(const Plan& plan) {
         try {
           auto f = H5File::open(run_file(c.dir));
           st.wall_seconds_done += f.read_double_attr("/", "wall_seconds");
+          if (f.has_attr("/steady", "verdict") && f.read_string_attr("/steady", "verdict") == "steady") ++st.steady;
+          const int kind = c.scene.vibrated() ? 1 : 0;
+          lasted[kind] += f.read_double_attr("/final", "time");
+          ++counted[kind];
         } catch (const std::exception&) {
         }
         finished.push_back(run_file(c.dir));
         break;
       }
-      case CaseState::running: ++st.running; work_left += 0.5 * particle_steps(c.scene); break;
-      case CaseState::failed: ++st.failed; work_left += particle_steps(c.scene); break;
-      case CaseState::missing: ++st.missing; work_left += particle_steps(c.scene); break;
+      case CaseState::running: ++st.running; break;
+      case CaseState::failed: ++st.failed; break;
+      case CaseState::missing: ++st.missing; break;
     }
+    if (s != CaseState::done) open.push_back(&c), open_state.push_back(s);
+  }
+  double work_left = 0;
+  for (std::size_t k = 0; k < open.size(); ++k) {
+    const Scene& scene = open[k]->scene;
+    const int kind = scene.vibrated() ? 1 : 0;
+    const double length = counted[kind] ? lasted[kind] / counted[kind] : scene.run.duration;
+    work_left += (open_state[k] == CaseState::running ? 0.5 : 1.0) * particle_steps(scene, length);
   }
   if (const auto speed = measured_speed(finished); speed.runs > 0) st.seconds_left = work_left / speed.particle_steps_per_second;
   else if (work_left == 0) st.seconds_left = 0;

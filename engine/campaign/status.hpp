@@ -1,6 +1,8 @@
 #pragma once
-// Where a campaign stands: cases done, running, failed, missing, and the time left from the
-// measured speed of the finished runs.
+// Where a campaign stands: cases done (and how many of them were sampled after a steady verdict),
+// running, failed, missing, and the time left. A run lasts until its verdict plus its sampling, not
+// run.duration: the time left takes each unfinished case's length from the finished cases of its kind
+// (fixed or vibrated base: the mean simulated time they ran), and the speed from their particle-steps/s.
 #include <string>
 #include <vector>
 
@@ -16,6 +18,7 @@ const char* state_name(CaseState s);
 struct CampaignStatus {
   std::string figure, tier;
   int done = 0, running = 0, failed = 0, missing = 0;
+  int steady = 0;                   // done cases sampled after a steady verdict (the rest: bound, fixed, ...)
   double wall_seconds_done = 0;     // summed cost of the finished cases
   double seconds_left = -1;         // estimated from the measured particle-steps/s; -1 if unknown
 };
@@ -24,6 +27,8 @@ CampaignStatus campaign_status(const Plan& plan);
 
 // Particle-steps a case needs: (flowing + base grains) x steps; the base count is estimated.
 double particle_steps(const Scene& s);
+// The same for a run that lasts `simulated_time` (sqrt(d/g)) instead of run.duration.
+double particle_steps(const Scene& s, double simulated_time);
 
 // The mean speed (particle-steps per wall second) recorded in finished run files; the files that
 // cannot be read are left out, `runs` says how many counted.

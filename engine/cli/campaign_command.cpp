@@ -226,14 +226,16 @@ void add_campaign_command(CLI::App& app) {
   manifest_options(status, *args, "campaign manifests");
   status->callback([args] {
     guarded([&] {
-      std::printf("%-8s %-6s %5s %7s %6s %7s %10s %10s\n", "figure", "tier", "done", "running", "failed", "missing",
-                  "cost", "left");
+      std::printf("%-10s %-6s %5s %6s %7s %6s %7s %10s %10s\n", "figure", "tier", "done", "steady", "running", "failed",
+                  "missing", "cost", "left");
       for (const auto& m : args->manifests) {
         const auto st = campaign_status(make_plan(m, args->tiers, args->tier, args->root));
-        std::printf("%-8s %-6s %5d %7d %6d %7d %10s %10s\n", st.figure.c_str(), st.tier.c_str(), st.done, st.running,
-                    st.failed, st.missing, format_duration(st.wall_seconds_done).c_str(),
+        std::printf("%-10s %-6s %5d %6d %7d %6d %7d %10s %10s\n", st.figure.c_str(), st.tier.c_str(), st.done, st.steady,
+                    st.running, st.failed, st.missing, format_duration(st.wall_seconds_done).c_str(),
                     st.seconds_left < 0 ? "unknown" : format_duration(st.seconds_left).c_str());
       }
+      std::printf("steady: done cases sampled after a steady verdict (the others: cases.dat's steady = 0); left: "
+                  "each open case as long as the finished cases of its kind ran\n");
     });
   });
 

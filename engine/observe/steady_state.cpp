@@ -81,7 +81,11 @@ double reference_tau(const std::vector<double>& x, std::size_t first) {
   }
   const Eigen::VectorXd coef = a.colPivHouseholderQr().solve(y);
   const Eigen::VectorXd res = y - a * coef;
-  return std::max(1.0, integrated_autocorrelation_time(std::vector<double>(res.data(), res.data() + n)).tau);
+  const AutocorrelationTime at = integrated_autocorrelation_time(std::vector<double>(res.data(), res.data() + n));
+  // The windowed estimate is biased low by about (2 W + 1) / n on a record of n (Sokal 1997, eq. 3.20,
+  // and the fit takes out what the cubic follows): undo it, so short records do not shrink error bars.
+  const double bias = std::min(0.5, (2.0 * static_cast<double>(at.window) + 1.0) / static_cast<double>(n));
+  return std::max(1.0, at.tau / (1.0 - bias));
 }
 
 RecordStats record_stats(const std::vector<double>& x, std::size_t first, double spacing, double tau_floor,
@@ -197,7 +201,7 @@ SteadyVerdict classify_flow(const std::vector<double>& t, const std::vector<doub
   }
   out.state = FlowState::relaxing;
   // tau_int from the longest record the test may use (short records underestimate it).
-  const std::size_t longest = std::min(available, c.max_record_windows * per_window);
+  const std::size_t longest = std::min(available, c.tau_record_windows * per_window);
   const double tau_ref = reference_tau(v, n - longest);
 
   // Accelerating: over the last three windows the slope stays above accel_threshold and does not
@@ -243,7 +247,10 @@ SteadyVerdict classify_flow(const std::vector<double>& t, const std::vector<doub
     out.drift = drift;
     out.drift_se = drift_se;
     out.drift_bound = std::abs(drift) + c.confidence_z * drift_se;
-    out.tolerance = c.drift_tolerance * std::abs(s.mean);
+    // A drift below z standard errors of a mean over the horizon is the flow's own fluctuation, which
+    // the sampled mean's error bar covers (the fixed base's slow wander, +-3 % over 100-200 time units).
+    const double se_horizon = s.se * std::sqrt(s.length / horizon);
+    out.tolerance = std::max(c.drift_tolerance * std::abs(s.mean), c.confidence_z * se_horizon);
     if (out.drift_bound <= out.tolerance) {
       out.state = FlowState::steady;
       why << "record t = " << out.record_start << " to " << now << " (tau_int " << s.tau << "): drift over the horizon "

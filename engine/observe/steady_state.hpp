@@ -11,8 +11,8 @@
 // that ends at T is confirmed by T + two windows when the noise allows it.
 //
 // At each check, with w = window and R the trailing record of k windows (k = 2, 3, ...):
-//   statistics   tau_int from the residuals of the longest record the test may use
-//                (max_record_windows windows) about a cubic in t (Sokal's windowing; a short record underestimates
+//   statistics   tau_int from the residuals of the last tau_record_windows (6) windows about a
+//                cubic in t (Sokal's windowing; a short record underestimates
 //                tau_int), or the record's own if larger; the record must hold min_batches batches of
 //                batch_tau tau_int (else a longer one is tried). The mean, the least-squares slope s
 //                and their standard errors have their variances inflated by tau_int (Sokal 1997,
@@ -62,10 +62,11 @@ struct SteadyCriteria {
   double accel_decay_time = 1000.0;  // sqrt(d/g): slower decay of the slope than this is acceleration
   double drift_tolerance = 0.01;     // relative change allowed over the horizon
   double drift_horizon = 100.0;      // the least H, sqrt(d/g) (the sampler raises it to the averaging window)
-  double confidence_z = 1.645;       // one-sided bound on |D|
+  double confidence_z = 2.0;         // one-sided bound on |D| (97.7 %)
   double batch_tau = 3.0;            // a record holds at least min_batches batches of batch_tau tau_int
   std::size_t min_batches = 3;
   std::size_t max_record_windows = 12;
+  std::size_t tau_record_windows = 6;  // tau_int is measured on this many windows (a cubic follows them)
 };
 
 struct SlopeFit {

@@ -81,10 +81,12 @@ void expect_confirmed(double plateau, Noise noise, double windows) {
 }
 }  // namespace
 
-TEST(SteadyState, VibratedPlateauIsConfirmedWithinThreeWindowsOfItsArrival) {
-  // Two windows when the record's tau_int is read right; tau_int read from the longest record, landing
-  // included, comes out 1.5-2.5 times too large, which can cost one more window.
-  expect_confirmed(7.65, kVibrated, 3);
+TEST(SteadyState, VibratedPlateauIsConfirmedWithinFiveWindowsOfItsArrival) {
+  // Mostly by T + 2 windows. This landing has a kink at T that a cubic does not follow: where the
+  // 6-window record that measures tau_int still holds it (T = 100), tau_int reads 4 times too large
+  // and the verdict takes up to T + 5 windows. (The real runs' approaches are smooth: their verdicts
+  // come 100-150 time units after the plateau, tests/unit/steady_state_real_test.cpp.)
+  expect_confirmed(7.65, kVibrated, 5);
 }
 
 TEST(SteadyState, FixedBasePlateauIsConfirmedWhenItsNoiseIsResolved) {
@@ -179,7 +181,7 @@ TEST(SteadyState, NothingBeforeTwoWindows) {
 
 TEST(SteadyState, RecordErrorBarsRespectTheCorrelation) {
   // On a stationary AR(1) of tau_int = 10, the standard errors of a 200-block record's mean and
-  // slope, with tau_int from a 600-block record as the detector takes it, match the spread of those
+  // slope, with tau_int from a 300-block record as the detector takes it, match the spread of those
   // estimates over realisations (within 25 %), where the naive ones would be sqrt(10) = 3.2 times
   // too small.
   const SteadyCriteria c;
@@ -187,7 +189,7 @@ TEST(SteadyState, RecordErrorBarsRespectTheCorrelation) {
   const int runs = 400;
   for (int r = 0; r < runs; ++r) {
     const auto s = make(600, [](double) { return 1.0; }, Noise{0.1, 10.0}, 1000 + static_cast<std::uint64_t>(r));
-    const double tau = reference_tau(s.v, 0);
+    const double tau = reference_tau(s.v, 300);
     const RecordStats st = record_stats(s.v, 400, 1.0, tau, c);
     EXPECT_GE(st.batches, c.min_batches);
     sum_se += st.se;
