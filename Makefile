@@ -4,9 +4,14 @@ PRESET ?= release
 JOBS ?= $(shell nproc)
 BIN := build/$(PRESET)/vibrochute
 
+# ParaView (about 1 GB installed) is the reader the frames' XDMF test opens them with (Debian's VTK,
+# python3-vtk9, has no XDMF reader). NO_PARAVIEW=1 (make deps / make test) leaves it out; that test
+# then skips, saying so. Without the opt-out a missing ParaView fails the test.
+PARAVIEW_PACKAGES := paraview python3-paraview
 DEB_PACKAGES := cmake g++ make git pkg-config libeigen3-dev libhdf5-dev hdf5-tools libtomlplusplus-dev \
   libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3-h5py python3-numpy lammps liggghts \
-  slurm-wlm munge
+  slurm-wlm munge ffmpeg python3-ase $(if $(NO_PARAVIEW),,$(PARAVIEW_PACKAGES))
+export VIBROCHUTE_NO_PARAVIEW := $(NO_PARAVIEW)
 
 FIDELITY ?= quick
 FIGS := fig-1 fig-2 fig-3 fig-4 fig-5 fig-6 fig-7 fig-8 fig-A1 fig-A2
@@ -19,7 +24,7 @@ CASE_JOBS ?= $(JOBS)
 # The figures whose tables `make claims` reads, and the flow-range cases (campaigns/flow-range.toml).
 CLAIM_FIGS := fig-2 fig-4 fig-5 fig-6 fig-7 fig-8 fig-A1 fig-A2 flow-range
 
-.PHONY: help deps build test test-asan test-long clean figures status references bench claims $(FIGS) $(STUDIES)
+.PHONY: help deps build test test-asan test-long clean figures status references bench claims movie $(FIGS) $(STUDIES)
 
 help:
 	@echo "make deps       install the Debian packages the project needs (when missing)"
@@ -31,6 +36,7 @@ help:
 	@echo "make fig-N      one figure: figures/out/fig-N.png (fig-1 ... fig-8, fig-A1, fig-A2)"
 	@echo "make claims     the paper's claims against our numbers at FIDELITY: figures/out/claims.md (runs what is missing)"
 	@echo "make fig-cost   what accuracy costs in time: error against wall time per knob (campaigns/accuracy-cost.toml)"
+	@echo "make movie      CASE=vibrated|ballistic|fixed (campaigns/movie.toml): figures/out/movie-CASE.mp4 and its phase snapshots"
 	@echo "make bench      speed against LAMMPS (ratio, breakdown, roofline, memory), then the cost of each effect"
 	@echo "make validate   the long LAMMPS steady-flow comparison (tests/lammps/README.md)"
 	@echo "make references regenerate the CI reference curves (figures/reference/)"
@@ -87,6 +93,16 @@ $(FIGS) $(STUDIES): build
 claims: build
 	$(call plan_figures,$(CLAIM_FIGS))
 	@/usr/bin/python3 figures/claims.py figures/data/$(FIDELITY) --out figures/out/claims.md
+
+# A movie of one case of campaigns/movie.toml (CASE = its series): the case runs with frames (once,
+# cached like any case), then figures/movie.sh draws it: figures/out/movie-CASE.mp4 (and -phases.png).
+CASE ?= vibrated
+movie: build
+	@mkdir -p build/plan
+	@$(BIN) campaign plan campaigns/movie.toml --tier $(FIDELITY) --makefile build/plan/movie.$(FIDELITY).mk
+	@$(MAKE) --no-print-directory -f campaigns/campaign.mk FIGS=movie FIDELITY=$(FIDELITY) VIBROCHUTE=$(abspath $(BIN)) \
+	  figures/out/$(FIDELITY)/movie-$(CASE).mp4
+	@for f in figures/out/$(FIDELITY)/movie-$(CASE)*; do cp -f $$f figures/out/; echo "[movie] figures/out/$${f##*/}"; done
 
 # The engine against LAMMPS on the identical state (alternating, 1 thread each), its breakdown, the
 # roofline estimate and memory; then the Google Benchmark cases of each effect's cost (engine/bench/).

@@ -28,3 +28,10 @@ $(DATA)/%/cases.dat: $$($$*_$(FIDELITY)_RUNS) $$($$*_MANIFEST)
 $(OUT)/$(FIDELITY)/%.png: $(DATA)/%/cases.dat figures/%.gp figures/style.gp
 	@mkdir -p $(@D)
 	@gnuplot -e "data='$(DATA)/$*'; out='$(OUT)/$(FIDELITY)/$*'" figures/$*.gp
+
+# Movies (`make movie CASE=<series>`): the run of a series of campaigns/movie.toml, its frames drawn
+# by figures/movie.sh (gnuplot frames joined by ffmpeg) into an MP4 and the four phase snapshots.
+$(OUT)/$(FIDELITY)/movie-%.mp4: $$(movie_$(FIDELITY)_$$*_RUNS) figures/movie.sh figures/movie.gp figures/phases.gp figures/style.gp
+	@test -n "$(movie_$(FIDELITY)_$*_RUNS)" || { echo "error: campaigns/movie.toml has no series '$*'" >&2; exit 2; }
+	@mkdir -p $(@D)
+	@figures/movie.sh $(VIBROCHUTE) $(firstword $(movie_$(FIDELITY)_$*_RUNS)) $(basename $@) build/movie/$(FIDELITY)/$*

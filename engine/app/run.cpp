@@ -14,9 +14,11 @@
 #include "build/initial_packing.hpp"
 #include "io/base_file.hpp"
 #include "io/checkpoint.hpp"
+#include "io/frames.hpp"
 #include "io/hdf5_file.hpp"
 #include "observe/guards.hpp"
 #include "io/provenance.hpp"
+#include "io/xdmf.hpp"
 #include "observe/time_series.hpp"
 #include "scene/time_step.hpp"
 #include "sim/simulation.hpp"
@@ -110,7 +112,7 @@ void load_series(const H5File& f, const std::string& g, TimeSeries& series) {
 
 void write_checkpoint(const std::string& path, const std::string& scene_text, double wall_seconds, double cpu_seconds,
                       const Simulation& sim, const TimeSeries& series, const FlowSampler& sampler,
-                      const Snapshots& snaps) {
+                      const Snapshots& snaps, FrameRecorder& frames) {
   const std::string partial = path + ".partial";
   {
     auto f = H5File::create(partial);
@@ -122,15 +124,18 @@ void write_checkpoint(const std::string& path, const std::string& scene_text, do
     save_series(f, "/timeseries", series);
     sampler.save(f, "/sampler");
     snaps.save(f, "/snapshots");
+    frames.save(f, "/frames");
   }
   std::filesystem::rename(partial, path);  // a checkpoint is replaced only by a complete one
 }
 
-void read_checkpoint(const H5File& f, Simulation& sim, TimeSeries& series, FlowSampler& sampler, Snapshots& snaps) {
+void read_checkpoint(const H5File& f, Simulation& sim, TimeSeries& series, FlowSampler& sampler, Snapshots& snaps,
+                     FrameRecorder& frames) {
   read_simulation_state(f, "/state", sim);
   load_series(f, "/timeseries", series);
   sampler.load(f, "/sampler");
   snaps.load(f, "/snapshots");
+  frames.load(f, "/frames");
 }
 
 void write_breach(const std::string& path, const Scene& scene, const RunOptions& options, const Grains& good,
@@ -185,6 +190,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   series.ledger = sim.ledger_enabled();
   Snapshots snaps;
   FlowSampler sampler(scene);  // steady state, then the paper's snapshots of depth profiles
+  FrameRecorder frames(scene, options.out);  // io/frames.hpp: off unless frames.interval > 0
   const auto& motion = sim.physics().motion;
   auto observe = [&] {
     if (sim.steps() % ts_every == 0) {
@@ -200,6 +206,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     }
     if (snap_every && sim.steps() % snap_every == 0) snaps.record(sim.time(), sim.grains());
     sampler.after_step(sim);
+    frames.after_step(sim);
   };
 
   // Resume from this run's checkpoint if it holds the same scene; otherwise start at t = 0.
@@ -211,7 +218,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     try {
       auto f = H5File::open(checkpoint);
       if (f.read_string_attr("/", "scene") == scene_text) {
-        read_checkpoint(f, sim, series, sampler, snaps);
+        read_checkpoint(f, sim, series, sampler, snaps, frames);
         wall_before = f.read_double_attr("/", "wall_seconds");
         cpu_before = f.has_attr("/", "cpu_seconds") ? f.read_double_attr("/", "cpu_seconds") : 0.0;
         resumed = true;
@@ -225,6 +232,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     }
   }
   if (!resumed) {
+    frames.start();
     sim.setup();
     observe();
   }
@@ -266,7 +274,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     if (options.checkpoint_seconds > 0 &&
         (stop || elapsed() - last_checkpoint >= options.checkpoint_seconds)) {
       write_checkpoint(checkpoint, scene_text, wall_before + elapsed(), cpu_before + cpu_elapsed(), sim, series, sampler,
-                       snaps);
+                       snaps, frames);
       last_checkpoint = elapsed();
       if (stop) throw RunInterrupted("stopped by a signal at t = " + std::to_string(sim.time()) +
                                      "; the checkpoint " + checkpoint + " resumes it");
@@ -325,12 +333,19 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
       f.write("/snapshots/position", snaps.position, {ns, g.n_flowing, 3}, "d");
       f.write("/snapshots/velocity", snaps.velocity, {ns, g.n_flowing, 3}, "sqrt(g d)");
     }
+    frames.write(f, g);
   } catch (...) {
     std::filesystem::remove(partial);
     throw;
   }
+  // The XDMF sidecar (ParaView) names OUT; written before OUT appears, so a present OUT has it.
+  if (frames.count() > 0)
+    write_xdmf(FrameReader(partial), std::filesystem::path(options.out).filename().string(), xdmf_path(options.out));
+  else if (frames.on())
+    std::fprintf(stderr, "warning: frames.interval is set but no frame fell before the end of the run\n");
   std::filesystem::rename(partial, options.out);
   std::filesystem::remove(checkpoint);  // the run file now holds everything
+  frames.remove_segments();
   return sum;
 }
 

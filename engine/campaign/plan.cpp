@@ -113,7 +113,12 @@ void write_plan(const Plan& plan, const std::string& makefile) {
   mk << plan.manifest.figure << "_MANIFEST := " << plan.manifest.path << "\n";
   mk << var << "_RUNS :=";
   for (const auto& c : plan.cases) mk << " \\\n  " << c.dir << "/run.h5";
-  mk << "\n\n";
+  mk << "\n";
+  // The runs of each series, <figure>_<tier>_<series>_RUNS (`make movie CASE=<series>` finds its run).
+  std::map<std::string, std::string> by_series;
+  for (const auto& c : plan.cases) by_series[c.spec.series] += " " + c.dir + "/run.h5";
+  for (const auto& [series, runs] : by_series) mk << var << "_" << series << "_RUNS :=" << runs << "\n";
+  mk << "\n";
   // Recipes are pattern rules in the static campaign makefile; here only prerequisites, which may
   // repeat harmlessly when several figures' fragments are included together.
   for (const auto& c : plan.cases) mk << c.dir << "/run.h5: " << plan.root << "/bases/" << c.base_id << ".h5\n";

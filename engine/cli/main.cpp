@@ -7,6 +7,7 @@
 #include "app/reduce.hpp"
 #include "app/run.hpp"
 #include "cli/campaign_command.hpp"
+#include "cli/export_frames_command.hpp"
 #include "cli/export_lammps_command.hpp"
 #include "io/version.hpp"
 #include "scene/scene.hpp"
@@ -100,6 +101,7 @@ int main(int argc, char** argv) {
   show->add_option("scene", scene_path, "scene file (TOML)")->required()->check(CLI::ExistingFile);
   show->add_option("--set", sets, "override a scene key: --set key.path=value (repeatable)");
   ExportLammpsCommand export_lammps_command(app, scene_path, sets);  // tests/lammps/README.md
+  ExportFramesCommand export_frames_command(app);                     // io/frame_export.hpp
 
 
   add_campaign_command(app);
@@ -125,6 +127,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (app.got_subcommand("campaign")) return 0;  // ran in its callbacks
+    if (export_frames_command.parsed()) {
+      export_frames_command.execute();
+      return 0;
+    }
     if (keys->parsed()) {
       std::cout << describe_keys();
       return 0;

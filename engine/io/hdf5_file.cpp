@@ -1,5 +1,6 @@
 #include "io/hdf5_file.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace vibrochute {
@@ -148,6 +149,44 @@ void H5File::write(const std::string& dataset, const std::vector<std::int64_t>& 
   write_impl(*this, dataset, data, dims, unit, H5T_NATIVE_INT64);
 }
 
+void H5File::create_chunked(const std::string& dataset, const std::vector<std::size_t>& dims,
+                            const std::vector<std::size_t>& chunk, const std::string& unit) {
+  if (dims.empty() || chunk.size() != dims.size()) fail(path_, dataset + ": chunk rank differs from the shape");
+  std::vector<hsize_t> hd(dims.begin(), dims.end()), hc(chunk.begin(), chunk.end());
+  for (std::size_t k = 0; k < hc.size(); ++k) hc[k] = std::max<hsize_t>(1, std::min(hc[k], std::max<hsize_t>(1, hd[k])));
+  H5Object space(H5Screate_simple(static_cast<int>(hd.size()), hd.data(), nullptr), H5Sclose);
+  auto lp = link_props();
+  H5Object dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  H5Pset_chunk(dcpl.id(), static_cast<int>(hc.size()), hc.data());
+  H5Pset_shuffle(dcpl.id());  // byte planes first: doubles deflate better
+  H5Pset_deflate(dcpl.id(), 4);
+  H5Object ds(H5Dcreate2(id(), dataset.c_str(), H5T_NATIVE_DOUBLE, space.id(), lp.id(), dcpl.id(), H5P_DEFAULT),
+              H5Dclose);
+  if (ds.id() < 0) fail(path_, "cannot create dataset " + dataset);
+  if (!unit.empty()) attr(dataset, "unit", unit);
+}
+
+void H5File::write_rows(const std::string& dataset, std::size_t first, const std::vector<double>& data) {
+  H5Object ds(H5Dopen2(id(), dataset.c_str(), H5P_DEFAULT), H5Dclose);
+  if (ds.id() < 0) fail(path_, "no dataset " + dataset);
+  H5Object space(H5Dget_space(ds.id()), H5Sclose);
+  const int rank = H5Sget_simple_extent_ndims(space.id());
+  std::vector<hsize_t> hd(static_cast<std::size_t>(std::max(rank, 1)));
+  H5Sget_simple_extent_dims(space.id(), hd.data(), nullptr);
+  hsize_t row = 1;
+  for (std::size_t k = 1; k < hd.size(); ++k) row *= hd[k];
+  if (row == 0 || data.size() % row != 0) fail(path_, dataset + ": rows of the wrong size");
+  std::vector<hsize_t> start(hd.size(), 0), count = hd;
+  start[0] = first;
+  count[0] = data.size() / row;
+  if (count[0] == 0) return;
+  if (start[0] + count[0] > hd[0]) fail(path_, dataset + ": rows beyond the dataset");
+  H5Sselect_hyperslab(space.id(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+  H5Object memory(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), H5Sclose);
+  if (H5Dwrite(ds.id(), H5T_NATIVE_DOUBLE, memory.id(), space.id(), H5P_DEFAULT, data.data()) < 0)
+    fail(path_, "cannot write rows of " + dataset);
+}
+
 void H5File::attr(const std::string& object, const std::string& name, const std::string& value) {
   // Variable-length UTF-8, so that h5py reads a str, not bytes.
   H5Object type(H5Tcopy(H5T_C_S1), H5Tclose);
@@ -171,6 +210,41 @@ std::vector<double> H5File::read_doubles(const std::string& dataset, std::vector
 
 std::vector<std::int64_t> H5File::read_ints(const std::string& dataset, std::vector<std::size_t>* dims) const {
   return read_impl<std::int64_t>(*this, dataset, dims, H5T_NATIVE_INT64);
+}
+
+std::vector<std::size_t> H5File::shape(const std::string& dataset) const {
+  H5Object ds(H5Dopen2(id(), dataset.c_str(), H5P_DEFAULT), H5Dclose);
+  if (ds.id() < 0) fail(path_, "no dataset " + dataset);
+  H5Object space(H5Dget_space(ds.id()), H5Sclose);
+  const int rank = H5Sget_simple_extent_ndims(space.id());
+  std::vector<hsize_t> hd(static_cast<std::size_t>(std::max(rank, 0)));
+  H5Sget_simple_extent_dims(space.id(), hd.data(), nullptr);
+  return std::vector<std::size_t>(hd.begin(), hd.end());
+}
+
+std::vector<double> H5File::read_rows(const std::string& dataset, std::size_t first, std::size_t count,
+                                      std::vector<std::size_t>* dims) const {
+  H5Object ds(H5Dopen2(id(), dataset.c_str(), H5P_DEFAULT), H5Dclose);
+  if (ds.id() < 0) fail(path_, "no dataset " + dataset);
+  H5Object space(H5Dget_space(ds.id()), H5Sclose);
+  const int rank = H5Sget_simple_extent_ndims(space.id());
+  if (rank < 1) fail(path_, dataset + ": not an array");
+  std::vector<hsize_t> hd(static_cast<std::size_t>(rank));
+  H5Sget_simple_extent_dims(space.id(), hd.data(), nullptr);
+  if (first + count > hd[0]) fail(path_, dataset + ": rows beyond the dataset");
+  if (dims) dims->assign(hd.begin(), hd.end());
+  std::vector<hsize_t> start(hd.size(), 0), n = hd;
+  start[0] = first;
+  n[0] = count;
+  std::size_t total = 1;
+  for (auto v : n) total *= v;
+  std::vector<double> out(total);
+  if (total == 0) return out;
+  H5Sselect_hyperslab(space.id(), H5S_SELECT_SET, start.data(), nullptr, n.data(), nullptr);
+  H5Object memory(H5Screate_simple(static_cast<int>(n.size()), n.data(), nullptr), H5Sclose);
+  if (H5Dread(ds.id(), H5T_NATIVE_DOUBLE, memory.id(), space.id(), H5P_DEFAULT, out.data()) < 0)
+    fail(path_, "cannot read rows of " + dataset);
+  return out;
 }
 
 std::string H5File::read_string_attr(const std::string& object, const std::string& name) const {

@@ -38,6 +38,11 @@ class H5File {
              const std::string& unit = "");
   void write(const std::string& dataset, const std::vector<std::int64_t>& data,
              const std::vector<std::size_t>& dims, const std::string& unit = "");
+  // A dataset of doubles written in slabs along its first dimension (frames): chunked by `chunk`,
+  // shuffled and deflated. write_rows writes rows [first, first + data.size() / row size).
+  void create_chunked(const std::string& dataset, const std::vector<std::size_t>& dims,
+                      const std::vector<std::size_t>& chunk, const std::string& unit = "");
+  void write_rows(const std::string& dataset, std::size_t first, const std::vector<double>& data);
   void attr(const std::string& object, const std::string& name, const std::string& value);
   void attr(const std::string& object, const std::string& name, double value);
   void attr(const std::string& object, const std::string& name, std::int64_t value);
@@ -47,6 +52,10 @@ class H5File {
 
   std::vector<double> read_doubles(const std::string& dataset, std::vector<std::size_t>* dims = nullptr) const;
   std::vector<std::int64_t> read_ints(const std::string& dataset, std::vector<std::size_t>* dims = nullptr) const;
+  // Rows [first, first + count) of a dataset along its first dimension; `dims` gets the whole shape.
+  std::vector<double> read_rows(const std::string& dataset, std::size_t first, std::size_t count,
+                                std::vector<std::size_t>* dims = nullptr) const;
+  std::vector<std::size_t> shape(const std::string& dataset) const;
   std::string read_string_attr(const std::string& object, const std::string& name) const;
   double read_double_attr(const std::string& object, const std::string& name) const;
   std::int64_t read_int_attr(const std::string& object, const std::string& name) const;

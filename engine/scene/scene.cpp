@@ -69,6 +69,10 @@ std::vector<Field> fields(Scene& s) {
       {"run.timeseries_interval", &s.run.timeseries_interval, "time between time-series rows"},
       {"run.snapshot_interval", &s.run.snapshot_interval, "time between snapshots (0: none)"},
       {"run.progress", &s.run.progress, "auto | on | off | lines: progress on stderr"},
+      {"frames.interval", &s.frames.interval,
+       "time between frames (sqrt(d/g)); 0: none. A frame holds every grain's position, velocity and spin, "
+       "the base, the time: /frames of the run file and an XDMF sidecar (ParaView); never changes a trajectory"},
+      {"frames.start", &s.frames.start, "time of the first frame (sqrt(d/g)); frame k at start + k interval"},
       {"guard.max_overlap", &s.guard.max_overlap, "stop when a contact overlap exceeds this (d)"},
       {"guard.max_speed", &s.guard.max_speed, "stop when a grain is faster than this (sqrt(g d))"},
       {"guard.max_height", &s.guard.max_height, "stop when a grain rises above this (d)"},
@@ -254,6 +258,7 @@ std::string toml_text(const Scene& scene, bool identity_only) {
   std::string section;
   for (const auto& f : fields(copy)) {
     if (identity_only && (f.key.rfind("guard.", 0) == 0 || f.key == "run.progress")) continue;
+    if (identity_only && f.key.rfind("frames.", 0) == 0 && scene.frames.interval == 0) continue;
     const auto dot = f.key.rfind('.');
     const std::string sec = dot == std::string::npos ? "" : f.key.substr(0, dot);
     const std::string name = dot == std::string::npos ? f.key : f.key.substr(dot + 1);
@@ -336,6 +341,10 @@ void validate(const Scene& s, const std::string& file) {
   require(s.run.skin > 0, file, "run.skin", "must be > 0");
   require(s.run.timeseries_interval > 0, file, "run.timeseries_interval", "must be > 0");
   require(s.run.snapshot_interval >= 0, file, "run.snapshot_interval", "must be >= 0");
+  require(s.frames.interval >= 0, file, "frames.interval", "must be >= 0 (0: no frames)");
+  require(s.frames.interval == 0 || s.frames.interval >= s.run.dt, file, "frames.interval",
+          "must be at least run.dt: frames closer than one time step");
+  require(s.frames.start >= 0, file, "frames.start", "must be >= 0");
   require(s.guard.max_overlap > 0, file, "guard.max_overlap", "must be > 0");
   require(s.guard.max_speed > 0, file, "guard.max_speed", "must be > 0");
   require(s.guard.max_height > s.guard.min_height, file, "guard.max_height", "must exceed guard.min_height");

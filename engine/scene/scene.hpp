@@ -67,6 +67,10 @@ struct Scene {
     double snapshot_interval = 0.0;      // 0: no snapshots
     std::string progress = "auto";       // auto (when stderr is a terminal) | on | off | lines
   } run;
+  struct FrameSpec {                      // io/frames.hpp: trajectories for ParaView, OVITO, movies
+    double interval = 0.0;                // sqrt(d/g) between frames; 0: no frames
+    double start = 0.0;                   // time of the first frame; frame k at start + k interval
+  } frames;
   struct SamplingSpec {                   // depth profiles at steady state (paper Sec. II)
     std::int64_t snapshots = 4000;        // snapshots averaged
     std::int64_t interval_steps = 500;    // fixed base: steps between snapshots
@@ -110,7 +114,10 @@ Scene parse_scene(const std::string& text, const std::string& file,
 std::string to_toml(const Scene& scene);
 // to_toml without the keys that never change a trajectory: the [guard] section (guards only stop a
 // run) and run.progress (how a run reports itself). A campaign case's identity (campaign/plan.hpp):
-// a guard key added or a threshold changed reruns no finished case.
+// a guard key added or a threshold changed reruns no finished case. The [frames] section is left
+// out while frames are off (frames.interval = 0), so the ids of scenes without frames are what they
+// were; with frames on it is part of the identity, because the run file it names holds the frames
+// (a frame-less run must not stand for a case that asks for them).
 std::string identity_toml(const Scene& scene);
 // Every key with its type, default and meaning, for `vibrochute keys`.
 std::string describe_keys();
