@@ -20,15 +20,18 @@ do for [j=0:3] {
 zmax = ceil(zmax + 1.5)
 load 'figures/slice.gp'
 phase_name(j) = j == 0 ? 'ωt = 0' : j == 1 ? 'ωt = π/2' : j == 2 ? 'ωt = π' : 'ωt = 3π/2'
-W = 1600; H = int(W / 4.0 * (zmax + 0.5) / box_length * 0.8 + 150)
-plot_cmd = "set multiplot layout 1,4 title sprintf('One vibration cycle: A = %g d, f = %g f_g, θ = %g°, t = %.2f to %.2f', amplitude, frequency, gravity_angle, first_time + k0 * frame_interval, first_time + (k0 + frames_per_cycle) * frame_interval); \
+# Four panels of width 0.19 from 0.06, the colour bar at 0.88; 0.12 to 0.88 of the height.
+W = 1600; H = int(W * 0.19 * (zmax + 0.5) / box_length / 0.76)
+colour_bar = "set colorbox user origin screen 0.885, 0.2 size screen 0.015, 0.6"
+plot_cmd = "set multiplot title sprintf('One vibration cycle: A = %g d, f = %g f_g, θ = %g°, t = %.2f to %.2f', amplitude, frequency, gravity_angle, first_time + k0 * frame_interval, first_time + (k0 + frames_per_cycle) * frame_interval); \
   do for [j=0:3] { \
     k = k0 + int(j * frames_per_cycle / 4.0 + 0.5); \
     frame_file = sprintf('%s/frame-%05d.dat', frames, k); \
     t_now = first_time + k * frame_interval; \
-    set title sprintf('%s   z_b = %+.2f d', phase_name(j), amplitude * sin(2 * pi * frequency * t_now)); \
-    if (j < 3) { unset colorbox } else { set colorbox }; \
-    if (j > 0) { unset ylabel; unset label 1; unset arrow 1 } else { set ylabel 'z / d'; eval gravity_marks }; \
+    set title sprintf('%s   z_b = %+.2f d', phase_name(j), z_base(t_now)); \
+    eval place(0.06 + 0.205 * j, 0.25 + 0.205 * j, 0.12, 0.88); \
+    if (j < 3) { unset colorbox } else { eval colour_bar }; \
+    if (j > 0) { unset ylabel; set format y ''; unset label 1; unset arrow 1 } else { set ylabel 'z / d'; set format y '%g'; eval gravity_marks }; \
     eval vibration_marks; \
     eval slice_plot \
   }; \

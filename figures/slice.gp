@@ -3,8 +3,10 @@
 # flowing grains coloured by v_x, base grains grey, drawn with their periodic images across x = 0
 # and x = L. Callers load the frames' frames.gp (export-frames --format table) and set
 # `frame_file`, `t_now` before `eval slice_plot`. Optional: slice (d), zmax (d), vmax (sqrt(gd)).
-if (!exists("slice")) slice = 3.0
+if (!exists("slice")) slice = 2.0
 in_slice(y) = abs(y - box_width / 2.0) < slice / 2.0
+# The base offset at time t (0, not -0.00, at the turning points' neighbours).
+z_base(t) = abs(amplitude * sin(2 * pi * frequency * t)) < 5e-3 ? 0.0 : amplitude * sin(2 * pi * frequency * t)
 # A viridis-like palette: slow grains dark blue, fast ones yellow.
 set palette defined (0 '#440154', 0.25 '#3b528b', 0.5 '#21918c', 0.75 '#5ec962', 1 '#fde725')
 set style fill solid 1.0 border lc rgb '#202020'
@@ -27,11 +29,15 @@ slice_plot = "plot for [dx in '-1 0 1'] frame_file \
     u (in_slice($2) && $8 == 1 ? $1 + dx * box_length : 1/0):3:4 w circles fc rgb '#9a9a9a', \
   for [dx in '-1 0 1'] frame_file \
     u (in_slice($2) && $8 == 0 ? $1 + dx * box_length : 1/0):3:4:5 w circles lc palette"
-# The vibration: z_b = A sin(omega t), drawn as a double arrow of height 2A at the right edge,
-# with a marker at the current z_b.
+# The vibration: z_b = A sin(omega t), a double arrow of height 2A over the base at x = 0.4 d,
+# the base's stroke, with a dot at the current z_b (the base grains move with it).
 vibration_marks = "if (amplitude > 0) { \
-    set arrow 2 from box_length - 0.35, 1.0 - amplitude to box_length - 0.35, 1.0 + amplitude heads size 0.15,30 \
-      lw 3 lc rgb '#2ca02c' front; \
-    set object 3 circle at box_length - 0.35, 1.0 + amplitude * sin(2 * pi * frequency * t_now) size 0.18 \
-      fc rgb '#2ca02c' fs solid front; \
-  } else { unset arrow 2; unset object 3 }"
+    set arrow 2 from 0.4, 1.0 - amplitude to 0.4, 1.0 + amplitude heads size 0.2,25 filled \
+      lw 4 lc rgb '#2ca02c' front; \
+    set object 3 circle at 0.4, 1.0 + amplitude * sin(2 * pi * frequency * t_now) size 0.16 \
+      fc rgb '#1a7f1a' fs solid front noclip; \
+    set label 3 'z_b' at 0.75, 1.0 + amplitude + 0.35 left tc rgb '#2ca02c' front; \
+  } else { unset arrow 2; unset object 3; unset label 3 }"
+# Panel placement in screen fractions (left, right, bottom, top), so that every frame, and every
+# panel of a figure, has the same geometry: set size ratio -1 then shrinks it only to keep 1 d = 1 d.
+place(l, r, b, t) = sprintf("set lmargin at screen %g; set rmargin at screen %g; set bmargin at screen %g; set tmargin at screen %g", l, r, b, t)

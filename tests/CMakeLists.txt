@@ -28,6 +28,36 @@ add_test(NAME cli.h5py_reads_run_file
          COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run_file.py ${CMAKE_CURRENT_BINARY_DIR}/paper_short.h5)
 set_tests_properties(cli.h5py_reads_run_file PROPERTIES LABELS cli FIXTURES_REQUIRED paper_short)
 
+# Frames read back by the tools users open them with (tests/readers/, label `readers`): one short
+# vibrated run with frames (8 a vibration cycle, 25 frames), then ParaView's Xdmf3 readers (pvpython),
+# LAMMPS's read_dump, ASE's extended XYZ reader and ffprobe on the movie.
+set(READERS_DIR ${CMAKE_CURRENT_BINARY_DIR}/readers)
+file(MAKE_DIRECTORY ${READERS_DIR})
+add_test(NAME readers.frames_run
+         COMMAND vibrochute run ${CMAKE_SOURCE_DIR}/campaigns/scenes/paper.toml --set run.duration=1
+                 --set vibration.amplitude=0.3 --set vibration.frequency=3 --set steady.mode=off
+                 --set frames.interval=0.041666666666666664 --set run.progress=off --out ${READERS_DIR}/run.h5)
+set_tests_properties(readers.frames_run PROPERTIES LABELS readers FIXTURES_SETUP frames_run)
+add_test(NAME readers.paraview_opens_xdmf COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readers/paraview_test.sh ${READERS_DIR}/run.h5)
+set_tests_properties(readers.paraview_opens_xdmf PROPERTIES LABELS readers FIXTURES_REQUIRED frames_run
+                     SKIP_RETURN_CODE 77 TIMEOUT 600)
+add_test(NAME readers.lammps_reads_dump
+         COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/readers/lammps_reads_dump.py $<TARGET_FILE:vibrochute>
+                 ${READERS_DIR}/run.h5 ${READERS_DIR}/lammps)
+set_tests_properties(readers.lammps_reads_dump PROPERTIES LABELS readers FIXTURES_REQUIRED frames_run)
+add_test(NAME readers.ase_reads_extxyz
+         COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/readers/ase_reads_extxyz.py $<TARGET_FILE:vibrochute>
+                 ${READERS_DIR}/run.h5 ${READERS_DIR}/ase)
+set_tests_properties(readers.ase_reads_extxyz PROPERTIES LABELS readers FIXTURES_REQUIRED frames_run)
+add_test(NAME readers.movie_frame_count
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readers/movie_test.sh $<TARGET_FILE:vibrochute> ${READERS_DIR}/run.h5
+                 ${READERS_DIR}/movie)
+set_tests_properties(readers.movie_frame_count PROPERTIES LABELS readers FIXTURES_REQUIRED frames_run TIMEOUT 600)
+if(NOT EXISTS /usr/bin/pvpython)
+  message(STATUS "readers.paraview_opens_xdmf needs pvpython (paraview python3-paraview: make deps); it fails "
+                 "without it unless NO_PARAVIEW=1 opts out")
+endif()
+
 # LAMMPS parity checks (tests/lammps/CMakeLists.txt), label `lammps`.
 add_subdirectory(lammps)
 

@@ -20,7 +20,7 @@ class ExportFramesCommand {
     cmd_->footer(
         "A run holds frames when its scene sets frames.interval (vibrochute run SCENE --set frames.interval=0.05).\n"
         "lammps-dump: RUN.lammpstrj, `dump custom` layout (id type x y z vx vy vz omegax omegay omegaz radius),\n"
-        "  TIMESTEP = engine step, ITEM: TIME, box pp pp ff; id = engine id + 1, type 1 flowing, 2 base.\n"
+        "  ITEM: TIME, TIMESTEP = engine step, box pp pp ff; id = engine id + 1, type 1 flowing, 2 base.\n"
         "extxyz: RUN.extxyz, Lattice + Origin + pbc=\"T T F\", columns type id pos velo omega radius, Time=.\n"
         "xdmf: RUN.xdmf, the ParaView sidecar `vibrochute run` writes (every frame; --every must be 1).\n"
         "table: RUN.frames/frame-NNNNN.dat for gnuplot (figures/movie.sh), frames.dat, frames.gp.\n"

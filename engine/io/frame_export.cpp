@@ -71,7 +71,8 @@ void close_or_throw(std::ofstream& o, const std::string& path) {
 
 void lammps_frame(std::ostream& o, const FrameReader& r, const Frame& fr) {
   const auto [zlo, zhi] = z_extent(r, fr);
-  o << "ITEM: TIMESTEP\n" << fr.step << "\nITEM: TIME\n" << num(fr.t) << "\nITEM: NUMBER OF ATOMS\n"
+  // TIME before TIMESTEP, as LAMMPS's `dump_modify time yes` writes it and its reader skips it.
+  o << "ITEM: TIME\n" << num(fr.t) << "\nITEM: TIMESTEP\n" << fr.step << "\nITEM: NUMBER OF ATOMS\n"
     << r.n_flowing + r.n_base << "\nITEM: BOX BOUNDS pp pp ff\n0 " << num(r.box.length) << "\n0 "
     << num(r.box.width) << "\n" << num(zlo) << " " << num(zhi) << "\n"
     << "ITEM: ATOMS id type x y z vx vy vz omegax omegay omegaz radius\n";

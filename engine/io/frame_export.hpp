@@ -1,6 +1,6 @@
 #pragma once
 // `vibrochute export-frames`: a run file's frames (io/frames.hpp) in the formats other tools read.
-//   lammps-dump  a LAMMPS text dump (`dump custom` layout: ITEM: TIMESTEP / TIME / NUMBER OF ATOMS /
+//   lammps-dump  a LAMMPS text dump (`dump custom` layout: ITEM: TIME / TIMESTEP / NUMBER OF ATOMS /
 //                BOX BOUNDS pp pp ff / ATOMS id type x y z vx vy vz omegax omegay omegaz radius),
 //                one snapshot per frame, the engine's step as TIMESTEP; LAMMPS `read_dump` and OVITO
 //                read it. ids are the engine's + 1 and types 1 flowing, 2 base, as export-lammps writes.

@@ -154,6 +154,13 @@ void FrameRecorder::write(H5File& f, const Grains& g) {
   f.write(G + "/flowing/id", std::vector<std::int64_t>(g.id.begin(), g.id.begin() + nf), {nf}, "1");
   f.write(G + "/base/radius", std::vector<double>(g.radius.begin() + nf, g.radius.end()), {nb}, "d");
   f.write(G + "/base/id", std::vector<std::int64_t>(g.id.begin() + nf, g.id.end()), {nb}, "1");
+  // 0 .. n-1: the point list of each set's Polyvertex topology in the XDMF sidecar (io/xdmf.hpp),
+  // which ParaView's Xdmf3 reader needs spelled out.
+  for (const auto& [set, n_set] : {std::pair<std::string, std::size_t>{"flowing", nf}, {"base", nb}}) {
+    std::vector<std::int64_t> vertex(n_set);
+    for (std::size_t k = 0; k < n_set; ++k) vertex[k] = static_cast<std::int64_t>(k);
+    f.write(G + "/" + set + "/vertex", vertex, {n_set}, "1");
+  }
   if (n == 0) return;
   struct Array {
     std::string name;

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <tuple>
 
 namespace vibrochute {
 namespace {
@@ -26,21 +27,24 @@ std::string escaped(const std::string& s) {
   return out;
 }
 
-// Frame k of the (frames x n x 3) array `dataset`.
+// Frame k of the (frames x n x 3) array `dataset`, in Xdmf 3's inline hyperslab syntax
+// (file:dataset|start:stride:count:dataspace), which ParaView's Xdmf3 readers follow; its 5.11
+// Xdmf3 readers skip a HyperSlab DataItem ("unrecognized array type").
 void slab(std::ostream& o, const std::string& h5, const std::string& dataset, std::size_t k, std::size_t frames,
           std::size_t n, const char* indent) {
-  o << indent << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"" << n << " 3\" Type=\"HyperSlab\">\n"
-    << indent << "  <DataItem Dimensions=\"3 3\" Format=\"XML\">" << k << " 0 0  1 1 1  1 " << n << " 3</DataItem>\n"
-    << indent << "  <DataItem Dimensions=\"" << frames << " " << n << " 3\" NumberType=\"Float\" Precision=\"8\" "
-    << "Format=\"HDF\">" << h5 << ":" << dataset << "</DataItem>\n"
-    << indent << "</DataItem>\n";
+  o << indent << "<DataItem Dimensions=\"" << n << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5
+    << ":" << dataset << "|" << k << " 0 0:1 1 1:1 " << n << " 3:" << frames << " " << n << " 3</DataItem>\n";
 }
 
 void point_set(std::ostream& o, const std::string& h5, const std::string& set, std::size_t k, std::size_t frames,
-               std::size_t n, bool spin) {
+               double t, std::size_t n, bool spin) {
   const std::string G = "/frames/" + set;
-  o << "        <Grid Name=\"" << set << "\" GridType=\"Uniform\">\n"
-    << "          <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\"/>\n"
+  o << "        <Grid Name=\"" << set << " " << k << "\" GridType=\"Uniform\">\n"
+    << "          <Time Value=\"" << num(t) << "\"/>\n"
+    << "          <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\">\n"
+    << "            <DataItem Dimensions=\"" << n << "\" NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">" << h5
+    << ":" << G << "/vertex</DataItem>\n"
+    << "          </Topology>\n"
     << "          <Geometry GeometryType=\"XYZ\">\n";
   slab(o, h5, G + "/position", k, frames, n, "            ");
   o << "          </Geometry>\n"
@@ -80,16 +84,16 @@ void write_xdmf(const FrameReader& frames, const std::string& h5_name, const std
       << "<!-- vibrochute frames of " << h5 << ": " << F << " frames, " << frames.n_flowing << " flowing and "
       << frames.n_base << " base grains; lengths in d, time in sqrt(d/g), velocity in sqrt(g d). "
       << "Periodic cell 0 <= x < " << num(frames.box.length) << ", 0 <= y < " << num(frames.box.width) << " -->\n"
-      << "<Xdmf Version=\"2.0\">\n  <Domain>\n"
-      << "    <Grid Name=\"frames\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-    for (std::size_t k = 0; k < F; ++k) {
-      o << "      <Grid Name=\"frame " << k << "\" GridType=\"Collection\" CollectionType=\"Spatial\">\n"
-        << "        <Time Value=\"" << num(frames.t[k]) << "\"/>\n";
-      point_set(o, h5, "flowing", k, F, frames.n_flowing, true);
-      if (frames.n_base > 0) point_set(o, h5, "base", k, F, frames.n_base, false);
-      o << "      </Grid>\n";
+      << "<Xdmf Version=\"3.0\">\n  <Domain>\n";
+    // One time series per set, so that ParaView shows `flowing` and `base` as named blocks.
+    for (const auto& [set, n, spin] : {std::tuple<const char*, std::size_t, bool>{"flowing", frames.n_flowing, true},
+                                       {"base", frames.n_base, false}}) {
+      if (n == 0) continue;
+      o << "    <Grid Name=\"" << set << "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+      for (std::size_t k = 0; k < F; ++k) point_set(o, h5, set, k, F, frames.t[k], n, spin);
+      o << "    </Grid>\n";
     }
-    o << "    </Grid>\n  </Domain>\n</Xdmf>\n";
+    o << "  </Domain>\n</Xdmf>\n";
     o.flush();
     if (!o) throw std::runtime_error(partial + ": write failed");
   }
