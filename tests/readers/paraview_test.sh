@@ -7,7 +7,8 @@ set -uo pipefail
 run=$1
 here=$(cd "$(dirname "$0")" && pwd)
 xdmf="${run%.*}.xdmf"
-if ! command -v pvpython > /dev/null; then
+pvpython=${PVPYTHON:-pvpython}  # another ParaView's, or (to see the skip) one that is not there
+if ! command -v "$pvpython" > /dev/null; then
   if [ -n "${VIBROCHUTE_NO_PARAVIEW:-}" ]; then
     echo "skipped: no pvpython, and ParaView was opted out (NO_PARAVIEW=1): the XDMF sidecar is not checked"
     exit 77
@@ -17,4 +18,4 @@ if ! command -v pvpython > /dev/null; then
 fi
 [ -f "$xdmf" ] || { echo "FAIL: no sidecar $xdmf next to $run"; exit 1; }
 # Offscreen: no display is needed to read data.
-exec timeout 600 pvpython --force-offscreen-rendering "$here/paraview_reads_frames.py" "$run" "$xdmf"
+exec timeout 600 "$pvpython" --force-offscreen-rendering "$here/paraview_reads_frames.py" "$run" "$xdmf"
