@@ -14,6 +14,7 @@
 #include "app/reduce.hpp"
 #include "campaign/cost_study.hpp"
 #include "campaign/status.hpp"
+#include "io/frames.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/version.hpp"
 
@@ -65,16 +66,31 @@ void write_verdict(const H5File& f, const std::string& path, const Plan& plan, c
       << Num{r.verdict_time} << " " << Num{v} << " " << (r.verdict == "steady" ? 1 : 0) << "\n";
 }
 
+// Fig. 1's picture: the run's last frame (io/frames.hpp) when it has frames, else its final state
+// (the same grains at the run's last step).
 void write_snapshot(const H5File& f, const std::string& path, const Plan& plan, const ResolvedCase& c) {
+  auto out = open_table(path, "final state of " + c.spec.label, plan);
+  out << "# x[d] y[d] z[d] radius[d] kind(0 flowing, 1 base)\n";
+  if (f.exists("/frames") && f.read_int_attr("/frames", "count") > 0) {
+    const FrameReader frames(f.path());
+    const Frame last = frames.read(frames.count() - 1);
+    for (std::size_t k = 0; k < frames.n_flowing; ++k)
+      out << last.flowing_position[3 * k] << " " << last.flowing_position[3 * k + 1] << " "
+          << last.flowing_position[3 * k + 2] << " " << frames.flowing_radius[k] << " 0\n";
+    for (std::size_t k = 0; k < frames.n_base; ++k)
+      out << last.base_position[3 * k] << " " << last.base_position[3 * k + 1] << " " << last.base_position[3 * k + 2]
+          << " " << frames.base_radius[k] << " 1\n";
+    return;
+  }
   const auto pos = f.read_doubles("/final/position");
   const auto rad = f.read_doubles("/final/radius");
   const auto base = f.read_doubles("/base/position");
   const auto brad = f.read_doubles("/base/radius");
   const double offset = f.read_double_attr("/final", "base_offset");
-  auto out = open_table(path, "final state of " + c.spec.label, plan);
-  out << "# x[d] y[d] z[d] radius[d] kind(0 flowing, 1 base)\n";
+  const Box box = c.scene.box;  // in the periodic cell, as frames are
   for (std::size_t k = 0; k < rad.size(); ++k)
-    out << pos[3 * k] << " " << pos[3 * k + 1] << " " << pos[3 * k + 2] << " " << rad[k] << " 0\n";
+    out << box.wrap_x(pos[3 * k]) << " " << box.wrap_y(pos[3 * k + 1]) << " " << pos[3 * k + 2] << " " << rad[k]
+        << " 0\n";
   for (std::size_t k = 0; k < brad.size(); ++k)
     out << base[3 * k] << " " << base[3 * k + 1] << " " << base[3 * k + 2] + offset << " " << brad[k] << " 1\n";
 }

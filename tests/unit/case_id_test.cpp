@@ -68,3 +68,21 @@ TEST(CaseId, TheSameCaseUnderTwoRootsHasOneId) {
     EXPECT_NE(a.cases[k].scene.base.file, b.cases[k].scene.base.file);
   }
 }
+
+TEST(CaseId, FramesOffLeaveItAsItWasOnMakeAnotherCase) {
+  // Off (the default, frames.interval = 0): the [frames] keys are not in the identity at all, so
+  // every scene without frames keeps the id it had before frames existed, whatever frames.start says.
+  const std::string id = case_id(paper());
+  const std::string text = identity_toml(paper());
+  EXPECT_EQ(text.find("frames"), std::string::npos) << text;
+  EXPECT_EQ(case_id(paper({"frames.start=5"})), id);
+  EXPECT_EQ(case_id(paper({"frames.interval=0", "frames.start=30"})), id);
+  // On: the run file holds the frames, so it is another product and another case (a frame-less run
+  // must not stand for a case that asks for frames, nor the reverse).
+  const std::string with = case_id(paper({"frames.interval=0.05"}));
+  EXPECT_NE(with, id);
+  EXPECT_NE(case_id(paper({"frames.interval=0.1"})), with);
+  EXPECT_NE(case_id(paper({"frames.interval=0.05", "frames.start=10"})), with);
+  EXPECT_NE(identity_toml(paper({"frames.interval=0.05"})).find("[frames]"), std::string::npos);
+  EXPECT_NE(to_toml(paper()).find("[frames]"), std::string::npos) << "the provenance keeps them";
+}
