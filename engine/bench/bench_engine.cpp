@@ -4,6 +4,7 @@
 
 #include "bench/flow_state.hpp"
 #include "contact/pair_forces.hpp"
+#include "io/frames.hpp"
 #include "scene/scene.hpp"
 
 
@@ -40,6 +41,26 @@ void BM_StepFrictionless(benchmark::State& s) { step_scene(s, kFrictionless); }
 // One case on several threads (Simulation::set_threads): the argument is the thread count.
 void BM_StepFixedThreads(benchmark::State& s) { step_scene(s, kFixed, true, static_cast<int>(s.range(0))); }
 void BM_StepVibratedThreads(benchmark::State& s) { step_scene(s, kVibrated, true, static_cast<int>(s.range(0))); }
+
+// Frames (io/frames.hpp) in the step loop as `vibrochute run` has them, on the state of BM_StepFixed:
+// off (frames.interval = 0, the default: one comparison a step) and on at a movie's rate (a frame every
+// 0.02 time units, every 400 steps, kept in memory: under the 32 MiB of a segment).
+void step_with_frames(benchmark::State& state, const std::string& interval) {
+  auto sim = bench::flowing_state(VIBROCHUTE_SOURCE_DIR, kFixed);
+  auto sets = kFixed;
+  sets.insert(sets.end(), {"frames.interval=" + interval, "frames.start=" + std::to_string(sim->time())});
+  FrameRecorder frames(load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml", sets), "build/bench/frames.h5");
+  frames.start();
+  for (auto _ : state) {
+    sim->step();
+    frames.after_step(*sim);
+  }
+  report(state, *sim);
+  state.counters["frames"] = static_cast<double>(frames.count());
+  frames.remove_segments();
+}
+void BM_StepFixedFramesOff(benchmark::State& s) { step_with_frames(s, "0"); }
+void BM_StepFixedFrames(benchmark::State& s) { step_with_frames(s, "0.02"); }
 
 // The fixed-base state stepped by a simulation that composes the fixed-base kernel, and by one
 // forced through the moving-base kernel (a base oscillating by 1e-12 d: the same physics to
@@ -94,6 +115,8 @@ void BM_ForcesFrictionlessGeneric(benchmark::State& s) { forces<HookeNormal, His
 // ledger changes no force: tests/unit/pair_forces_test.cpp, tests/physics/ledger_test.cpp).
 BENCHMARK(BM_StepFixed)->Iterations(60000);
 BENCHMARK(BM_StepFixedLedger)->Iterations(60000);
+BENCHMARK(BM_StepFixedFramesOff)->Iterations(60000);
+BENCHMARK(BM_StepFixedFrames)->Iterations(60000);
 BENCHMARK(BM_StepVibrated)->Iterations(60000);
 BENCHMARK(BM_StepVibratedLedger)->Iterations(60000);
 BENCHMARK(BM_StepFrictionless)->MinTime(2.0);
