@@ -5,9 +5,10 @@ JOBS ?= $(shell nproc)
 BIN := build/$(PRESET)/vibrochute
 
 # ParaView (about 1 GB installed) is the reader the frames' XDMF test opens them with (Debian's VTK,
-# python3-vtk9, has no XDMF reader). NO_PARAVIEW=1 (make deps / make test) leaves it out; that test
-# then skips, saying so. Without the opt-out a missing ParaView fails the test.
-PARAVIEW_PACKAGES := paraview python3-paraview
+# python3-vtk9, has no XDMF reader); xvfb draws with it without a display (figures/paraview_still.py).
+# NO_PARAVIEW=1 (make deps / make test) leaves them out; that test then skips, saying so. Without the
+# opt-out a missing ParaView fails the test.
+PARAVIEW_PACKAGES := paraview python3-paraview xvfb xauth
 DEB_PACKAGES := cmake g++ make git pkg-config libeigen3-dev libhdf5-dev hdf5-tools libtomlplusplus-dev \
   libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3-h5py python3-numpy lammps liggghts \
   slurm-wlm munge ffmpeg python3-ase $(if $(NO_PARAVIEW),,$(PARAVIEW_PACKAGES))
