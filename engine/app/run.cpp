@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 
 #include "app/flow_sampler.hpp"
@@ -19,6 +20,7 @@
 #include "observe/guards.hpp"
 #include "io/provenance.hpp"
 #include "io/xdmf.hpp"
+#include "io/warm_start.hpp"
 #include "observe/time_series.hpp"
 #include "scene/time_step.hpp"
 #include "sim/simulation.hpp"
@@ -32,18 +34,6 @@ BumpyBase obtain_base(const Scene& scene) {
   auto base = build_bumpy_base(scene, [&](double t, double) { line.update(t, 0); });
   line.finish("done: " + std::to_string(base.size()) + " base grains");
   return base;
-}
-
-void write_xyz(H5File& f, const std::string& name, const Grains& g, const std::vector<double>& a,
-               const std::vector<double>& b, const std::vector<double>& c, const std::string& unit) {
-  const std::size_t n = g.n_flowing;
-  std::vector<double> out(3 * n);
-  for (std::size_t k = 0; k < n; ++k) {
-    out[3 * k] = a[k];
-    out[3 * k + 1] = b[k];
-    out[3 * k + 2] = c[k];
-  }
-  f.write(name, out, {n, 3}, unit);
 }
 
 struct Snapshots {
@@ -173,8 +163,13 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     std::fprintf(stderr, "warning: run.dt = %g is above t_c/50 = %g: collisions are resolved by fewer than 50 steps\n",
                  scene.run.dt, advice.accuracy_limit);
   const BumpyBase base = obtain_base(scene);
+  // A warm start (io/warm_start.hpp) takes the flowing grains from a finished run instead.
+  std::optional<WarmStart> warm;
+  if (!scene.run.from.empty()) warm = load_warm_start(scene, base);
   Grains grains;
-  {
+  if (warm) {
+    grains = warm->grains;
+  } else {
     ProgressLine line("dense settle", scene.grains.dense_settle_time, scene.run.progress);
     grains = make_initial_grains(scene, base, [&](double t) { line.update(t, 0); });
   }
@@ -233,7 +228,8 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   }
   if (!resumed) {
     frames.start();
-    sim.setup();
+    if (warm) start_warm(sim, *warm);
+    else sim.setup();
     observe();
   }
 
@@ -308,6 +304,8 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   try {
     auto f = H5File::create(partial);
     write_provenance(f, scene, Provenance{options.command_line, "run"});
+    f.attr("/", "identity", options.identity.empty() ? run_identity(scene, warm ? warm->identity : "") : options.identity);
+    if (warm) write_warm_provenance(f, *warm);
     f.attr("/", "kernel", sum.kernel);
     f.attr("/", "wall_seconds", wall_before + sum.wall_seconds);
     f.attr("/", "cpu_seconds", cpu_before + cpu_elapsed());
@@ -319,14 +317,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     sampler.write(f);
     write_base_group(f, base);
     const Grains& g = sim.grains();
-    write_xyz(f, "/final/position", g, g.x, g.y, g.z, "d");
-    write_xyz(f, "/final/velocity", g, g.vx, g.vy, g.vz, "sqrt(g d)");
-    write_xyz(f, "/final/angular_velocity", g, g.wx, g.wy, g.wz, "sqrt(g/d)");
-    f.write("/final/radius", std::vector<double>(g.radius.begin(), g.radius.begin() + g.n_flowing), {g.n_flowing}, "d");
-    f.write("/final/id", std::vector<std::int64_t>(g.id.begin(), g.id.begin() + g.n_flowing), {g.n_flowing}, "1");
-    f.attr("/final", "time", sim.time());
-    f.attr("/final", "step", sim.steps());
-    f.attr("/final", "base_offset", motion.offset(sim.time()));
+    write_final_state(f, sim);  // what a warm start from this run continues from
     if (!snaps.t.empty()) {
       const std::size_t ns = snaps.t.size();
       f.write("/snapshots/t", snaps.t, {ns}, "sqrt(d/g)");

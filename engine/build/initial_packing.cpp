@@ -20,13 +20,35 @@ double bulk_fraction(const Grains& g, const Box& box, double z_bottom) {
   return volume / (box.area() * (top - z_bottom));
 }
 
+namespace {
+// The placement's generator, which draws the diameters first.
+Rng placement_rng(const Scene& scene) { return Rng(derive_seed(static_cast<std::uint64_t>(scene.seed), 0xf10)); }
+
+std::vector<double> draw_diameters(const Scene& scene, Rng& rng) {
+  const double d = scene.grains.diameter, p = scene.grains.polydispersity;
+  std::vector<double> diameters(static_cast<std::size_t>(scene.grains.count));
+  for (double& di : diameters) di = d * rng.uniform(1 - p, 1 + p);
+  return diameters;
+}
+}  // namespace
+
+double grain_mass(const Scene& scene, double r) {
+  return scene.grains.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+}
+
+std::vector<double> initial_radii(const Scene& scene) {
+  Rng rng = placement_rng(scene);
+  std::vector<double> r = draw_diameters(scene, rng);
+  for (double& v : r) v *= 0.5;
+  return r;
+}
+
 Grains make_initial_grains(const Scene& scene, const BumpyBase& base,
                            const std::function<void(double)>& settle_progress) {
-  Rng rng(derive_seed(static_cast<std::uint64_t>(scene.seed), 0xf10));
+  Rng rng = placement_rng(scene);
   const auto n = static_cast<std::size_t>(scene.grains.count);
-  const double d = scene.grains.diameter, p = scene.grains.polydispersity;
-  std::vector<double> diameters(n);
-  for (double& di : diameters) di = d * rng.uniform(1 - p, 1 + p);
+  const double d = scene.grains.diameter;
+  const std::vector<double> diameters = draw_diameters(scene, rng);
   const double z_lo = base.thickness + 0.05 * d;  // just above the highest base grain
   const double height = column_height(diameters, scene.box, scene.grains.loose_fraction);
   Placement place;
@@ -39,14 +61,12 @@ Grains make_initial_grains(const Scene& scene, const BumpyBase& base,
   Grains g;
   for (std::size_t k = 0; k < n; ++k) {
     const double r = 0.5 * diameters[k];
-    g.add(place.x[k], place.y[k], place.z[k], r, scene.grains.density * 4.0 / 3.0 * std::numbers::pi * r * r * r,
-          static_cast<std::int64_t>(k));
+    g.add(place.x[k], place.y[k], place.z[k], r, grain_mass(scene, r), static_cast<std::int64_t>(k));
   }
   g.n_flowing = n;
   for (std::size_t k = 0; k < base.size(); ++k) {
     const double r = base.radius[k];
-    g.add(base.x[k], base.y[k], base.z[k], r, scene.grains.density * 4.0 / 3.0 * std::numbers::pi * r * r * r,
-          static_cast<std::int64_t>(n + k));
+    g.add(base.x[k], base.y[k], base.z[k], r, grain_mass(scene, r), static_cast<std::int64_t>(n + k));
   }
   if (scene.grains.initial_packing == "dense") {
     Physics physics = physics_from_scene(scene);

@@ -104,6 +104,14 @@ void write_case_files(const Plan& plan) {
     write_if_changed(plan.root + "/bases/" + id + ".toml", "# bumpy base\n" + to_toml(scene));
 }
 
+std::string planned_case_id(const std::string& dir) {
+  std::ifstream in(dir + "/case.toml");
+  std::string line;
+  const std::string prefix = "# case ";
+  if (!std::getline(in, line) || line.rfind(prefix, 0) != 0) return "";
+  return line.substr(prefix.size());
+}
+
 void write_plan(const Plan& plan, const std::string& makefile) {
   write_case_files(plan);
   std::ostringstream mk;

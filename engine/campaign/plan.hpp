@@ -44,6 +44,9 @@ Plan make_plan(const std::string& manifest_path, const std::string& tiers_path, 
 // changed, so Make does not see churn.
 void write_case_files(const Plan& plan);
 
+// The id `campaign plan` wrote into DIR/case.toml ("# case <id>"); empty when it has none.
+std::string planned_case_id(const std::string& dir);
+
 // write_case_files, and a Makefile fragment with one rule per run and per base.
 void write_plan(const Plan& plan, const std::string& makefile);
 

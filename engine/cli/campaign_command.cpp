@@ -60,7 +60,12 @@ void run_case(const Args& a) {
   std::fprintf(stderr, "[start] %s (%s)\n", a.label.c_str(), dir.c_str());
   try {
     const Scene scene = load_scene(dir + "/case.toml", {"run.progress=lines"});
-    run_scene(scene, RunOptions{run_file(dir), "vibrochute campaign run-case " + dir, "[run] " + a.label});
+    RunOptions options;
+    options.out = run_file(dir);
+    options.command_line = "vibrochute campaign run-case " + dir;
+    options.label = "[run] " + a.label;
+    options.identity = planned_case_id(dir);  // the case id, which names a chain link's predecessor
+    run_scene(scene, options);
   } catch (const RunInterrupted&) {
     fs::remove(running_file(dir));
     std::fprintf(stderr, "[interrupted] %s: resumes from its checkpoint next time\n", a.label.c_str());

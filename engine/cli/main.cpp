@@ -70,6 +70,11 @@ int main(int argc, char** argv) {
   run->add_option("scene", scene_path, "scene file (TOML)")->required()->check(CLI::ExistingFile);
   run->add_option("--set", sets, "override a scene key: --set key.path=value (repeatable)");
   run->add_option("--out", out, "run file to write (default run.h5)")->default_val("run.h5");
+  std::string from;
+  run->add_option("--from", from,
+                  "warm start: the flowing grains start from this finished run's final state (positions, "
+                  "velocities, spins, contact springs) on the same base; time and base motion start afresh "
+                  "(the scene key run.from)");
   double checkpoint_every = 300;
   run->add_option("--checkpoint-every", checkpoint_every,
                   "wall seconds between checkpoints OUT.checkpoint (0: none); an interrupted run "
@@ -135,6 +140,7 @@ int main(int argc, char** argv) {
       std::cout << describe_keys();
       return 0;
     }
+    if (!from.empty()) sets.push_back("run.from=" + from);
     const Scene scene = load_scene(scene_path, sets);
     if (show->parsed()) {
       std::cout << to_toml(scene);
@@ -144,7 +150,9 @@ int main(int argc, char** argv) {
       build_base_file(scene, out, joined(argc, argv));
       std::fprintf(stderr, "wrote %s\n", out.c_str());
     } else if (run->parsed()) {
-      RunOptions options{out, joined(argc, argv)};
+      RunOptions options;
+      options.out = out;
+      options.command_line = joined(argc, argv);
       options.checkpoint_seconds = checkpoint_every;
       options.ledger = !no_ledger;
       options.threads = threads;

@@ -69,6 +69,9 @@ std::vector<Field> fields(Scene& s) {
       {"run.timeseries_interval", &s.run.timeseries_interval, "time between time-series rows"},
       {"run.snapshot_interval", &s.run.snapshot_interval, "time between snapshots (0: none)"},
       {"run.progress", &s.run.progress, "auto | on | off | lines: progress on stderr"},
+      {"run.from", &s.run.from,
+       "warm start: a finished run file (same base, grains, N and box) whose final state the flowing grains "
+       "start from, springs included; time and base motion start afresh (empty: the initial packing)"},
       {"frames.interval", &s.frames.interval,
        "time between frames (sqrt(d/g)); 0: none. A frame holds every grain's position, velocity and spin, "
        "the base, the time: /frames of the run file and an XDMF sidecar (ParaView); never changes a trajectory"},
@@ -259,6 +262,8 @@ std::string toml_text(const Scene& scene, bool identity_only) {
   for (const auto& f : fields(copy)) {
     if (identity_only && (f.key.rfind("guard.", 0) == 0 || f.key == "run.progress")) continue;
     if (identity_only && f.key.rfind("frames.", 0) == 0 && scene.frames.interval == 0) continue;
+    // Absent unless set, so that the text (and every case id) of a scene without it is unchanged.
+    if (f.key == "run.from" && copy.run.from.empty()) continue;
     const auto dot = f.key.rfind('.');
     const std::string sec = dot == std::string::npos ? "" : f.key.substr(0, dot);
     const std::string name = dot == std::string::npos ? f.key : f.key.substr(dot + 1);

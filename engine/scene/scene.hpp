@@ -66,6 +66,9 @@ struct Scene {
     double timeseries_interval = 0.1;    // sqrt(d/g)
     double snapshot_interval = 0.0;      // 0: no snapshots
     std::string progress = "auto";       // auto (when stderr is a terminal) | on | off | lines
+    // A finished run file whose final state the flowing grains start from (io/warm_start.hpp);
+    // empty: the initial packing. Written into a scene's text only when set.
+    std::string from;
   } run;
   struct FrameSpec {                      // io/frames.hpp: trajectories for ParaView, OVITO, movies
     double interval = 0.0;                // sqrt(d/g) between frames; 0: no frames

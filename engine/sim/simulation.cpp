@@ -234,6 +234,12 @@ void Simulation::setup() {
   if (physics_.ledger) ledger_start_fn_(*this);
 }
 
+void Simulation::setup_keeping_list() {
+  if (physics_.motion.moving()) physics_.motion.apply(grains_, time());
+  forces_fn_(*this, false);
+  if (physics_.ledger) ledger_start_fn_(*this);
+}
+
 void Simulation::step() { step_fn_(*this); }
 
 void Simulation::compute_forces(bool update_history) { forces_fn_(*this, update_history); }

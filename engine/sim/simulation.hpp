@@ -43,6 +43,9 @@ class Simulation {
 
   // Initial forces at the current state, springs not advanced (LAMMPS's set-up evaluation).
   void setup();
+  // setup() on the neighbour list as it stands, springs read, not advanced: a warm start
+  // (io/warm_start.hpp) that restored the list and its contacts' springs starts here.
+  void setup_keeping_list();
   void step();
   void run(std::int64_t steps) {
     for (std::int64_t k = 0; k < steps; ++k) step();

@@ -139,3 +139,28 @@ TEST_F(Resume, ACheckpointOfAnotherSceneIsNotUsed) {
   EXPECT_EQ(wait_exit(spawn(run_args(out, 0))), 0) << "an unreadable checkpoint must not stop the run";
   expect_same_run(kTmp + "/straight.h5", out);
 }
+
+// A warm-started run (`--from`, io/warm_start.hpp) killed midway resumes from its own checkpoint and
+// ends with the same run file as the same warm start uninterrupted.
+TEST_F(Resume, WarmStartedRunResumesBitForBit) {
+  const auto warm_args = [](const std::string& out, double every) {
+    auto args = run_args(out, every);
+    args.insert(args.end(), {"--from", kTmp + "/straight.h5", "--set", "vibration.amplitude=0.1", "--set",
+                             "vibration.frequency=3"});
+    return args;
+  };
+  const std::string straight = kTmp + "/warm_straight.h5", out = kTmp + "/warm_killed.h5";
+  fs::remove(straight);
+  ASSERT_EQ(wait_exit(spawn(warm_args(straight, 0))), 0);
+  fs::remove(out);
+  fs::remove(out + ".checkpoint");
+  const pid_t pid = spawn(warm_args(out, 0.3));
+  ASSERT_TRUE(wait_for(out + ".checkpoint", 60)) << "no checkpoint appeared";
+  kill(pid, SIGKILL);
+  wait_exit(pid);
+  ASSERT_FALSE(fs::exists(out)) << "the run finished before it could be killed: make it longer";
+  EXPECT_EQ(wait_exit(spawn(warm_args(out, 0.3))), 0);
+  expect_same_run(straight, out);
+  EXPECT_EQ(H5File::open(out).read_string_attr("/", "from_digest"),
+            H5File::open(kTmp + "/straight.h5").read_string_attr("/final", "digest"));
+}

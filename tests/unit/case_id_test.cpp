@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "campaign/plan.hpp"
+#include "io/warm_start.hpp"
 
 using namespace vibrochute;
 
@@ -85,4 +86,16 @@ TEST(CaseId, FramesOffLeaveItAsItWasOnMakeAnotherCase) {
   EXPECT_NE(case_id(paper({"frames.interval=0.05", "frames.start=10"})), with);
   EXPECT_NE(identity_toml(paper({"frames.interval=0.05"})).find("[frames]"), std::string::npos);
   EXPECT_NE(to_toml(paper()).find("[frames]"), std::string::npos) << "the provenance keeps them";
+}
+
+TEST(CaseId, AWarmStartIsIdentifiedByItsPredecessorsIdentityNotItsPath) {
+  // run.from is absent from the text until set: every id of a scene without it is what it was.
+  EXPECT_EQ(identity_toml(paper()).find("from"), std::string::npos);
+  EXPECT_EQ(to_toml(paper()).find("from"), std::string::npos);
+  const Scene a = paper({"run.from=runs/a/run.h5"}), b = paper({"run.from=/elsewhere/b.h5"});
+  EXPECT_NE(identity_toml(a).find("from = \"runs/a/run.h5\""), std::string::npos);
+  EXPECT_EQ(run_identity(a, "0123456789abcdef"), run_identity(b, "0123456789abcdef"));
+  EXPECT_NE(run_identity(a, "0123456789abcdef"), run_identity(a, "0123456789abcdee"));
+  EXPECT_NE(run_identity(a, "0123456789abcdef"), case_id(paper()));
+  EXPECT_EQ(run_identity(paper(), "ignored without run.from"), case_id(paper()));
 }
