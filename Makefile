@@ -21,6 +21,11 @@ STUDIES := fig-cost flow-range
 # A figure's manifest: campaigns/<figure>.toml, except the studies'.
 manifest = campaigns/$(if $(filter fig-cost,$(1)),accuracy-cost,$(1)).toml
 CASE_JOBS ?= $(JOBS)
+# Chains of vibrated cases (README, Campaigns): CHAIN=fixed|loose|off and CHAIN_SPLIT=N override the
+# tier's and the manifest's `chain`.
+CHAIN ?=
+CHAIN_SPLIT ?=
+CHAIN_ARGS := $(if $(CHAIN),--chain $(CHAIN)) $(if $(CHAIN_SPLIT),--chain-split $(CHAIN_SPLIT))
 
 # The figures whose tables `make claims` reads, and the flow-range cases (campaigns/flow-range.toml).
 CLAIM_FIGS := fig-2 fig-4 fig-5 fig-6 fig-7 fig-8 fig-A1 fig-A2 flow-range
@@ -78,9 +83,10 @@ clean:
 # missing case ($(CASE_JOBS) at a time), reduces and plots. Runs shared by figures run once.
 define plan_figures
 	@mkdir -p build/plan
-	@$(foreach f,$(1),$(BIN) campaign plan $(call manifest,$(f)) --tier $(FIDELITY) --makefile build/plan/$(f).$(FIDELITY).mk &&) true
+	@$(foreach f,$(1),$(BIN) campaign plan $(call manifest,$(f)) --tier $(FIDELITY) $(CHAIN_ARGS) --makefile build/plan/$(f).$(FIDELITY).mk &&) true
 	@start=$$(date +%s); \
 	$(MAKE) --no-print-directory -j $(CASE_JOBS) -f campaigns/campaign.mk FIGS="$(1)" FIDELITY=$(FIDELITY) VIBROCHUTE=$(abspath $(BIN)) \
+	  CHAIN_ARGS="$(CHAIN_ARGS)" \
 	  && echo "[figures] $(1) at $(FIDELITY) fidelity: $$(( $$(date +%s) - start )) s"
 endef
 
@@ -117,7 +123,7 @@ references: build
 	tests/regression/run_regression.sh $(abspath $(BIN)) $(CURDIR) $(CURDIR)/build/references store
 
 status: build
-	@$(BIN) campaign status $(foreach f,$(FIGS) $(STUDIES),$(call manifest,$(f))) --tier $(FIDELITY)
+	@$(BIN) campaign status $(foreach f,$(FIGS) $(STUDIES),$(call manifest,$(f))) --tier $(FIDELITY) $(CHAIN_ARGS)
 
 # LAMMPS validation (tests/lammps/README.md): the steady-flow comparison with a real `lmp` at the
 # paper's dt = 5e-5, fixed and vibrated base; prints the table (quantity, vibrochute, LAMMPS,

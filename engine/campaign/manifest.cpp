@@ -60,9 +60,10 @@ Manifest load_manifest(const std::string& path) {
   for (auto&& [k, node] : t) {
     const std::string key(k.str());
     if (key != "figure" && key != "description" && key != "scene" && key != "series" && key != "study" &&
-        key != "plot" && key != "notes")
-      throw SceneError(path, key, "unknown manifest key (figure, description, scene, series, study, plot, notes)");
+        key != "plot" && key != "notes" && key != "chain")
+      throw SceneError(path, key, "unknown manifest key (figure, description, scene, series, study, plot, notes, chain)");
   }
+  if (const auto* chain = t.get("chain")) m.chain = load_chain_options(*chain, path, "chain");
   m.figure = t["figure"].value_or(std::string());
   if (m.figure.empty()) throw SceneError(path, "figure", "missing: name the figure, e.g. \"fig-4\"");
   m.description = t["description"].value_or(std::string());
@@ -128,6 +129,30 @@ Manifest load_manifest(const std::string& path) {
   return m;
 }
 
+ChainOptions load_chain_options(const toml::node& node, const std::string& file, const std::string& key) {
+  const auto* t = node.as_table();
+  if (!t) throw SceneError(file, key, "must be a table, e.g. { start = \"fixed\", split = 2 }");
+  ChainOptions c;
+  for (auto&& [k, v] : *t) {
+    const std::string name(k.str());
+    if (name == "start") {
+      const auto s = v.value<std::string>();
+      if (!s || (*s != "off" && *s != "fixed" && *s != "loose"))
+        throw SceneError(file, key + ".start", "must be \"fixed\" (the first link starts from the fixed-base case), "
+                                               "\"loose\" (from the initial packing) or \"off\" (no chains)");
+      c.start = *s;
+    } else if (name == "split") {
+      const auto n = v.value<std::int64_t>();
+      if (!v.is_integer() || !n || *n < 1 || *n > 1000)
+        throw SceneError(file, key + ".split", "must be a whole number of sub-chains in [1, 1000]");
+      c.split = static_cast<int>(*n);
+    } else {
+      throw SceneError(file, key + "." + name, "unknown chain key (start, split)");
+    }
+  }
+  return c;
+}
+
 Tier load_tier(const std::string& tiers_path, const std::string& name) {
   const auto t = parse_toml_file(tiers_path);
   const auto* tier = t[name].as_table();
@@ -144,6 +169,7 @@ Tier load_tier(const std::string& tiers_path, const std::string& name) {
   out.description = (*tier)["description"].value_or(std::string());
   if (const auto* set = (*tier)["set"].as_table())
     for (auto&& [k, node] : *set) out.sets.push_back(std::string(k.str()) + "=" + toml_literal(node, tiers_path, name + ".set"));
+  if (const auto* chain = tier->get("chain")) out.chain = load_chain_options(*chain, tiers_path, name + ".chain");
   return out;
 }
 

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include <toml++/toml.h>
+
 #include "scene/scene.hpp"
 
 namespace vibrochute {
@@ -17,6 +19,14 @@ struct CaseSpec {
   std::string study_scene, study_knob, study_value;
 };
 
+// Chains (campaign/plan.hpp): whether and how a figure's vibrated cases run one from another's
+// final state. Unset fields (empty, 0) leave the choice to the next level: the command line over the
+// manifest over the tier; unset everywhere: off, split 1.
+struct ChainOptions {
+  std::string start;  // off | fixed (first link from the fixed-base case) | loose (from the initial packing)
+  int split = 0;      // sub-chains per chain, interleaved in S (>= 1)
+};
+
 struct Manifest {
   std::string path;         // the manifest file
   std::string figure;       // e.g. "fig-4"
@@ -24,12 +34,18 @@ struct Manifest {
   std::string scene;        // scene file, resolved against the manifest's folder
   std::vector<CaseSpec> cases;
   bool has_study = false;   // a [study] table: its cases depend on the tier (campaign/cost_study.hpp)
+  ChainOptions chain;       // `chain = { start = ..., split = ... }`
 };
 
 struct Tier {
   std::string name, description;
   std::vector<std::string> sets;
+  ChainOptions chain;  // `chain = { start = ..., split = ... }`
 };
+
+// Reads a `chain = { start = "fixed" | "loose" | "off", split = N }` table; throws SceneError naming
+// the file and key.
+ChainOptions load_chain_options(const toml::node& node, const std::string& file, const std::string& key);
 
 // Throws SceneError(file, key, reason) on a malformed manifest.
 Manifest load_manifest(const std::string& path);

@@ -1,11 +1,15 @@
 #include "campaign/plan.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
+#include <tuple>
 
 #include "campaign/cost_study.hpp"
+#include "io/warm_start.hpp"
 
 namespace vibrochute {
 namespace fs = std::filesystem;
@@ -55,10 +59,126 @@ void write_if_changed(const std::string& path, const std::string& text) {
   fs::rename(tmp, path);
 }
 
+// The order of a chain: S = (A omega)^2 / (g d), then Gamma = A omega^2 / g (two pairs may share S).
+std::tuple<double, double> chain_order(const Scene& s) {
+  const double w = s.omega(), a = s.vibration.amplitude;
+  return {a * a * w * w / (s.gravity.magnitude * s.grains.diameter), a * w * w / s.gravity.magnitude};
+}
+
+// What the cases of one chain share: every key of their identity but the vibration's.
+std::string group_key(Scene s) {
+  s.vibration = Scene::VibrationSpec{};
+  s.run.from.clear();
+  return identity_toml(s);
+}
+
+// A label without its vibration keys (the fixed-base start of a chain).
+std::string fixed_label(const std::string& label) {
+  std::istringstream in(label);
+  std::string out;
+  for (std::string w; in >> w;)
+    if (w.rfind("vibration.", 0) != 0) out += (out.empty() ? "" : " ") + w;
+  return "chain start (fixed base)" + (out.empty() ? std::string() : " " + out);
+}
+
+ChainSpec resolve_chain(const ChainOptions& cli, const ChainOptions& manifest, const ChainOptions& tier) {
+  ChainSpec c;
+  for (const auto* o : {&tier, &manifest, &cli}) {
+    if (!o->start.empty()) c.start = o->start;
+    if (o->split > 0) c.split = o->split;
+  }
+  return c;
+}
+
+// Links the plan's vibrated cases into chains (ChainSpec); `identity` holds each case's scene as
+// its id is computed (the base by its id).
+void link_chains(Plan& plan, const std::vector<Scene>& identity) {
+  std::map<std::string, std::vector<std::size_t>> by_id;  // a case's id before chaining -> its entries
+  std::vector<std::string> group_order;
+  std::map<std::string, std::vector<std::string>> groups;  // group -> ids, each once
+  std::map<std::string, std::size_t> fixed;                // group -> the figure's own fixed-base case
+  for (std::size_t n = 0; n < plan.cases.size(); ++n) {
+    const ResolvedCase& c = plan.cases[n];
+    if (!c.scene.run.from.empty()) continue;  // the manifest chose its start itself
+    const std::string key = group_key(identity[n]);
+    if (!c.scene.vibrated()) {
+      fixed.emplace(key, n);
+      continue;
+    }
+    auto& entries = by_id[c.id];
+    if (entries.empty()) {
+      if (!groups.count(key)) group_order.push_back(key);
+      groups[key].push_back(c.id);
+    }
+    entries.push_back(n);
+  }
+  std::set<std::string> starts;
+  for (const auto& key : group_order) {
+    auto ids = groups[key];
+    std::stable_sort(ids.begin(), ids.end(), [&](const std::string& a, const std::string& b) {
+      return chain_order(plan.cases[by_id[a].front()].scene) < chain_order(plan.cases[by_id[b].front()].scene);
+    });
+    std::string start_id, start_dir;
+    if (plan.chain.start == "fixed") {
+      if (const auto it = fixed.find(key); it != fixed.end()) {
+        start_id = plan.cases[it->second].id;
+        start_dir = plan.cases[it->second].dir;
+      } else {
+        // The figure does not show its fixed-base case: the chain runs it first anyway.
+        const std::size_t n0 = by_id[ids.front()].front();
+        ResolvedCase sc = plan.cases[n0];
+        Scene id_scene = identity[n0];
+        sc.scene.vibration = id_scene.vibration = Scene::VibrationSpec{};
+        sc.id = start_id = case_id(id_scene);
+        sc.dir = start_dir = plan.root + "/" + plan.tier.name + "/" + sc.id;
+        sc.spec.series = "chain-start";
+        sc.spec.label = fixed_label(sc.spec.label);
+        sc.spec.sets.clear();
+        if (starts.insert(sc.id).second) plan.starts.push_back(std::move(sc));
+      }
+    }
+    for (int lane = 0; lane < plan.chain.split && static_cast<std::size_t>(lane) < ids.size(); ++lane) {
+      std::vector<std::string> dirs;
+      if (!start_dir.empty()) dirs.push_back(start_dir);
+      std::string pred_id = start_id, pred_dir = start_dir;
+      for (std::size_t k = static_cast<std::size_t>(lane); k < ids.size(); k += static_cast<std::size_t>(plan.chain.split)) {
+        const auto& entries = by_id[ids[k]];
+        Scene id_scene = identity[entries.front()];
+        Scene scene = plan.cases[entries.front()].scene;
+        if (!pred_id.empty()) {
+          id_scene.run.from = predecessor_key(pred_id);
+          scene.run.from = pred_dir + "/run.h5";
+        }
+        const std::string id = case_id(id_scene), dir = plan.root + "/" + plan.tier.name + "/" + id;
+        for (const std::size_t n : entries) {
+          ResolvedCase& c = plan.cases[n];
+          c.id = id;
+          c.dir = dir;
+          c.scene = scene;
+          c.predecessor = pred_dir;
+        }
+        dirs.push_back(dir);
+        pred_id = id;
+        pred_dir = dir;
+      }
+      plan.chains.push_back(std::move(dirs));
+    }
+  }
+}
+
 }  // namespace
 
+std::vector<const ResolvedCase*> cases_to_run(const Plan& plan) {
+  std::vector<const ResolvedCase*> out;
+  std::set<std::string> seen;
+  for (const auto* list : {&plan.cases, &plan.starts})
+    for (const auto& c : *list)
+      if (seen.insert(c.dir).second) out.push_back(&c);
+  return out;
+}
+
 Plan make_plan(const std::string& manifest_path, const std::string& tiers_path, const std::string& tier,
-               const std::string& root) {
+               const std::string& root, const ChainOptions& chain) {
   Plan plan;
   plan.manifest = load_manifest(manifest_path);
   plan.tier = load_tier(tiers_path, tier);
@@ -67,6 +187,7 @@ Plan make_plan(const std::string& manifest_path, const std::string& tiers_path, 
   if (plan.manifest.has_study)
     plan.manifest.cases = cost_study_cases(load_cost_study(manifest_path), tier, manifest_path, tiers_path,
                                            plan.manifest.scene);
+  std::vector<Scene> identity;  // each case's scene as its id is computed
   for (const auto& spec : plan.manifest.cases) {
     std::vector<std::string> sets = plan.manifest.has_study ? std::vector<std::string>{} : plan.tier.sets;
     sets.insert(sets.end(), spec.sets.begin(), spec.sets.end());
@@ -86,16 +207,21 @@ Plan make_plan(const std::string& manifest_path, const std::string& tiers_path, 
     // under two roots is one case, with one id.
     scene.base.file = "bases/" + rc.base_id + ".h5";
     rc.id = case_id(scene);
+    identity.push_back(scene);
     scene.base.file = root + "/bases/" + rc.base_id + ".h5";
     rc.scene = scene;
     rc.dir = root + "/" + tier + "/" + rc.id;
     plan.cases.push_back(std::move(rc));
   }
+  plan.chain = resolve_chain(chain, plan.manifest.chain, plan.tier.chain);
+  if (plan.manifest.has_study) plan.chain = ChainSpec{};  // a study compares cold runs
+  if (plan.chain.on()) link_chains(plan, identity);
   return plan;
 }
 
 void write_case_files(const Plan& plan) {
-  for (const auto& c : plan.cases) {
+  for (const ResolvedCase* cp : cases_to_run(plan)) {
+    const ResolvedCase& c = *cp;
     // case.toml is the case's identity (a prerequisite of its run); the label is only for people.
     write_if_changed(c.dir + "/case.toml", "# case " + c.id + "\n" + to_toml(c.scene));
     if (!fs::exists(c.dir + "/label.txt")) std::ofstream(c.dir + "/label.txt") << plan.manifest.figure << " " << c.spec.label << "\n";
@@ -129,7 +255,13 @@ void write_plan(const Plan& plan, const std::string& makefile) {
   mk << "\n";
   // Recipes are pattern rules in the static campaign makefile; here only prerequisites, which may
   // repeat harmlessly when several figures' fragments are included together.
-  for (const auto& c : plan.cases) mk << c.dir << "/run.h5: " << plan.root << "/bases/" << c.base_id << ".h5\n";
+  // A chain link also waits for its predecessor's run file: a failed link stops only what follows it,
+  // and a link whose predecessor is newer is checked again (campaign run-case reruns it if stale).
+  for (const ResolvedCase* c : cases_to_run(plan)) {
+    mk << c->dir << "/run.h5: " << plan.root << "/bases/" << c->base_id << ".h5";
+    if (!c->predecessor.empty()) mk << " " << c->predecessor << "/run.h5";
+    mk << "\n";
+  }
   write_if_changed(makefile, mk.str());
 }
 

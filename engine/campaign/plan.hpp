@@ -20,6 +20,21 @@ struct ResolvedCase {
   std::string id;       // 16 hex digits
   std::string dir;      // runs/<tier>/<id>
   std::string base_id;  // the base it stands on: runs/bases/<base_id>.h5
+  std::string predecessor;  // chains: the folder of the case whose final state it starts from; empty: none
+};
+
+// Chains: each group of a figure's vibrated cases that differ only in (A, f) (the same theta,
+// packing, base and every other key) is ordered by S = (A omega)^2 / (g d) (then by Gamma) and each
+// case runs from its predecessor's final state (io/warm_start.hpp, scene key run.from), the first
+// from the group's fixed-base case (start "fixed") or from its initial packing ("loose"). A group is
+// split into `split` sub-chains that take every split-th case in S, so that more cores have work;
+// the split is part of each link's identity (its predecessor's), so it is fixed by the tier, the
+// manifest or the command line, not by how many jobs run. A link's id holds its predecessor's id:
+// the id of a chain holds every link before it.
+struct ChainSpec {
+  std::string start = "off";  // off | fixed | loose
+  int split = 1;
+  bool on() const { return start != "off"; }
 };
 
 struct Plan {
@@ -28,7 +43,15 @@ struct Plan {
   std::string root;
   std::vector<ResolvedCase> cases;
   std::map<std::string, Scene> bases;  // base_id -> the scene that builds it
+  ChainSpec chain;
+  // The fixed-base cases that chains start from and the figure does not show itself.
+  std::vector<ResolvedCase> starts;
+  // Each sub-chain's case folders in order, its fixed-base start first (start "fixed").
+  std::vector<std::vector<std::string>> chains;
 };
+
+// Every case the plan runs, once each: the figure's cases, then the chain starts it does not show.
+std::vector<const ResolvedCase*> cases_to_run(const Plan& plan);
 
 // 64-bit FNV-1a of the text, as 16 hex digits.
 std::string hash_hex(const std::string& text);
@@ -37,8 +60,9 @@ std::string case_id(const Scene& scene);
 // The scene that builds a case's base: only the keys the pour depends on.
 Scene base_scene(const Scene& scene);
 
+// `chain` (the command line's choice) overrides the manifest's, which overrides the tier's.
 Plan make_plan(const std::string& manifest_path, const std::string& tiers_path, const std::string& tier,
-               const std::string& root = "runs");
+               const std::string& root = "runs", const ChainOptions& chain = {});
 
 // Writes each case's case.toml (and label.txt) and each base's base.toml, only when their text
 // changed, so Make does not see churn.

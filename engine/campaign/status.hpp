@@ -10,17 +10,27 @@
 
 namespace vibrochute {
 
-enum class CaseState { done, running, failed, missing };
+// stale: a chain link whose predecessor's final state is not the one it started from (the
+// predecessor was rerun with another result): it runs again. waiting: a link not run yet whose
+// predecessor has not finished.
+enum class CaseState { done, running, failed, missing, stale, waiting };
 
 CaseState case_state(const std::string& dir);
+// With the case's chain: done links may be stale, missing ones waiting.
+CaseState case_state(const ResolvedCase& c);
 const char* state_name(CaseState s);
+// A finished chain link whose run file records another predecessor digest than its predecessor's
+// run file now holds (false when either file is missing or the case has no predecessor).
+bool is_stale(const std::string& dir, const std::string& predecessor_dir);
 
 struct CampaignStatus {
   std::string figure, tier;
-  int done = 0, running = 0, failed = 0, missing = 0;
+  int done = 0, running = 0, failed = 0, missing = 0, stale = 0, waiting = 0;
   int steady = 0;                   // done cases sampled after a steady verdict (the rest: bound, fixed, ...)
   double wall_seconds_done = 0;     // summed cost of the finished cases
   double seconds_left = -1;         // estimated from the measured particle-steps/s; -1 if unknown
+  int chains = 0;                   // chains (sub-chains) of the plan
+  double chain_seconds_left = -1;   // the longest chain's work left at that speed (a lower bound of the time)
 };
 
 CampaignStatus campaign_status(const Plan& plan);

@@ -24,7 +24,29 @@ namespace {
 struct Args {
   std::vector<std::string> manifests;
   std::string tier = "quick", tiers = "campaigns/tiers.toml", root = "runs", makefile, dir, label;
+  std::string chain, chain_split;  // override the manifest's and tier's chains (campaign/plan.hpp)
 };
+
+// --chain and --chain-split, checked like the tier's keys.
+ChainOptions chain_options(const std::string& start, const std::string& split) {
+  ChainOptions c;
+  if (!start.empty() && start != "off" && start != "fixed" && start != "loose")
+    throw SceneError("--chain", "", "'" + start + "' is not off, fixed or loose");
+  c.start = start;
+  if (!split.empty()) {
+    int v = 0;
+    const auto* end = split.data() + split.size();
+    const auto [p, ec] = std::from_chars(split.data(), end, v);
+    if (ec != std::errc() || p != end || v < 1 || v > 1000)
+      throw SceneError("--chain-split", "", "'" + split + "' is not a whole number in [1, 1000]");
+    c.split = v;
+  }
+  return c;
+}
+
+Plan plan_of(const Args& a, const std::string& manifest) {
+  return make_plan(manifest, a.tiers, a.tier, a.root, chain_options(a.chain, a.chain_split));
+}
 
 template <class F>
 void guarded(F&& f) {
@@ -47,10 +69,25 @@ void guarded(F&& f) {
 
 void run_case(const Args& a) {
   const std::string dir = a.dir;
+  const Scene scene = load_scene(dir + "/case.toml", {"run.progress=lines"});
+  // A chain link (run.from) runs after its predecessor, and again when the predecessor's final
+  // state is no longer the one it started from.
+  const std::string predecessor =
+      scene.run.from.empty() ? "" : fs::path(scene.run.from).parent_path().string();
   if (fs::exists(run_file(dir))) {
-    std::fprintf(stderr, "[skip] %s: %s already done\n", a.label.c_str(), run_file(dir).c_str());
-    return;
+    if (!is_stale(dir, predecessor)) {
+      // Newer than its predecessor again, so that make does not ask twice.
+      if (!predecessor.empty()) fs::last_write_time(run_file(dir), fs::file_time_type::clock::now());
+      std::fprintf(stderr, "[skip] %s: %s already done\n", a.label.c_str(), run_file(dir).c_str());
+      return;
+    }
+    const std::string old = dir + "/run.stale.h5";
+    fs::rename(run_file(dir), old);
+    std::fprintf(stderr, "[stale] %s: its predecessor %s was rerun with another final state: running it again (the "
+                 "old result is %s)\n", a.label.c_str(), scene.run.from.c_str(), old.c_str());
   }
+  if (!scene.run.from.empty() && !fs::exists(scene.run.from))
+    throw std::runtime_error(a.label + ": waits for its predecessor " + scene.run.from + ", which has not finished");
   {
     std::ofstream pid(running_file(dir));
     pid << getpid() << "\n";
@@ -59,7 +96,6 @@ void run_case(const Args& a) {
   const auto start = std::chrono::steady_clock::now();
   std::fprintf(stderr, "[start] %s (%s)\n", a.label.c_str(), dir.c_str());
   try {
-    const Scene scene = load_scene(dir + "/case.toml", {"run.progress=lines"});
     RunOptions options;
     options.out = run_file(dir);
     options.command_line = "vibrochute campaign run-case " + dir;
@@ -87,6 +123,10 @@ void manifest_options(CLI::App* sub, Args& a, const char* what) {
   sub->add_option("--tier", a.tier, "fidelity tier in the tiers file")->capture_default_str();
   sub->add_option("--tiers", a.tiers, "tiers file")->capture_default_str();
   sub->add_option("--root", a.root, "folder of the run results")->capture_default_str();
+  sub->add_option("--chain", a.chain,
+                  "chains of vibrated cases, over the manifest's and tier's `chain`: off, fixed (the first link "
+                  "starts from the fixed-base case) or loose (from the initial packing)");
+  sub->add_option("--chain-split", a.chain_split, "sub-chains per chain (interleaved in S), over the manifest's and tier's");
 }
 
 // `campaign slurm`: numbers are read as text so that a bad one is refused like any bad input
@@ -95,7 +135,7 @@ struct SlurmArgs {
   std::vector<std::string> manifests;
   std::string tier = "quick", tiers = "campaigns/tiers.toml", root = "runs";
   std::string max_running = "0", partition, account, time = "auto", stop_before = "120", requeue = "3";
-  std::string name, out, binary;
+  std::string name, out, binary, chain, chain_split;
   std::vector<std::string> sbatch, setup;
   bool dry_run = false, submit = false;
 };
@@ -159,12 +199,15 @@ void slurm_command(const SlurmArgs& a) {
   opt("--name", a.name);
   opt("--out", a.out);
   opt("--binary", a.binary);
+  opt("--chain", a.chain);
+  opt("--chain-split", a.chain_split);
   for (const auto& x : a.sbatch) r += " " + shell_word("--sbatch=" + x);  // the value may start with --
   for (const auto& x : a.setup) r += " " + shell_word("--setup=" + x);
   o.resubmit = r + " --submit";
 
   std::vector<Plan> plans;
-  for (const auto& m : a.manifests) plans.push_back(make_plan(m, a.tiers, a.tier, a.root));
+  const ChainOptions chain = chain_options(a.chain, a.chain_split);
+  for (const auto& m : a.manifests) plans.push_back(make_plan(m, a.tiers, a.tier, a.root, chain));
   const SlurmArray arr = make_slurm_array(plans, o);
   const auto shown = [](const std::string& path) {
     const auto rel = fs::path(path).lexically_relative(fs::current_path());
@@ -212,8 +255,7 @@ void add_campaign_command(CLI::App& app) {
   plan->add_option("--makefile", args->makefile, "Makefile fragment to write")->required();
   plan->callback([args] {
     guarded([&] {
-      const Plan p = make_plan(args->manifests.at(0), args->tiers, args->tier, args->root);
-      write_plan(p, args->makefile);
+      write_plan(plan_of(*args, args->manifests.at(0)), args->makefile);
     });
   });
 
@@ -221,9 +263,15 @@ void add_campaign_command(CLI::App& app) {
   manifest_options(list, *args, "campaign manifest");
   list->callback([args] {
     guarded([&] {
-      const Plan p = make_plan(args->manifests.at(0), args->tiers, args->tier, args->root);
-      for (const auto& c : p.cases)
-        std::printf("%s  %-8s %s  %s\n", c.id.c_str(), state_name(case_state(c.dir)), c.dir.c_str(), c.spec.label.c_str());
+      const Plan p = plan_of(*args, args->manifests.at(0));
+      for (const ResolvedCase* c : cases_to_run(p))
+        std::printf("%s  %-8s %s  %s\n", c->id.c_str(), state_name(case_state(*c)), c->dir.c_str(), c->spec.label.c_str());
+      // Each chain on one line: its links' folders in order (the fixed-base start first).
+      for (std::size_t k = 0; k < p.chains.size(); ++k) {
+        std::printf("chain %zu:", k + 1);
+        for (const auto& dir : p.chains[k]) std::printf(" %s", fs::path(dir).filename().c_str());
+        std::printf("\n");
+      }
     });
   });
 
@@ -231,16 +279,24 @@ void add_campaign_command(CLI::App& app) {
   manifest_options(status, *args, "campaign manifests");
   status->callback([args] {
     guarded([&] {
-      std::printf("%-10s %-6s %5s %6s %7s %6s %7s %10s %10s\n", "figure", "tier", "done", "steady", "running", "failed",
-                  "missing", "cost", "left");
+      std::printf("%-10s %-6s %5s %6s %7s %6s %7s %5s %7s %10s %10s %s\n", "figure", "tier", "done", "steady", "running",
+                  "failed", "missing", "stale", "waiting", "cost", "left", "chains");
       for (const auto& m : args->manifests) {
-        const auto st = campaign_status(make_plan(m, args->tiers, args->tier, args->root));
-        std::printf("%-10s %-6s %5d %6d %7d %6d %7d %10s %10s\n", st.figure.c_str(), st.tier.c_str(), st.done, st.steady,
-                    st.running, st.failed, st.missing, format_duration(st.wall_seconds_done).c_str(),
-                    st.seconds_left < 0 ? "unknown" : format_duration(st.seconds_left).c_str());
+        const auto st = campaign_status(plan_of(*args, m));
+        // With chains, the longest one's work left: no number of cores finishes sooner.
+        const std::string chains =
+            st.chains == 0 ? "-"
+                           : std::to_string(st.chains) + ", longest left " +
+                                 (st.chain_seconds_left < 0 ? "unknown" : format_duration(st.chain_seconds_left));
+        std::printf("%-10s %-6s %5d %6d %7d %6d %7d %5d %7d %10s %10s %s\n", st.figure.c_str(), st.tier.c_str(), st.done,
+                    st.steady, st.running, st.failed, st.missing, st.stale, st.waiting,
+                    format_duration(st.wall_seconds_done).c_str(),
+                    st.seconds_left < 0 ? "unknown" : format_duration(st.seconds_left).c_str(), chains.c_str());
       }
       std::printf("steady: done cases sampled after a steady verdict (the others: cases.dat's steady = 0); left: "
                   "each open case as long as the finished cases of its kind ran\n");
+      std::printf("stale: chain links whose predecessor changed since they ran; waiting: links whose predecessor has not "
+                  "finished; chains: how many, and the longest one's work left\n");
     });
   });
 
@@ -248,7 +304,7 @@ void add_campaign_command(CLI::App& app) {
   manifest_options(data, *args, "campaign manifest");
   data->add_option("--to", args->dir, "output folder")->required();
   data->callback([args] {
-    guarded([&] { write_figure_data(make_plan(args->manifests.at(0), args->tiers, args->tier, args->root), args->dir); });
+    guarded([&] { write_figure_data(plan_of(*args, args->manifests.at(0)), args->dir); });
   });
 
   auto sl = std::make_shared<SlurmArgs>();
@@ -283,6 +339,8 @@ void add_campaign_command(CLI::App& app) {
   slurm->add_option("--name", sl->name, "job and folder name (default: the figures and the tier, e.g. fig-4.quick)");
   slurm->add_option("--out", sl->out, "folder of the script, case list, job ids and logs (default ROOT/slurm/NAME)");
   slurm->add_option("--binary", sl->binary, "the vibrochute the tasks run (default: this one)");
+  slurm->add_option("--chain", sl->chain, "chains of vibrated cases: off, fixed or loose (as campaign plan)");
+  slurm->add_option("--chain-split", sl->chain_split, "sub-chains per chain (as campaign plan)");
   slurm->add_flag("--dry-run", sl->dry_run, "print the script; write and submit nothing");
   slurm->add_flag("--submit", sl->submit, "submit the array with sbatch and record its job id in OUT/jobs.txt");
   slurm->footer(
