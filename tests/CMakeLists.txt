@@ -73,6 +73,13 @@ add_test(NAME regression.cost_study_smoke
                  ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cost_smoke)
 set_tests_properties(regression.cost_study_smoke PROPERTIES LABELS regression TIMEOUT 900)
 
+# Chains under make (tests/campaign/run_chain_test.sh): a failed link stops only the links after it,
+# a stale one reruns alone, every link starts from its predecessor's final state. About 15 s.
+add_test(NAME campaign.chains_under_make
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaign/run_chain_test.sh $<TARGET_FILE:vibrochute> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/chains)
+set_tests_properties(campaign.chains_under_make PROPERTIES LABELS campaign TIMEOUT 600)
+
 # A campaign on a real Slurm (tests/slurm/run_slurm_test.sh): a one-node cluster on localhost from
 # Debian's slurm-wlm and munge runs the smoke tier of tests/slurm/campaign.toml as a job array, with a
 # task stopped and resumed twice, and its products equal the local make's bit for bit. About a minute.
