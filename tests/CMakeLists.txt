@@ -88,6 +88,13 @@ add_test(NAME slurm.job_array
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/run_slurm_test.sh $<TARGET_FILE:vibrochute> ${CMAKE_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/slurm)
 set_tests_properties(slurm.job_array PROPERTIES LABELS slurm TIMEOUT 900 SKIP_RETURN_CODE 77)
+# Chains on a real Slurm (tests/slurm/run_slurm_chain_test.sh): one array per link position with
+# aftercorr dependencies; a failed link cancels only the links after it; bit for bit as make. ~40 s.
+add_test(NAME slurm.chains
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/run_slurm_chain_test.sh $<TARGET_FILE:vibrochute> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/slurm_chains)
+set_tests_properties(slurm.chains PROPERTIES LABELS slurm TIMEOUT 900 SKIP_RETURN_CODE 77 RESOURCE_LOCK slurm_cluster)
+set_tests_properties(slurm.job_array PROPERTIES RESOURCE_LOCK slurm_cluster)
 find_program(SLURMCTLD_PROGRAM slurmctld PATHS /usr/sbin /sbin)
 find_program(MUNGED_PROGRAM munged PATHS /usr/sbin /sbin)
 if(NOT SLURMCTLD_PROGRAM OR NOT MUNGED_PROGRAM)

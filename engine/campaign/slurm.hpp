@@ -40,9 +40,23 @@ struct SlurmTask {
   std::string base;  // runs/bases/<id>.h5
 };
 
+// Chains (campaign/plan.hpp) go to Slurm as one array per link position: stage 0 runs every chain's
+// first case (its fixed-base start, or its first link) and every case of no chain; stage p runs
+// every chain's p-th case, with --dependency=aftercorr on stage p - 1: task i (chain i) starts when
+// task i of the stage before has succeeded, so chains advance independently and a failed link stops
+// only its own chain (--kill-on-invalid-dep=yes cancels the links after it). A chain with an
+// unfinished link takes part in every stage up to its length, its finished links as tasks that
+// skip at once. A case shared by two chains (their fixed-base start) is run by the first task that
+// locks it; the other waits for the lock and then finds it done.
+struct SlurmStage {
+  std::vector<std::pair<int, SlurmTask>> tasks;  // array index (chain i is index i, from 1), its case
+  std::string script_path, script;
+};
+
 struct SlurmArray {
   std::string name, job_name;
   std::string out_dir, script_path, cases_path, jobs_path, log_dir;  // absolute
+  std::vector<SlurmStage> stages;  // chains: the arrays in order (stage 0's script is script_path)
   std::vector<SlurmTask> tasks;  // the unfinished cases, in manifest order, each case once
   int cases = 0, done = 0;       // distinct cases of the manifests; of those, finished
   long time_seconds = 0;         // the time limit of a task
@@ -68,8 +82,9 @@ inline constexpr double kTimeOverheadSeconds = 300.0;
 SlurmArray make_slurm_array(const std::vector<Plan>& plans, const SlurmOptions& options);
 // Writes the plans' case files, the case list and the script (and creates the log folder).
 void write_slurm_array(const std::vector<Plan>& plans, const SlurmArray& array);
-// `sbatch --parsable` the script; appends "<job id> <UTC time> <tasks> <script>" to jobs.txt and
-// returns the job id. Throws std::runtime_error when sbatch is missing or refuses.
+// `sbatch --parsable` the script (with chains, each stage's, each after the one before); appends
+// "<job id> <UTC time> <tasks> <script>" to jobs.txt per array and returns the job id (with chains,
+// the stages' ids separated by blanks). Throws std::runtime_error when sbatch is missing or refuses.
 std::string submit_slurm_array(const SlurmArray& array);
 
 }  // namespace vibrochute

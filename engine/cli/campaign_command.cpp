@@ -224,8 +224,14 @@ void slurm_command(const SlurmArgs& a) {
   if (arr.tasks.size() > 1000)
     std::fprintf(stderr, "[slurm] warning: %zu tasks: Slurm's default MaxArraySize (1001) refuses more than 1000\n",
                  arr.tasks.size());
+  if (!arr.stages.empty())
+    std::fprintf(stderr, "[slurm] chains: %zu arrays, one per link position, each task after the same task of the "
+                 "array before (aftercorr)\n", arr.stages.size());
   if (a.dry_run) {
-    std::fputs(arr.script.c_str(), stdout);
+    if (arr.stages.empty()) std::fputs(arr.script.c_str(), stdout);
+    for (std::size_t k = 0; k < arr.stages.size(); ++k)
+      std::printf("%s# ---- stage %zu of %zu: %s\n%s", k ? "\n" : "", k + 1, arr.stages.size(),
+                  shown(arr.stages[k].script_path).c_str(), arr.stages[k].script.c_str());
     return;
   }
   write_slurm_array(plans, arr);
@@ -236,7 +242,8 @@ void slurm_command(const SlurmArgs& a) {
     return;
   }
   const std::string id = submit_slurm_array(arr);
-  std::fprintf(stderr, "[slurm] submitted job array %s: %zu task%s%s; recorded in %s\n", id.c_str(), arr.tasks.size(),
+  std::fprintf(stderr, "[slurm] submitted job array%s %s: %zu task%s%s; recorded in %s\n",
+               arr.stages.size() > 1 ? "s" : "", id.c_str(), arr.tasks.size(),
                arr.tasks.size() == 1 ? "" : "s",
                o.max_running > 0 ? (", at most " + std::to_string(o.max_running) + " running").c_str() : "",
                shown(arr.jobs_path).c_str());

@@ -9,6 +9,7 @@
 
 #include "campaign/slurm.hpp"
 #include "campaign/status.hpp"
+#include "io/hdf5_file.hpp"
 
 using namespace vibrochute;
 namespace fs = std::filesystem;
@@ -160,4 +161,86 @@ TEST(SlurmArray, BadOptionsNamed) {
   EXPECT_NE(refused([](SlurmOptions& o) { o.name = "a/b"; }).find("--name"), std::string::npos);
   EXPECT_NE(refused([](SlurmOptions& o) { o.binary = "build/vibrochute"; }).find("--binary"),
             std::string::npos);
+}
+
+namespace {
+// tests/campaign/chain.toml (the fixed base, then f = 1, 2, 3 in order of S) in two sub-chains:
+// [fixed, f = 1, f = 3] and [fixed, f = 2].
+Plan chain_plan(const std::string& root) {
+  fs::remove_all(root);
+  return make_plan(VIBROCHUTE_SOURCE_DIR "/tests/campaign/chain.toml", VIBROCHUTE_SOURCE_DIR "/campaigns/tiers.toml",
+                   "smoke", root, ChainOptions{"fixed", 2});
+}
+}  // namespace
+
+TEST(SlurmArray, ChainsGoAsOneArrayPerLinkPositionTaskByTask) {
+  const std::string root = (fs::temp_directory_path() / "vc_slurm_unit_chain").string();
+  const Plan plan = chain_plan(root);
+  ASSERT_EQ(plan.chains.size(), 2u);
+  const auto& c1 = plan.chains[0];
+  const auto& c2 = plan.chains[1];
+  ASSERT_EQ(c1.size(), 3u);
+  ASSERT_EQ(c2.size(), 2u);
+  const SlurmArray a = make_slurm_array({plan, plan}, options());
+  EXPECT_EQ(a.cases, 4);
+  ASSERT_EQ(a.tasks.size(), 4u);
+  ASSERT_EQ(a.stages.size(), 3u);
+  const auto dirs = [](const SlurmStage& s) {
+    std::vector<std::pair<int, std::string>> out;
+    for (const auto& [i, t] : s.tasks) out.emplace_back(i, t.dir);
+    return out;
+  };
+  using V = std::vector<std::pair<int, std::string>>;
+  EXPECT_EQ(dirs(a.stages[0]), (V{{1, c1[0]}, {2, c2[0]}})) << "both chains start from the shared fixed base";
+  EXPECT_EQ(dirs(a.stages[1]), (V{{1, c1[1]}, {2, c2[1]}}));
+  EXPECT_EQ(dirs(a.stages[2]), (V{{1, c1[2]}}));
+  EXPECT_EQ(a.stages[0].script_path, a.script_path);
+  EXPECT_EQ(a.stages[2].script_path, a.out_dir + "/array-3.sbatch");
+  for (std::size_t k = 0; k < 3; ++k) {
+    const std::string& s = a.stages[k].script;
+    EXPECT_TRUE(has_line(s, k == 2 ? "#SBATCH --array=1" : "#SBATCH --array=1-2")) << k;
+    EXPECT_EQ(has_line(s, "#SBATCH --kill-on-invalid-dep=yes"), k > 0) << k;
+    EXPECT_TRUE(has_line(s, "wait_for_lock=1")) << "a shared start must be waited for, not left: stage " << k;
+    EXPECT_TRUE(has_line(s, "read -r dir base <<<\"${tasks[task]}\"")) << k;
+    EXPECT_TRUE(has_line(s, "  [1]='" + c1[k] + " " + root + "/bases/" + plan.cases[0].base_id + ".h5'")) << k;
+  }
+  EXPECT_TRUE(has_line(a.script, "#SBATCH --job-name=vibrochute-chain-test.smoke"));
+  EXPECT_TRUE(has_line(a.stages[1].script, "#SBATCH --job-name=vibrochute-chain-test.smoke.2"));
+  // Without chains the script is the one array it always was.
+  const Plan cold = make_plan(VIBROCHUTE_SOURCE_DIR "/tests/campaign/chain.toml",
+                              VIBROCHUTE_SOURCE_DIR "/campaigns/tiers.toml", "smoke", root, ChainOptions{"off", 0});
+  const SlurmArray b = make_slurm_array({cold}, options());
+  EXPECT_TRUE(b.stages.empty());
+  EXPECT_TRUE(has_line(b.script, "wait_for_lock=0"));
+  EXPECT_TRUE(has_line(b.script, "#SBATCH --array=1-4"));
+}
+
+TEST(SlurmArray, AFinishedChainIsLeftOutAndAStaleLinkIsNot) {
+  const std::string root = (fs::temp_directory_path() / "vc_slurm_unit_chain_done").string();
+  const Plan plan = chain_plan(root);
+  const auto& c2 = plan.chains[1];
+  // Chain 2 finished: its fixed base and its link, which started from that base's final state.
+  const auto finish = [](const std::string& dir, const std::string& digest, const std::string& from_digest) {
+    fs::create_directories(dir);
+    auto f = H5File::create(run_file(dir));
+    f.group("/final");
+    f.attr("/final", "digest", digest);
+    if (!from_digest.empty()) f.attr("/", "from_digest", from_digest);
+  };
+  finish(c2[0], "base-state", "");
+  finish(c2[1], "f2-state", "base-state");
+  SlurmArray a = make_slurm_array({plan}, options());
+  EXPECT_EQ(a.done, 2);
+  ASSERT_EQ(a.stages.size(), 3u);
+  ASSERT_EQ(a.stages[1].tasks.size(), 1u) << "only chain 1 is left";
+  EXPECT_EQ(a.stages[1].tasks[0].second.dir, plan.chains[0][1]);
+  EXPECT_EQ(a.stages[0].tasks[0].second.dir, c2[0]) << "chain 1 starts from the finished base: a task that skips";
+  // The base's final state changed since f = 2 started from it: f = 2 is stale and runs again.
+  finish(c2[1], "f2-state", "another-state");
+  EXPECT_EQ(case_state(plan.cases[2]), CaseState::stale);
+  a = make_slurm_array({plan}, options());
+  EXPECT_EQ(a.done, 1);
+  ASSERT_EQ(a.stages.size(), 3u);
+  ASSERT_EQ(a.stages[1].tasks.size(), 2u);
+  EXPECT_EQ(a.stages[1].tasks[1].second.dir, c2[1]);
 }
