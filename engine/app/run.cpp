@@ -168,7 +168,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   if (!scene.run.from.empty()) warm = load_warm_start(scene, base);
   Grains grains;
   if (warm) {
-    grains = warm->grains;
+    grains = std::move(warm->grains);  // start_warm needs the rest of it
   } else {
     ProgressLine line("dense settle", scene.grains.dense_settle_time, scene.run.progress);
     grains = make_initial_grains(scene, base, [&](double t) { line.update(t, 0); });

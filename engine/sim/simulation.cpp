@@ -230,8 +230,7 @@ MechanicalEnergy Simulation::mechanical_energy() const {
 void Simulation::setup() {
   if (physics_.motion.moving()) physics_.motion.apply(grains_, time());
   neighbors_.build(grains_);
-  forces_fn_(*this, false);
-  if (physics_.ledger) ledger_start_fn_(*this);
+  setup_keeping_list();
 }
 
 void Simulation::setup_keeping_list() {
