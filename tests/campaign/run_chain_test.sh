@@ -56,9 +56,9 @@ if domake $(targets failing.toml) > make1.log 2>&1; then fail "the failing link 
 [ -e $d/$f2/failed.log ] && [ ! -e $d/$f2/run.h5 ] || fail "f = 2 should have failed"
 [ ! -e $d/$f3/run.h5 ] || fail "f = 3 ran after its failed predecessor"
 grep -q "guard 'speed'" $d/$f2/failed.log || fail "f = 2 failed for another reason: $(cat $d/$f2/failed.log)"
-status=$("$bin" campaign status failing.toml --tier smoke --tiers "$tiers" | tail -1)
+status=$("$bin" campaign status failing.toml --tier smoke --tiers "$tiers" | grep '^chain-test ')
 echo "status: $status"
-read -r _ _ done running failed missing stale waiting _ <<<"$status"
+read -r _ _ done _ running failed missing stale waiting _ <<<"$status"
 [ "$done $running $failed $missing $stale $waiting" = "2 0 1 0 0 1" ] || fail "status: $status"
 echo "$status" | grep -q "1, longest left" || fail "status should count one chain: $status"
 
