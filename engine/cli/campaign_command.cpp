@@ -15,6 +15,7 @@
 #include "campaign/plan.hpp"
 #include "campaign/slurm.hpp"
 #include "campaign/status.hpp"
+#include "cli/usage_error.hpp"
 
 namespace vibrochute {
 namespace fs = std::filesystem;
@@ -44,10 +45,13 @@ ChainOptions chain_options(const std::string& start, const std::string& split) {
   return c;
 }
 
+// The manifest is checked first, so that a missing or mistyped one is named (exit 2).
 Plan plan_of(const Args& a, const std::string& manifest) {
+  require_file(manifest, "a campaign manifest");
   return make_plan(manifest, a.tiers, a.tier, a.root, chain_options(a.chain, a.chain_split));
 }
 
+// Runs a subcommand's work, turning its exceptions into exit codes (2: bad input, naming it).
 template <class F>
 void guarded(F&& f) {
   try {
@@ -119,7 +123,7 @@ void run_case(const Args& a) {
 
 // The options every manifest-reading subcommand takes.
 void manifest_options(CLI::App* sub, Args& a, const char* what) {
-  sub->add_option("manifest", a.manifests, what)->required()->check(CLI::ExistingFile);
+  sub->add_option("manifest", a.manifests, what)->required();
   sub->add_option("--tier", a.tier, "fidelity tier in the tiers file")->capture_default_str();
   sub->add_option("--tiers", a.tiers, "tiers file")->capture_default_str();
   sub->add_option("--root", a.root, "folder of the run results")->capture_default_str();
@@ -162,7 +166,7 @@ int count_option(const std::string& text, const char* option, int lo) {
 void slurm_command(const SlurmArgs& a) {
   if (a.dry_run && a.submit) throw SceneError("--dry-run", "", "and --submit exclude each other: print the script, or submit it");
   for (const auto& m : a.manifests)
-    if (!fs::is_regular_file(m)) throw SceneError(m, "", "no such manifest file");
+    require_file(m, "a campaign manifest");
   SlurmOptions o;
   o.name = a.name;
   o.out_dir = a.out;
@@ -357,9 +361,10 @@ void add_campaign_command(CLI::App& app) {
   slurm->callback([sl] { guarded([&] { slurm_command(*sl); }); });
 
   auto* rc = camp->add_subcommand("run-case", "Run one planned case folder (what make calls); skip it if done");
-  rc->add_option("dir", args->dir, "case folder holding case.toml")->required()->check(CLI::ExistingDirectory);
+  rc->add_option("dir", args->dir, "case folder holding case.toml")->required();
   rc->add_option("--label", args->label, "name in progress lines");
   rc->callback([args] {
+    guarded([&] { require_folder(args->dir, "a case folder from `campaign plan`"); });
     if (args->label.empty()) {  // written by `campaign plan`
       std::ifstream in(args->dir + "/label.txt");
       if (!std::getline(in, args->label)) args->label = args->dir;

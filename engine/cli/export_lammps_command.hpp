@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "app/export_lammps.hpp"
+#include "cli/usage_error.hpp"
 
 namespace vibrochute {
 
@@ -30,9 +31,9 @@ class ExportLammpsCommand {
         "zero, and so does a fresh engine Simulation made from the same grains.\n"
         "STEM_liggghts.in: the same run for LIGGGHTS 3.8 (liggghts -in STEM_liggghts.in -var steps N),\n"
         "reading the same STEM.data and STEM.mass; not written for gamma_t > 0.");
-    cmd_->add_option("scene", scene_path, "scene file (TOML)")->required()->check(CLI::ExistingFile);
+    cmd_->add_option("scene", scene_path, "scene file (TOML)")->required();
     cmd_->add_option("--set", sets, "override a scene key: --set key.path=value (repeatable)");
-    cmd_->add_option("--from", request_.from, "run file whose /final state to export")->check(CLI::ExistingFile);
+    cmd_->add_option("--from", request_.from, "run file whose /final state to export");
     cmd_->add_option("--time", request_.time, "without --from: run the scene this long first (sqrt(d/g))")
         ->default_val(0.0);
     cmd_->add_option("--dir", request_.dir, "directory to write into")->default_val("lammps");
@@ -53,8 +54,9 @@ class ExportLammpsCommand {
 
   void execute(const Scene& scene, const std::string& command_line = "") {
     request_.command_line = command_line;
+    if (!request_.from.empty()) require_file(request_.from, "the run file of --from");
     if (!request_.from.empty() && request_.time != 0.0)
-      throw std::invalid_argument("export-lammps: give --from or --time, not both");
+      throw SceneError("--from", "", "and --time exclude each other: export a run file's state, or run the scene first");
     const auto files = export_lammps(scene, request_);
     std::fprintf(stderr, "wrote %s, %s, %s\n", files.data.c_str(), files.mass.c_str(), files.input.c_str());
     if (!files.liggghts_input.empty()) std::fprintf(stderr, "wrote %s (LIGGGHTS 3.8)\n", files.liggghts_input.c_str());

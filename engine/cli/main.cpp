@@ -9,6 +9,7 @@
 #include "cli/campaign_command.hpp"
 #include "cli/export_frames_command.hpp"
 #include "cli/export_lammps_command.hpp"
+#include "cli/usage_error.hpp"
 #include "io/version.hpp"
 #include "scene/scene.hpp"
 #include "scene/time_step.hpp"
@@ -67,7 +68,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
 
   auto* run = app.add_subcommand("run", "Run the flow of a scene and write its HDF5 run file");
-  run->add_option("scene", scene_path, "scene file (TOML)")->required()->check(CLI::ExistingFile);
+  run->add_option("scene", scene_path, "scene file (TOML)")->required();
   run->add_option("--set", sets, "override a scene key: --set key.path=value (repeatable)");
   run->add_option("--out", out, "run file to write (default run.h5)")->default_val("run.h5");
   std::string from;
@@ -93,17 +94,17 @@ int main(int argc, char** argv) {
               "(OUT.breach.h5 holds the states), 75 stopped by a signal after writing the checkpoint.");
 
   auto* base = app.add_subcommand("base", "Build the bumpy base of a scene (pour, settle, slice) into HDF5");
-  base->add_option("scene", scene_path, "scene file (TOML)")->required()->check(CLI::ExistingFile);
+  base->add_option("scene", scene_path, "scene file (TOML)")->required();
   base->add_option("--set", sets, "override a scene key: --set key.path=value (repeatable)");
   base->add_option("--out", out, "base file to write (default base.h5)")->default_val("base.h5");
 
   auto* check = app.add_subcommand("check", "Print the time-step advice and impact estimates of a scene");
-  check->add_option("scene", scene_path, "scene file (TOML)")->required()->check(CLI::ExistingFile);
+  check->add_option("scene", scene_path, "scene file (TOML)")->required();
   check->add_option("--set", sets, "override a scene key: --set key.path=value (repeatable)");
 
   auto* keys = app.add_subcommand("keys", "List every scene key with its type, default and meaning");
   auto* show = app.add_subcommand("show", "Print the fully resolved scene (defaults, file, overrides) as TOML");
-  show->add_option("scene", scene_path, "scene file (TOML)")->required()->check(CLI::ExistingFile);
+  show->add_option("scene", scene_path, "scene file (TOML)")->required();
   show->add_option("--set", sets, "override a scene key: --set key.path=value (repeatable)");
   ExportLammpsCommand export_lammps_command(app, scene_path, sets);  // tests/lammps/README.md
   ExportFramesCommand export_frames_command(app);                     // io/frame_export.hpp
@@ -116,7 +117,7 @@ int main(int argc, char** argv) {
   ReduceOptions reduce_options;
   bool reduce_no_h5 = false;
   auto* reduce = app.add_subcommand("reduce", "Run files to depth profiles, Q, fits: DIR/*.dat tables and /reduced");
-  reduce->add_option("runs", reduce_paths, "run files (HDF5)")->required()->check(CLI::ExistingFile);
+  reduce->add_option("runs", reduce_paths, "run files (HDF5)")->required();
   reduce->add_option("--to", reduce_options.to, "folder for the .dat tables")->required();
   reduce->add_option("--z-min", reduce_options.z_min, "lowest profile bin centre, d (paper: 1.75)")->default_val(1.75);
   reduce->add_option("--se-rule", reduce_options.se_rule, "show a point when se <= rule |value| (paper: 0.02)")
@@ -124,9 +125,14 @@ int main(int argc, char** argv) {
   reduce->add_option("--batch-size", reduce_options.batch_size, "snapshots per batch (0: from tau_int)")->default_val(0);
   reduce->add_flag("--no-h5", reduce_no_h5, "leave the run files unchanged (no /reduced)");
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return exit_on_parse_error(app, e);
+  }
   try {
     if (reduce->parsed()) {
+      for (const auto& p : reduce_paths) require_file(p, "a run file");
       reduce_options.write_h5 = !reduce_no_h5;
       reduce_runs(reduce_paths, reduce_options);
       return 0;

@@ -1,6 +1,7 @@
 #include "scene/scene.hpp"
 
 #include <charconv>
+#include <filesystem>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -247,6 +248,9 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::v
 }
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw SceneError(path, "", "is a folder, not a scene file");
+  if (!std::filesystem::exists(path, ec)) throw SceneError(path, "", "no such file (a scene file)");
   std::ifstream in(path);
   if (!in) throw SceneError(path, "", "cannot open the scene file");
   std::stringstream ss;
@@ -341,6 +345,15 @@ void validate(const Scene& s, const std::string& file) {
   require(s.base.max_pour_time > 0, file, "base.max_pour_time", "must be > 0");
   require(s.vibration.amplitude >= 0, file, "vibration.amplitude", "must be >= 0");
   require(s.vibration.frequency >= 0, file, "vibration.frequency", "must be >= 0");
+  // One of the two alone would silently run a fixed base (vibrated() needs both).
+  if ((s.vibration.amplitude > 0) != (s.vibration.frequency > 0)) {
+    const bool a = s.vibration.amplitude > 0;
+    throw SceneError(file, a ? "vibration.amplitude" : "vibration.frequency",
+                     std::string(a ? "A = " + format_double(s.vibration.amplitude) + " d without vibration.frequency"
+                                   : "f = " + format_double(s.vibration.frequency) + " f_g without vibration.amplitude") +
+                         ": a vibrated base needs both vibration.amplitude and vibration.frequency > 0, a fixed one "
+                         "both 0");
+  }
   require(s.run.dt > 0, file, "run.dt", "must be > 0");
   require(s.run.duration >= 0, file, "run.duration", "must be >= 0");
   require(s.run.skin > 0, file, "run.skin", "must be > 0");

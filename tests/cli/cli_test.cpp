@@ -94,6 +94,70 @@ TEST(Cli, MalformedScene) {
   expect_refused(run("check " + f), {"vc_malformed.toml", "malformed TOML", "line 1"});
 }
 
+// Usage errors, as a new user makes them: exit 2 (not CLI11's 105, 106, 109) and one line
+// `error: WHAT: reason` naming the file or the option, then where the options are listed.
+TEST(Cli, NonexistentSceneFile) {
+  expect_refused(run("run /nonexistent.toml"), {"error: /nonexistent.toml: no such file"});
+  expect_refused(run("check /nonexistent.toml"), {"error: /nonexistent.toml: no such file"});
+}
+
+TEST(Cli, FolderGivenForASceneFile) {
+  const auto dir = std::filesystem::temp_directory_path().string();
+  const auto r = run("show " + dir);
+  expect_refused(r, {": is a folder, not a scene file"});
+  EXPECT_NE(r.output.find("error: " + dir + ":"), std::string::npos) << r.output;
+}
+
+TEST(Cli, MistypedOption) {
+  const auto out = (std::filesystem::temp_directory_path() / "vc_mistyped.h5").string();
+  const auto r = run("run " + paper + " --outt " + out);
+  expect_refused(r, {"error: --outt", "not an option", "vibrochute run --help"});
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(Cli, MissingRequiredOption) {
+  expect_refused(run("campaign plan " VIBROCHUTE_SOURCE_DIR "/campaigns/fig-4.toml"),
+                 {"error: --makefile: required", "vibrochute campaign plan --help"});
+  expect_refused(run("run"), {"error: scene: required"});
+}
+
+TEST(Cli, BadOptionValue) {
+  expect_refused(run("run " + paper + " --threads 0"), {"error: --threads", "not in range"});
+  expect_refused(run("run " + paper + " --out"), {"error: --out"});
+}
+
+TEST(Cli, UnknownSubcommand) {
+  expect_refused(run("frobnicate"), {"error: frobnicate: no such subcommand"});
+  expect_refused(run(""), {"error: a subcommand is required"});
+  expect_refused(run("campaign frob"), {"error: frob: no such subcommand", "vibrochute campaign --help"});
+}
+
+TEST(Cli, MissingFilesOfOtherCommands) {
+  expect_refused(run("reduce /nonexistent.h5 --to /tmp/vc_reduce_none"), {"error: /nonexistent.h5: no such file"});
+  expect_refused(run("campaign plan /nonexistent.toml --makefile /tmp/vc_none.mk"),
+                 {"error: /nonexistent.toml: no such file"});
+  expect_refused(run("campaign run-case /nonexistent-case"), {"error: /nonexistent-case: no such folder"});
+  expect_refused(run("export-lammps " + paper + " --from /nonexistent.h5 --dir /tmp/vc_export_none"),
+                 {"error: /nonexistent.h5: no such file"});
+  expect_refused(run("export-lammps " + paper + " --from " + paper + " --time 1 --dir /tmp/vc_export_none"),
+                 {"error: --from", "--time"});
+}
+
+// An amplitude without a frequency (or the reverse) would run a fixed base: refused, naming both keys.
+TEST(Cli, HalfSpecifiedVibration) {
+  const auto out = (std::filesystem::temp_directory_path() / "vc_half.h5").string();
+  std::filesystem::remove(out);
+  // A short run, should the refusal fail.
+  expect_refused(run("run " + paper + " --set vibration.amplitude=0.5 --set run.duration=0.01 --out " + out),
+                 {"key 'vibration.amplitude'", "vibration.frequency", "A = 0.5"});
+  expect_refused(run("check " + paper + " --set vibration.frequency=3"),
+                 {"key 'vibration.frequency'", "vibration.amplitude", "f = 3"});
+  EXPECT_FALSE(std::filesystem::exists(out));
+  const auto both = run("check " + paper + " --set vibration.amplitude=0.5 --set vibration.frequency=3");
+  EXPECT_EQ(both.code, 0) << both.output;
+  EXPECT_NE(both.output.find("Gamma"), std::string::npos) << both.output;
+}
+
 TEST(Cli, TrippedGuardStopsWithExit3AndLeavesFinishedResultsIntact) {
   const auto dir = std::filesystem::temp_directory_path() / "vc_guard";
   std::filesystem::create_directories(dir);

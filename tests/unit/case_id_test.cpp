@@ -32,10 +32,12 @@ TEST(CaseId, GuardKeysAndProgressAreNotPartOfIt) {
 
 TEST(CaseId, WhatChangesATrajectoryChangesIt) {
   const std::string id = case_id(paper());
-  for (const char* set : {"run.dt=4e-5", "run.duration=400", "gravity.angle=23", "vibration.amplitude=0.1",
-                          "contact.kn=1e5", "seed=2", "base.file=runs/bases/x.h5", "sampling.snapshots=400",
-                          "run.skin=0.2"})
+  for (const char* set : {"run.dt=4e-5", "run.duration=400", "gravity.angle=23", "contact.kn=1e5", "seed=2",
+                          "base.file=runs/bases/x.h5", "sampling.snapshots=400", "run.skin=0.2"})
     EXPECT_NE(case_id(paper({set})), id) << set;
+  const std::string vibrated = case_id(paper({"vibration.amplitude=0.1", "vibration.frequency=3"}));
+  EXPECT_NE(vibrated, id);
+  EXPECT_NE(case_id(paper({"vibration.amplitude=0.2", "vibration.frequency=3"})), vibrated);
 }
 
 TEST(CaseId, BaseIdentityIgnoresGuardsToo) {

@@ -15,8 +15,8 @@ TEST(Scene, PaperSceneLoadsWithPaperValues) {
 }
 
 TEST(Scene, OverridesApplyInOrderAndRoundTrip) {
-  const Scene s = parse_scene("", "t.toml", {"gravity.angle=23", "vibration.amplitude=0.3", "run.duration=5",
-                                              "grains.initial_packing=dense", "seed=7"});
+  const Scene s = parse_scene("", "t.toml", {"gravity.angle=23", "vibration.amplitude=0.3", "vibration.frequency=3",
+                                              "run.duration=5", "grains.initial_packing=dense", "seed=7"});
   EXPECT_DOUBLE_EQ(s.gravity.angle, 23.0);
   EXPECT_DOUBLE_EQ(s.vibration.amplitude, 0.3);
   EXPECT_EQ(s.grains.initial_packing, "dense");
@@ -70,6 +70,17 @@ TEST(Scene, ImpossibleValuesAreRefused) {
   EXPECT_NE(error_of("[grains]\nloose_fraction = 0.5\n").find("grains.loose_fraction"), std::string::npos);
 }
 
+TEST(Scene, HalfSpecifiedVibrationIsRefusedNamingBothKeys) {
+  const auto a = error_of("[vibration]\namplitude = 0.5\n");
+  EXPECT_NE(a.find("key 'vibration.amplitude'"), std::string::npos) << a;
+  EXPECT_NE(a.find("vibration.frequency"), std::string::npos) << a;
+  const auto f = error_of("", {"vibration.frequency=3"});
+  EXPECT_NE(f.find("key 'vibration.frequency'"), std::string::npos) << f;
+  EXPECT_NE(f.find("vibration.amplitude"), std::string::npos) << f;
+  EXPECT_EQ(error_of("", {"vibration.amplitude=0.5", "vibration.frequency=3"}), "");
+  EXPECT_EQ(error_of("", {"vibration.amplitude=0", "vibration.frequency=0"}), "");
+}
+
 TEST(Scene, MalformedTomlGivesLine) {
   const auto e = error_of("[run\ndt = 1\n");
   EXPECT_NE(e.find("malformed TOML at line 1"), std::string::npos) << e;
@@ -86,7 +97,7 @@ TEST(Scene, MissingFileIsNamed) {
     load_scene("/nonexistent/scene.toml");
     FAIL();
   } catch (const SceneError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/scene.toml"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/scene.toml: no such file"), std::string::npos) << e.what();
   }
 }
 
