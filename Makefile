@@ -30,7 +30,7 @@ CHAIN_ARGS := $(if $(CHAIN),--chain $(CHAIN)) $(if $(CHAIN_SPLIT),--chain-split 
 # The figures whose tables `make claims` reads, and the flow-range cases (campaigns/flow-range.toml).
 CLAIM_FIGS := fig-2 fig-4 fig-5 fig-6 fig-7 fig-8 fig-A1 fig-A2 flow-range
 
-.PHONY: help deps build test test-asan test-long clean figures status references bench claims movie $(FIGS) $(STUDIES)
+.PHONY: help deps build test peer-count test-asan test-long clean figures status references bench claims movie $(FIGS) $(STUDIES)
 
 help:
 	@echo "make deps       install the Debian packages the project needs (when missing)"
@@ -63,10 +63,21 @@ build/%/CMakeCache.txt:
 build: deps build/$(PRESET)/CMakeCache.txt
 	cmake --build --preset $(PRESET) -j $(JOBS)
 
-# The whole suite: every test of the release build, then the unit tests under ASan + UBSan.
+# The whole suite: every test of the release build, then the unit tests under ASan + UBSan; last, how
+# many peer checks ran against a real lmp / liggghts (tests/lammps/: each one that found its peer
+# leaves a file in $(PEER_CHECKS); without a peer they fail, unless VIBROCHUTE_PEERS=off).
+PEER_CHECKS := build/$(PRESET)/tests/lammps/work/peer_checks
 test: build
-	ctest --preset $(PRESET) -j $(JOBS)
+	@rm -rf $(PEER_CHECKS)
+	ctest --preset $(PRESET) -j $(JOBS) || { $(MAKE) --no-print-directory peer-count; exit 1; }
 	$(MAKE) --no-print-directory test-asan
+	@$(MAKE) --no-print-directory peer-count
+
+peer-count:
+	@n=$$(ls $(PEER_CHECKS) 2>/dev/null | wc -l); \
+	lmp=$$(ls $(PEER_CHECKS) 2>/dev/null | grep -c '\.lmp$$'); ligg=$$(ls $(PEER_CHECKS) 2>/dev/null | grep -c '\.liggghts$$'); \
+	echo "[peers] $$n peer checks ran: $$lmp against LAMMPS (lmp), $$ligg against LIGGGHTS (liggghts)$$( \
+	  [ "$$VIBROCHUTE_PEERS" = off ] && echo '; VIBROCHUTE_PEERS=off: every other peer check was skipped')"
 
 # Opt-in (not part of `make test`): tests/long/, a few minutes.
 test-long: build

@@ -1,9 +1,11 @@
 #pragma once
 // The cases the LAMMPS checks run, shared by the CTest binaries (validate.cpp lists its own).
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cstdio>
 #include <filesystem>
+#include <array>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -13,14 +15,62 @@
 
 namespace vibrochute::lammps_test {
 
-// Skips loudly, and only when there is no LAMMPS binary at all.
-#define REQUIRE_LMP(var)                                                                                   \
-  const std::string var = find_lmp();                                                                      \
-  if (var.empty()) {                                                                                       \
-    std::fprintf(stderr, "\n*** LAMMPS PARITY NOT CHECKED: no `lmp` on PATH (install Debian's `lammps`, " \
-                         "or set VIBROCHUTE_LMP) ***\n\n");                                                \
-    GTEST_SKIP() << "LAMMPS (lmp) is not installed: the LAMMPS parity check did NOT run";                  \
+// The peer binary a parity check needs. Found: the check is recorded as run (make test counts them).
+// Absent: the check FAILS. VIBROCHUTE_PEERS=off opts out of every peer check (each is skipped,
+// loudly); a VIBROCHUTE_LMP / VIBROCHUTE_LIGGGHTS naming no file fails it in any case.
+enum class PeerState { found, opted_out, missing };
+inline PeerState find_peer(std::string (*find)(), const char* peer, std::string* path, std::string* why) {
+  try {
+    *path = find();
+  } catch (const std::exception& e) {
+    *why = e.what();
+    return PeerState::missing;
   }
+  if (peers_opted_out()) {
+    *why = "VIBROCHUTE_PEERS=off";
+    return PeerState::opted_out;
+  }
+  if (!path->empty()) {
+    const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
+    record_peer_check(std::string(test->test_suite_name()) + "." + test->name(), peer);
+    return PeerState::found;
+  }
+  *why = std::string("no `") + peer + "` on PATH";
+  return PeerState::missing;
+}
+
+#define REQUIRE_PEER(var, find, peer, package, debian, env)                                                      \
+  std::string var;                                                                                               \
+  if (std::string why_##var; true) switch (find_peer(find, peer, &var, &why_##var)) {                           \
+      case PeerState::found: break;                                                                              \
+      case PeerState::opted_out:                                                                                 \
+        std::fprintf(stderr, "\n*** %s PARITY NOT CHECKED: VIBROCHUTE_PEERS=off ***\n\n", package);              \
+        GTEST_SKIP() << package << " parity check skipped (VIBROCHUTE_PEERS=off): it did NOT run";              \
+      case PeerState::missing:                                                                                   \
+        FAIL() << package << " parity check cannot run: " << why_##var << ". Install Debian's " debian            \
+               << " (make deps), set " env " to its path, or opt out of every peer check with VIBROCHUTE_PEERS=off"; \
+    }
+
+#define REQUIRE_LMP(var) REQUIRE_PEER(var, find_lmp, "lmp", "LAMMPS", "`lammps`", "VIBROCHUTE_LMP")
+
+// Runs this very test binary on one test with extra environment (`env` words), PATH and the peer
+// variables otherwise unset: exit code and output. The peer-requirement tests use it.
+struct ChildRun {
+  int code = -1;
+  std::string output;
+};
+inline ChildRun run_self(const std::string& test, const std::string& env) {
+  const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
+  const std::string cmd = "/usr/bin/env -u VIBROCHUTE_PEERS -u VIBROCHUTE_LMP -u VIBROCHUTE_LIGGGHTS " + env + " '" +
+                          self + "' --gtest_filter=" + test + " 2>&1";
+  ChildRun r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (pipe && fgets(buf.data(), buf.size(), pipe)) r.output += buf.data();
+  const int status = pipe ? pclose(pipe) : -1;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
 
 inline const std::vector<std::string> kFixed = {};
 // The vibrated case, one definition for the tests and the fixture (tests/lammps/CMakeLists.txt).

@@ -12,9 +12,16 @@ namespace vibrochute::lammps_test {
 
 namespace {
 
-// $<env> if set (empty when that file does not exist), else the first `name` on PATH.
+// $<env> if set (an error when that file does not exist: a mistyped path must not skip the check),
+// else the first `name` on PATH; empty when there is none.
 std::string find_binary(const char* env_name, const char* name) {
-  if (const char* env = std::getenv(env_name); env && *env) return std::filesystem::exists(env) ? env : "";
+  if (const char* env = std::getenv(env_name); env && *env) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(env, ec))
+      throw std::runtime_error(std::string(env_name) + "=" + env + ": no such file (unset it to use `" + name +
+                               "` on PATH)");
+    return env;
+  }
   const char* path = std::getenv("PATH");
   std::stringstream dirs(path ? path : "/usr/bin:/usr/local/bin");
   std::string d;
@@ -30,6 +37,17 @@ std::string find_binary(const char* env_name, const char* name) {
 
 std::string find_lmp() { return find_binary("VIBROCHUTE_LMP", "lmp"); }
 std::string find_liggghts() { return find_binary("VIBROCHUTE_LIGGGHTS", "liggghts"); }
+
+bool peers_opted_out() {
+  const char* v = std::getenv("VIBROCHUTE_PEERS");
+  return v && std::string(v) == "off";
+}
+
+void record_peer_check(const std::string& check, const std::string& peer) {
+  const auto dir = std::filesystem::path(VIBROCHUTE_LAMMPS_WORK) / "peer_checks";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / (check + "." + peer)) << peer << "\n";
+}
 
 void run_script(const std::string& binary, const std::string& dir, const std::string& script, const std::string& log,
                 const std::vector<std::pair<std::string, std::string>>& vars) {

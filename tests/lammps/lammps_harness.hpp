@@ -12,10 +12,17 @@
 
 namespace vibrochute::lammps_test {
 
-// Path of the LAMMPS binary: $VIBROCHUTE_LMP if set, else `lmp` on PATH; empty when absent.
+// Path of the LAMMPS binary: $VIBROCHUTE_LMP if set, else `lmp` on PATH; empty when absent. Throws
+// when VIBROCHUTE_LMP names no file.
 std::string find_lmp();
-// Path of the LIGGGHTS binary: $VIBROCHUTE_LIGGGHTS if set, else `liggghts` on PATH; empty when absent.
+// Path of the LIGGGHTS binary: $VIBROCHUTE_LIGGGHTS if set (throws when no such file), else
+// `liggghts` on PATH; empty when absent.
 std::string find_liggghts();
+// VIBROCHUTE_PEERS=off: the user opts out of the peer checks (they are skipped, not failed).
+bool peers_opted_out();
+// Notes that a peer check ran with `peer` (lmp | liggghts): a file <work>/peer_checks/<check>.<peer>,
+// which `make test` counts at its end.
+void record_peer_check(const std::string& check, const std::string& peer);
 
 // Runs `lmp -in <stem>.in -var k v ...` in `dir`, log in <dir>/<stem>.log; throws on failure.
 void run_lmp(const std::string& lmp, const std::string& dir, const std::string& stem,

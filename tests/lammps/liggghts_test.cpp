@@ -30,14 +30,7 @@ using namespace vibrochute::lammps_test;
 
 namespace {
 
-// Skips loudly, and only when there is no LIGGGHTS binary at all.
-#define REQUIRE_LIGGGHTS(var)                                                                                  \
-  const std::string var = find_liggghts();                                                                     \
-  if (var.empty()) {                                                                                           \
-    std::fprintf(stderr, "\n*** LIGGGHTS PARITY NOT CHECKED: no `liggghts` on PATH (install Debian's "        \
-                         "`liggghts`, or set VIBROCHUTE_LIGGGHTS) ***\n\n");                                   \
-    GTEST_SKIP() << "LIGGGHTS (liggghts) is not installed: the LIGGGHTS parity check did NOT run";             \
-  }
+#define REQUIRE_LIGGGHTS(var) REQUIRE_PEER(var, find_liggghts, "liggghts", "LIGGGHTS", "`liggghts`", "VIBROCHUTE_LIGGGHTS")
 
 constexpr double kDt = 5e-5;  // the paper's time step
 
@@ -312,3 +305,19 @@ TEST(LiggghtsParity, MeanFlowAfterOneTimeUnitFixedBase) {
 }
 
 }  // namespace
+
+// As PeerRequirement.MissingLammpsFailsUnlessOptedOut, for `liggghts`.
+TEST(PeerRequirement, MissingLiggghtsFailsUnlessOptedOut) {
+  const char* check = "LiggghtsParity.TangentialLeverArmTwoGrains";
+  const ChildRun absent = run_self(check, "PATH=/nonexistent");
+  EXPECT_NE(absent.code, 0) << absent.output;
+  EXPECT_NE(absent.output.find("LIGGGHTS parity check cannot run: no `liggghts` on PATH"), std::string::npos)
+      << absent.output;
+  const ChildRun off = run_self(check, "PATH=/nonexistent VIBROCHUTE_PEERS=off");
+  EXPECT_EQ(off.code, 0) << off.output;
+  EXPECT_NE(off.output.find("[  SKIPPED ]"), std::string::npos) << off.output;
+  const ChildRun wrong = run_self(check, "VIBROCHUTE_LIGGGHTS=/nonexistent/liggghts");
+  EXPECT_NE(wrong.code, 0) << wrong.output;
+  EXPECT_NE(wrong.output.find("VIBROCHUTE_LIGGGHTS=/nonexistent/liggghts: no such file"), std::string::npos)
+      << wrong.output;
+}

@@ -229,3 +229,20 @@ TEST(LammpsParity, CliExportVibratedBase) {
   REQUIRE_LMP(lmp);
   cli_export_parity(lmp, "vibrated", kVibrated);
 }
+
+// Without `lmp` a parity check fails (a missing peer must not pass `make test`), unless the user opts
+// out with VIBROCHUTE_PEERS=off; VIBROCHUTE_LMP naming no file is an error, never a skip.
+TEST(PeerRequirement, MissingLammpsFailsUnlessOptedOut) {
+  const char* check = "LammpsParity.CliExportFixedBase";
+  const ChildRun absent = run_self(check, "PATH=/nonexistent");
+  EXPECT_NE(absent.code, 0) << absent.output;
+  EXPECT_NE(absent.output.find("LAMMPS parity check cannot run: no `lmp` on PATH"), std::string::npos) << absent.output;
+  const ChildRun off = run_self(check, "PATH=/nonexistent VIBROCHUTE_PEERS=off");
+  EXPECT_EQ(off.code, 0) << off.output;
+  EXPECT_NE(off.output.find("[  SKIPPED ]"), std::string::npos) << off.output;
+  const ChildRun wrong = run_self(check, "VIBROCHUTE_LMP=/nonexistent/lmp");
+  EXPECT_NE(wrong.code, 0) << wrong.output;
+  EXPECT_NE(wrong.output.find("VIBROCHUTE_LMP=/nonexistent/lmp: no such file"), std::string::npos) << wrong.output;
+  const ChildRun wrong_off = run_self(check, "VIBROCHUTE_LMP=/nonexistent/lmp VIBROCHUTE_PEERS=off");
+  EXPECT_NE(wrong_off.code, 0) << "a mistyped VIBROCHUTE_LMP is an error even when opted out: " << wrong_off.output;
+}

@@ -48,7 +48,13 @@ std::string spinup(const Case& c) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string lmp = find_lmp();
+  std::string lmp;
+  try {
+    lmp = find_lmp();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lammps_validate: %s\n", e.what());
+    return 2;
+  }
   if (lmp.empty()) {
     std::fprintf(stderr, "lammps_validate: no `lmp` on PATH (install Debian's `lammps`, or set VIBROCHUTE_LMP)\n");
     return 2;

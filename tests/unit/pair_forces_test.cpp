@@ -8,6 +8,7 @@
 
 #include "contact/pair_forces.hpp"
 #include "core/rng.hpp"
+#include "core/team.hpp"
 #include "neighbor/neighbor_list.hpp"
 
 using namespace vibrochute;
@@ -147,4 +148,71 @@ TEST(PairForces, SpringOfAPairThatStopsTouchingIsReset) {
   EXPECT_EQ(nl.pairs().hx[0], 0.0);
   EXPECT_EQ(nl.pairs().hy[0], 0.0);
   EXPECT_EQ(nl.pairs().hz[0], 0.0);
+}
+
+namespace {
+
+// The planted fault: accumulate_owned with its two loops swapped. A member adds its grains' own
+// contacts first and the j sides of the earlier members' contacts after them, so a grain that is
+// the j side of a contact with a lower i sums its forces in another order than the reference. One
+// member (the whole range) has no earlier contacts: the fault shows only when the grains are shared.
+template <class Tangential>
+void accumulate_owned_reordered(Grains& g, const PairList& pl, const std::uint32_t* touching, std::size_t m,
+                                const ContactBatch& b, std::size_t g0, std::size_t g1) {
+  std::size_t k0 = 0, k1 = m;
+  while (k0 < m && pl.i[touching[k0]] < g0) ++k0;
+  k1 = k0;
+  while (k1 < m && pl.i[touching[k1]] < g1) ++k1;
+  for (std::size_t k = k0; k < k1; ++k) {
+    const std::uint32_t p = touching[k], i = pl.i[p], j = pl.j[p];
+    detail::accumulate_side<Tangential, true>(g, i, b.fx[k], b.fy[k], b.fz[k], b.lx[k], b.ly[k], b.lz[k]);
+    if (j < g1) detail::accumulate_side<Tangential, false>(g, j, b.fx[k], b.fy[k], b.fz[k], b.lx[k], b.ly[k], b.lz[k]);
+  }
+  for (std::size_t k = 0; k < k0; ++k) {
+    const std::uint32_t j = pl.j[touching[k]];
+    if (j >= g0 && j < g1)
+      detail::accumulate_side<Tangential, false>(g, j, b.fx[k], b.fy[k], b.fz[k], b.lx[k], b.ly[k], b.lz[k]);
+  }
+}
+
+bool same_forces(const Grains& a, const Grains& b) {
+  for (auto m : {&Grains::fx, &Grains::fy, &Grains::fz, &Grains::tx, &Grains::ty, &Grains::tz})
+    if (!same_bits(a.*m, b.*m)) return false;
+  return true;
+}
+
+}  // namespace
+
+// What the Threads tests rest on (tests/physics/threads_test.cpp): the owned accumulation, split
+// between 2, 3 or 5 members as add_pair_forces splits it, gives every grain the one-member bits;
+// and the bit comparison they make sees a planted reordering of it (the loops swapped).
+TEST(PairForces, OwnedAccumulationSplitEqualsOneMemberAndAPlantedReorderingIsCaught) {
+  const Box box{6, 6};
+  Grains g = dense_grains(5);
+  NeighborList nl(box, 1.1, 0.2);
+  nl.build(g);
+  ContactWorkspace ws;
+  Grains one = g;
+  one.zero_forces();
+  add_pair_forces<HookeNormal, HistoryTangential>(one, nl.pairs(), ContactParams{}, 5e-5, true, ws);
+  ASSERT_GT(ws.count, 500u);
+  for (int members : {2, 3, 5}) {
+    Grains split = g, reordered = g;
+    split.zero_forces();
+    reordered.zero_forces();
+    for (int t = 0; t < members; ++t) {
+      const Range r = share(g.size(), t, members);
+      detail::accumulate_owned<HistoryTangential>(split, nl.pairs(), ws.touching.data(), ws.count, ws.batch, r.begin,
+                                                  r.end);
+      accumulate_owned_reordered<HistoryTangential>(reordered, nl.pairs(), ws.touching.data(), ws.count, ws.batch,
+                                                    r.begin, r.end);
+    }
+    EXPECT_TRUE(same_forces(one, split)) << members << " members: the owned accumulation changed a grain's sum";
+    EXPECT_FALSE(same_forces(one, reordered)) << members << " members: the reordering went unseen";
+  }
+  // One member: the swapped loops are the same order (no earlier contacts), so nothing to see.
+  Grains whole = g;
+  whole.zero_forces();
+  accumulate_owned_reordered<HistoryTangential>(whole, nl.pairs(), ws.touching.data(), ws.count, ws.batch, 0, g.size());
+  EXPECT_TRUE(same_forces(one, whole));
 }
