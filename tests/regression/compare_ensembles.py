@@ -65,12 +65,14 @@ def cases(path):
 def ensemble(folder):
     """series -> list of profiles (one per realisation), and series -> list of scalars."""
     folder = Path(folder)
-    profiles = {}
-    for f in sorted(folder.glob("*.profile.dat")):
-        series = f.name[: -len(".profile.dat")].rsplit("-", 1)[0]
-        profiles.setdefault(series, []).append(profile(f))
-    if not profiles:
+    found = {}
+    for f in folder.glob("*.profile.dat"):
+        series, k = f.name[: -len(".profile.dat")].rsplit("-", 1)  # stems <series>-<k>
+        found.setdefault(series, []).append((int(k), f))
+    if not found:
         raise SystemExit(f"{folder}: no *.profile.dat")
+    # In k order, as cases.dat's rows: realisation i is the same run in both.
+    profiles = {s: [profile(f) for _, f in sorted(fs)] for s, fs in found.items()}
     return profiles, cases(folder / "cases.dat")
 
 
