@@ -109,19 +109,36 @@ TEST(BaseKinematics, BaseGrainsFollowTheSineExactlyAtEveryStep) {
   }
 }
 
+// The paper's Fig. 3: the flowing grains' profile starts in the bin [1.5, 2.0) centred at 1.75 d, on a
+// base 2 d thick. Counted over 20 snapshots of the flow: the bin [1.5, 2.0) holds tens of centres
+// (measured 48.5 per snapshot); below it only the few grains lodged in pockets of the base (4.0 per
+// snapshot in [1.0, 1.5), none below 1.44 d). A base 0.25 d thinner puts tens of centres a bin lower,
+// one 0.5 d thicker empties the 1.75 d bin.
 TEST(FlowOnBase, LowestFlowingGrainsSitInTheBinCentredAt1p75) {
   const Scene s = paper();
   Simulation sim(make_initial_grains(s, paper_base()), physics_from_scene(s));
   sim.setup();
   sim.run(static_cast<std::int64_t>(10.0 / s.run.dt));  // the column has fallen onto the base
-  double lowest = 1e9;
-  for (int sample = 0; sample < 20; ++sample) {
+  const int snapshots = 20;
+  double lowest = 1e9, below = 0, pocket = 0, first = 0;  // centres in z < 1, [1, 1.5), [1.5, 2)
+  for (int sample = 0; sample < snapshots; ++sample) {
     sim.run(1000);
     const Grains& g = sim.grains();
-    for (std::size_t k = 0; k < g.n_flowing; ++k) lowest = std::min(lowest, g.z[k]);
+    for (std::size_t k = 0; k < g.n_flowing; ++k) {
+      const double z = g.z[k];
+      lowest = std::min(lowest, z);
+      if (z < 1.0) below += 1;
+      else if (z < 1.5) pocket += 1;
+      else if (z < 2.0) first += 1;
+    }
   }
-  EXPECT_GE(lowest, 1.0) << "a flowing grain sank into the base";
-  EXPECT_LT(lowest, 2.0) << "no flowing grain reached the bin [1.5, 2.0) centred at 1.75 d";
+  below /= snapshots, pocket /= snapshots, first /= snapshots;
+  std::printf("flowing centres per snapshot: %.2f below 1 d, %.2f in [1, 1.5), %.2f in [1.5, 2); lowest %.4f d\n",
+              below, pocket, first, lowest);
+  EXPECT_EQ(below, 0.0) << "a flowing grain sank into the base";
+  EXPECT_GE(lowest, 1.25) << "a flowing grain sank into the base";
+  EXPECT_LT(pocket, 10.0) << "the bin [1, 1.5) below the 1.75 d bin fills: the base is too thin or too low";
+  EXPECT_GT(first, 30.0) << "the bin [1.5, 2.0) centred at 1.75 d is not the profile's first: the base is too thick";
   RecordProperty("lowest_flowing_centre", std::to_string(lowest));
 }
 
