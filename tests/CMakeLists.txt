@@ -19,11 +19,12 @@ endforeach()
 
 # The README's first promise: the paper scene runs for 5 time units and h5py reads the file.
 find_program(DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+# Its exit code and its last progress line both count (tests/cli/expect_output.sh).
 add_test(NAME cli.paper_scene_short_run
-         COMMAND vibrochute run ${CMAKE_SOURCE_DIR}/campaigns/scenes/paper.toml --set run.duration=5
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_output.sh "run done: 100000 steps"
+                 $<TARGET_FILE:vibrochute> run ${CMAKE_SOURCE_DIR}/campaigns/scenes/paper.toml --set run.duration=5
                  --set run.progress=on --out ${CMAKE_CURRENT_BINARY_DIR}/paper_short.h5)
-set_tests_properties(cli.paper_scene_short_run PROPERTIES LABELS cli FIXTURES_SETUP paper_short
-                     PASS_REGULAR_EXPRESSION "run done: 100000 steps")
+set_tests_properties(cli.paper_scene_short_run PROPERTIES LABELS cli FIXTURES_SETUP paper_short)
 add_test(NAME cli.h5py_reads_run_file
          COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run_file.py ${CMAKE_CURRENT_BINARY_DIR}/paper_short.h5)
 set_tests_properties(cli.h5py_reads_run_file PROPERTIES LABELS cli FIXTURES_REQUIRED paper_short)
