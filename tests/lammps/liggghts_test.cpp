@@ -180,42 +180,60 @@ TEST(LiggghtsParity, TangentialLeverArmTwoGrains) {
 // of the tangential forces part by an angle of the order of the turn of the velocity.
 TEST(LiggghtsParity, TangentialHistoryAtRecontact) {
   REQUIRE_LIGGGHTS(liggghts);
+  REQUIRE_LMP(lmp);
   const Scene scene = scene_with(kFixed, kDt);
   const double r = 0.5, z0 = 5.0;
   Simulation sim = few_grains(scene, {{5.0, 5.0, z0 + 2 * r - 2e-6, r}}, {{5.0, 5.0, z0, r}});
   sim.grains().vy[0] = 0.3;
   sim.grains().vz[0] = 0.03;
   sim.setup();
-  const std::int64_t steps = 1600;
-  const auto dump = run_liggghts(liggghts, sim, "recontact", steps, 1);
+  const std::int64_t steps = 1600, after = 100;  // the landing (step ~1479) and 100 steps of the new contact
+  // One export, run by LIGGGHTS and by LAMMPS: LAMMPS zeroes a spring when its contact opens, as the
+  // engine must, so the engine is held to LAMMPS through the landing; LIGGGHTS is measured against it.
+  const std::string dir = scratch_dir("liggghts_recontact");
+  const LammpsFiles files = write_lammps_export(sim.grains(), sim.physics(), sim.steps(), dir);
+  ASSERT_FALSE(files.liggghts_input.empty()) << files.liggghts_skipped;
+  const std::vector<std::pair<std::string, std::string>> vars{{"steps", std::to_string(steps)}, {"dump_every", "1"}};
+  run_script(liggghts, dir, "state_liggghts.in", "state_liggghts.log", vars);
+  run_lmp(lmp, dir, "state", vars);
+  const auto ligg = read_dump(dir + "/state_liggghts.dump"), lamm = read_dump(dir + "/state.dump");
+  const double th = scene.gravity.angle * std::numbers::pi / 180;
   std::int64_t parted = -1, landed = -1;
-  double before = 0, at_landing = 0;
-  for (std::int64_t k = 1; k <= steps; ++k) {
+  double before = 0, at_landing = 0, lammps_before = 0, lammps_after = 0;
+  for (std::int64_t k = 1; k <= steps && (landed < 0 || k <= landed + after); ++k) {
     sim.run(1);
     const Grains& g = sim.grains();
     const double gap = std::sqrt((g.x[0] - g.x[1]) * (g.x[0] - g.x[1]) + (g.y[0] - g.y[1]) * (g.y[0] - g.y[1]) +
                                  (g.z[0] - g.z[1]) * (g.z[0] - g.z[1])) - 2 * r;
     if (parted < 0 && gap > 0) parted = k;
     const Frame mine = engine_frame(g);
-    const auto& theirs = dump.at(k);
-    const double df = std::hypot(mine[0].f[0] - theirs[0].f[0], mine[0].f[1] - theirs[0].f[1],
-                                 mine[0].f[2] - theirs[0].f[2]);
-    // The contact force alone: the grain's force less its weight.
-    const double fc = std::hypot(mine[0].f[0] - g.mass[0] * std::sin(scene.gravity.angle * std::numbers::pi / 180),
-                                 mine[0].f[1], mine[0].f[2] + g.mass[0] * std::cos(scene.gravity.angle * std::numbers::pi / 180));
+    const auto diff = [&](const Frame& theirs) {
+      return std::hypot(mine[0].f[0] - theirs[0].f[0], mine[0].f[1] - theirs[0].f[1], mine[0].f[2] - theirs[0].f[2]);
+    };
+    // The contact force alone: the grain's force less its weight (zero in flight).
+    const double fc = std::hypot(mine[0].f[0] - g.mass[0] * std::sin(th), mine[0].f[1], mine[0].f[2] + g.mass[0] * std::cos(th));
+    if (fc == 0) continue;
+    const double dl = diff(lamm.at(k)) / fc, dg = diff(ligg.at(k)) / fc;
     if (parted > 0 && landed < 0 && gap < 0) {
       landed = k;
-      at_landing = df / fc;
-      break;
+      at_landing = dg;
     }
-    if (fc > 0) before = std::max(before, df / fc);
+    if (landed < 0) {
+      before = std::max(before, dg);
+      lammps_before = std::max(lammps_before, dl);
+    } else {
+      lammps_after = std::max(lammps_after, dl);
+    }
   }
-  std::printf("  first contact parts at step %lld, lands at step %lld; |F_LIGGGHTS - F_engine| / |F_contact|: up to "
-              "%.3e before the landing, %.3e at it\n",
-              static_cast<long long>(parted), static_cast<long long>(landed), before, at_landing);
+  std::printf("  first contact parts at step %lld, lands at step %lld; |F_peer - F_engine| / |F_contact|: LIGGGHTS up "
+              "to %.3e before the landing, %.3e at it; LAMMPS up to %.3e before, %.3e over the %lld steps from it\n",
+              static_cast<long long>(parted), static_cast<long long>(landed), before, at_landing, lammps_before,
+              lammps_after, static_cast<long long>(after));
   ASSERT_GT(parted, 0) << "the grain never left the base grain";
   ASSERT_GT(landed, parted) << "the grain never landed";
-  EXPECT_LT(before, 1e-5) << "the engines differ before the re-contact: not only the history";
+  EXPECT_LT(lammps_before, 1e-9) << "the engine differs from LAMMPS before the re-contact";
+  EXPECT_LT(lammps_after, 1e-9) << "the engine differs from LAMMPS at the re-contact: its spring is not a fresh one";
+  EXPECT_LT(before, 1e-5) << "LIGGGHTS differs before the re-contact: not only the history";
   EXPECT_GT(at_landing, 1e-2) << "LIGGGHTS started a fresh spring at the re-contact: update README.md";
 }
 
