@@ -119,16 +119,22 @@ void force_parity(const std::string& lmp, const std::string& name, const std::ve
 // (2) Trajectories from the same state for 2000 steps. Round-off (different summation orders,
 // periodic images formed differently) starts the two apart by a few ulp and chaos amplifies it.
 // Tolerance on the flowing grains, every 50 steps (README.md derives it):
-//   |dx| <= eps0 exp(t / t_c),  |dv| <= omega0 eps0 exp(t / t_c),  |dw| <= omega0 eps0 exp(t / t_c) / r_min,
-// eps0 = 16 ulp(L) and t = n dt, t_c the shortest collision time, omega0 the stiffest contact's
-// frequency: at most one e-fold per collision. The measured growth rate must obey the same bound.
+//   |dx| <= eps0 exp(lambda t),  |dv| <= omega0 eps0 exp(lambda t),  |dw| <= omega0 eps0 exp(lambda t) / r_min,
+// eps0 = 32 ulp(L), t = n dt, omega0 the stiffest contact's frequency, and lambda = 80 per sqrt(d/g):
+// 1.5 times the growth rate measured on both states (54 and 53, the flow's largest Lyapunov exponent),
+// which leaves a margin of 6.6-140 at every dump. The measured rate itself must stay below 100 (twice
+// the measured one). The older bound, one e-fold per collision time (1/t_c = 236), allowed 4.9e-4 d at
+// step 2000, 10^8 times the measured 1.4e-12: gamma_n x (1 + 1e-9) in LAMMPS passed it, where this
+// envelope fails gamma_n x (1 + 1e-10).
+constexpr double kEnvelopeRate = 80;   // per sqrt(d/g)
+constexpr double kGrowthBound = 100;   // per sqrt(d/g)
 void trajectory_parity(const std::string& lmp, const std::string& name, const std::vector<std::string>& sets) {
   const double dt = 5e-5;
   const std::int64_t steps = 2000, every = 50;
   const Scene scene = scene_with(sets, dt);
   const auto advice = advise_time_step(scene);
   const double L = std::max(scene.box.length, scene.box.width);
-  const double eps0 = 16 * (std::nextafter(L, INFINITY) - L);
+  const double eps0 = 32 * (std::nextafter(L, INFINITY) - L);
   const double r_min = 0.5 * scene.grains.diameter * (1 - scene.grains.polydispersity);
   const double t_c = advice.collision_time, omega0 = advice.omega0;
 
@@ -152,7 +158,7 @@ void trajectory_parity(const std::string& lmp, const std::string& name, const st
     const auto ew = compare(mine, theirs, Field::w, 1, scene.box);
     const auto ef = compare(mine, theirs, Field::f, 1, scene.box);
     const double t = static_cast<double>(k) * dt;
-    const double tol_x = eps0 * std::exp(t / t_c), tol_v = omega0 * tol_x, tol_w = tol_v / r_min;
+    const double tol_x = eps0 * std::exp(kEnvelopeRate * t), tol_v = omega0 * tol_x, tol_w = tol_v / r_min;
     std::printf("[%s] %5lld   %.3e   %.2e  %.3e   %.2e  %.3e   %.2e  %.3e\n", name.c_str(), static_cast<long long>(k),
                 ex.max_abs, tol_x, ev.max_abs, tol_v, ew.max_abs, tol_w, ef.l2_rel);
     EXPECT_LE(ex.max_abs, tol_x) << "positions at step " << k;
@@ -167,9 +173,10 @@ void trajectory_parity(const std::string& lmp, const std::string& name, const st
   for (const auto& [t, e] : growth) st += t, se += e, stt += t * t, ste += t * e;
   const double n = static_cast<double>(growth.size());
   const double rate = (n * ste - st * se) / (n * stt - st * st);
-  std::printf("[%s] measured error growth rate %.4g per sqrt(d/g) (e-folding time %.3g = %.2f t_c); bound 1/t_c = %.4g\n",
-              name.c_str(), rate, 1 / rate, 1 / rate / t_c, 1 / t_c);
-  EXPECT_LT(rate, 1 / t_c);
+  std::printf("[%s] measured error growth rate %.4g per sqrt(d/g) (e-folding time %.3g = %.2f t_c); bound %.4g "
+              "(envelope %.4g; one e-fold per t_c would be %.4g)\n",
+              name.c_str(), rate, 1 / rate, 1 / rate / t_c, kGrowthBound, kEnvelopeRate, 1 / t_c);
+  EXPECT_LT(rate, kGrowthBound);
 }
 
 // The CLI's own files: `vibrochute export-lammps --time T --save-state S` in the fixture wrote the
