@@ -62,11 +62,19 @@ endif()
 # LAMMPS parity checks (tests/lammps/CMakeLists.txt), label `lammps`.
 add_subdirectory(lammps)
 
-# CI regression: the ci tier of campaigns/regression.toml against figures/reference/regression/.
-add_test(NAME regression.curves
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/regression/run_regression.sh $<TARGET_FILE:vibrochute>
-                 ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/regression compare)
-set_tests_properties(regression.curves PROPERTIES LABELS regression TIMEOUT 1200)
+# CI regression (tests/regression/README.md): an ensemble of 3 realisations from other seeds against
+# the reference ensembles of campaigns/regression.toml (figures/reference/regression/) must pass; the
+# same with mu + 10 % or gamma_n + 20 % (the planted faults) must fail. Each runs its cases nproc at once.
+set(REGRESSION ${CMAKE_CURRENT_SOURCE_DIR}/regression/run_regression.sh $<TARGET_FILE:vibrochute> ${CMAKE_SOURCE_DIR})
+add_test(NAME regression.curves COMMAND ${REGRESSION} ${CMAKE_CURRENT_BINARY_DIR}/regression null)
+add_test(NAME regression.planted_friction
+         COMMAND ${REGRESSION} ${CMAKE_CURRENT_BINARY_DIR}/regression_friction differ
+                 ${CMAKE_CURRENT_SOURCE_DIR}/regression/friction.toml)
+add_test(NAME regression.planted_damping
+         COMMAND ${REGRESSION} ${CMAKE_CURRENT_BINARY_DIR}/regression_damping differ
+                 ${CMAKE_CURRENT_SOURCE_DIR}/regression/damping.toml)
+set_tests_properties(regression.curves regression.planted_friction regression.planted_damping PROPERTIES
+                     LABELS regression TIMEOUT 1200 PROCESSORS 2)
 
 # The accuracy-cost study in miniature (`make fig-cost FIDELITY=smoke`): 18 short runs, the table, the figure.
 add_test(NAME regression.cost_study_smoke

@@ -1,42 +1,46 @@
-"""Compares an ensemble of independent realisations with the stored reference ensemble.
+"""The CI regression's verdict: an ensemble of independent realisations against the stored reference.
 
-A case (series) is run K times from different seeds; each run gives depth profiles (v_x, phi, Q_x
-per bin) and the scalars of cases.dat (Q, v_s, H). The error bars come from the spread between the
-realisations, not from batch means inside one run: the regression's flows are still accelerating
-(a vibrated one for hundreds of time units), so a run's own samples are correlated over its whole
-window, while the realisations are independent (chaos forgets the seed within ~1 time unit).
+A case (series) is run K times from different seeds; each run gives depth profiles (v_x, phi, Q_x per
+bin), the scalars of cases.dat (Q, v_s, H) and the kinetic energies per grain over the sampling window
+(energies.dat, tests/regression/window_means.py). The error bars come from the spread between the
+realisations, not from batch means inside one run: the regression's flows are still accelerating at
+t = 20-30 (the vibrated one for hundreds of time units), so a run's own samples are correlated over its
+whole window (tau_int as long as the window), while the realisations are independent (chaos forgets
+the seed within ~1 time unit: the trajectory error grows e-fold every 0.019, tests/lammps/README.md).
 
 Per point (a bin of a profile, or a scalar) the statistic is the two-sample t with pooled variance,
     t = (mean_new - mean_ref) / (s_pooled sqrt(1/K_ref + 1/K_new)),
-over the bins every realisation of both ensembles holds with >= 2 grains on average. A profile
-fails when mean(t^2) (chi^2 per point) or max |t| exceeds its threshold; a scalar when |t| does.
-The thresholds (THRESHOLDS below) were calibrated on many realisations of the unchanged engine
-(tests/regression/README.md): an ensemble from other seeds passes them, mu + 10 % and gamma_n + 20 %
-do not.
+over the bins that every realisation of both ensembles holds, with >= 2 grains on average. A profile
+fails when mean(t^2) (chi^2 per point) or max |t| passes its threshold, a scalar when |t| does. The
+thresholds were calibrated on realisations of the unchanged engine (tests/regression/README.md): the
+largest values of 2000 null draws, with a margin.
 
 Usage:
-  compare_ensembles.py REF_DIR NEW_DIR [--expect pass|differ] [--identical-to DIR]
---expect differ (a planted fault): exit 0 only when the comparison ran and found a difference.
---identical-to DIR: also report whether NEW_DIR's tables equal DIR's exactly (information, never a
-failure: a change of round-off moves every trajectory, and the statistics must still pass).
-Exit 1 on a failed expectation or a missing file.
+  compare_ensembles.py REF_DIR NEW_DIR [--expect pass|differ] [--series NAME]... [--identical-to DIR]
+  compare_ensembles.py --trim FROM_DIR TO_DIR       (copies the tables the comparison reads)
+--expect differ (a planted fault): exit 0 only when every check could be made and one fails.
+--series: compare these series only (default: every series of REF_DIR).
+--identical-to DIR: also say whether NEW_DIR's tables equal DIR's exactly (information, never a failure:
+a change of round-off moves every trajectory, and the statistics must still pass).
+Exit 1 on a failed expectation, a check that could not be made or a missing file.
 """
 import math
 import sys
 from pathlib import Path
 
 PROFILES = ("vx", "phi", "Qx")
-SCALARS = ("Q", "v_s", "H")
-# Calibrated 2026-12-18 (tests/regression/README.md): the largest null values seen, times a margin.
-THRESHOLDS = {"chi2": 6.0, "worst": 6.0, "scalar": 5.0}
+SCALARS = ("Q", "v_s", "H", "E_kin", "E_rot")
+THRESHOLDS = {"chi2": 12.0, "worst": 7.0, "scalar": 6.0}
+PROFILE_COLUMNS = ("z", "n") + PROFILES
 
 
 def table(path):
+    """The column names (the last comment line starting with one of them) and the rows, as text."""
     names, rows = None, []
     for line in Path(path).read_text().splitlines():
         if line.startswith("#"):
             words = line[1:].split()
-            if words and words[0] in ("z", "series"):  # the last comment line names the columns
+            if words and words[0] in ("z", "series"):
                 names = words
             continue
         if line.strip():
@@ -48,22 +52,24 @@ def table(path):
 
 def profile(path):
     names, rows = table(path)
-    cols = {n: i for i, n in enumerate(names)}
-    return {float(r[0]): {q: float(r[cols[q]]) for q in ("n",) + PROFILES} for r in rows}
+    col = {n: i for i, n in enumerate(names)}
+    return {float(r[0]): {q: float(r[col[q]]) for q in ("n",) + PROFILES} for r in rows}
 
 
-def cases(path):
-    """series -> list of {quantity: value}, one per realisation (row of cases.dat)."""
-    names, rows = table(path)
-    cols = {n: i for i, n in enumerate(names)}
+def scalars(folder):
+    """series -> {k: {quantity: value}} from cases.dat and energies.dat."""
     out = {}
-    for r in rows:
-        out.setdefault(r[cols["series"]], []).append({q: float(r[cols[q]]) for q in SCALARS})
+    for name in ("cases.dat", "energies.dat"):
+        names, rows = table(Path(folder) / name)
+        col = {n: i for i, n in enumerate(names)}
+        for r in rows:
+            row = out.setdefault(r[col["series"]], {}).setdefault(int(r[col["k"]]), {})
+            row.update({q: float(r[col[q]]) for q in SCALARS if q in col})
     return out
 
 
 def ensemble(folder):
-    """series -> list of profiles (one per realisation), and series -> list of scalars."""
+    """series -> list of profiles and series -> list of scalar rows, both in k order."""
     folder = Path(folder)
     found = {}
     for f in folder.glob("*.profile.dat"):
@@ -71,9 +77,13 @@ def ensemble(folder):
         found.setdefault(series, []).append((int(k), f))
     if not found:
         raise SystemExit(f"{folder}: no *.profile.dat")
-    # In k order, as cases.dat's rows: realisation i is the same run in both.
-    profiles = {s: [profile(f) for _, f in sorted(fs)] for s, fs in found.items()}
-    return profiles, cases(folder / "cases.dat")
+    rows = scalars(folder)
+    profiles, values = {}, {}
+    for series, fs in found.items():
+        fs.sort()
+        profiles[series] = [profile(f) for _, f in fs]
+        values[series] = [rows.get(series, {}).get(k, {}) for k, _ in fs]
+    return profiles, values
 
 
 def mean_var(xs):
@@ -82,13 +92,12 @@ def mean_var(xs):
 
 
 def t_value(ref, new):
-    """Two-sample t, pooled variance; None when both spreads are zero."""
+    """Two-sample t with pooled variance; 0 when both spreads and the means agree exactly."""
     (mr, vr), (mn, vn) = mean_var(ref), mean_var(new)
     kr, kn = len(ref), len(new)
-    pooled = ((kr - 1) * vr + (kn - 1) * vn) / (kr + kn - 2)
-    se = math.sqrt(pooled * (1 / kr + 1 / kn))
+    se = math.sqrt(((kr - 1) * vr + (kn - 1) * vn) / (kr + kn - 2) * (1 / kr + 1 / kn))
     if not se > 0:
-        return None if mn == mr else math.inf
+        return 0.0 if mn == mr else math.inf
     return (mn - mr) / se
 
 
@@ -102,20 +111,18 @@ def profile_ts(ref, new, quantity):
     for z in sorted(common):
         if min(sum(p[z]["n"] for p in e) / len(e) for e in (ref, new)) < 2:
             continue
-        t = t_value([p[z][quantity] for p in ref], [p[z][quantity] for p in new])
-        if t is not None:
-            out.append((t, z))
+        out.append((t_value([p[z][quantity] for p in ref], [p[z][quantity] for p in new]), z))
     return out
 
 
-def compare(ref, new):
-    """One line per curve and scalar: (label, statistic text, passed); passed is None when the check
-    could not be made (missing realisations or bins). ref/new from ensemble()."""
-    (ref_p, ref_c), (new_p, new_c) = ref, new
+def compare(ref, new, series_list):
+    """[(label, text, verdict)]: verdict True (within), False (beyond a threshold) or None (the check
+    could not be made: missing realisations, bins or values)."""
+    (ref_p, ref_s), (new_p, new_s) = ref, new
     lines = []
-    for series in sorted(ref_p):
-        if series not in new_p:
-            lines.append((series, "no new realisations", None))
+    for series in series_list:
+        if series not in ref_p or series not in new_p or len(new_p[series]) < 2:
+            lines.append((series, "fewer than two realisations in one of the ensembles", None))
             continue
         kr, kn = len(ref_p[series]), len(new_p[series])
         for q in PROFILES:
@@ -129,61 +136,84 @@ def compare(ref, new):
             lines.append((f"{series} {q}", f"K {kr}/{kn}  bins {len(ts):3d}  chi2/point {chi2:7.2f}  "
                                            f"worst t {worst:+7.2f} at z = {at:.2f} d", ok))
         for q in SCALARS:
-            r = [c[q] for c in ref_c.get(series, [])]
-            n = [c[q] for c in new_c.get(series, [])]
-            if len(r) < 2 or len(n) < 2:
-                lines.append((f"{series} {q}", "fewer than two realisations in cases.dat", None))
+            r = [row[q] for row in ref_s[series] if q in row]
+            n = [row[q] for row in new_s[series] if q in row]
+            if len(r) != kr or len(n) != kn:
+                lines.append((f"{series} {q}", "missing in cases.dat or energies.dat", None))
                 continue
             t = t_value(r, n)
-            t = 0.0 if t is None else t
             (mr, vr), (mn, vn) = mean_var(r), mean_var(n)
-            ok = abs(t) <= THRESHOLDS["scalar"]
-            lines.append((f"{series} {q}", f"ref {mr:10.5g} +- {math.sqrt(vr / len(r)):8.3g}  new {mn:10.5g} +- "
-                                           f"{math.sqrt(vn / len(n)):8.3g}  t {t:+7.2f}", ok))
+            lines.append((f"{series} {q}", f"K {kr}/{kn}  ref {mr:10.5g} +- {math.sqrt(vr / kr):8.3g}   new {mn:10.5g} "
+                                           f"+- {math.sqrt(vn / kn):8.3g}   t {t:+7.2f}", abs(t) <= THRESHOLDS["scalar"]))
     return lines
 
 
-def identical(a, b):
-    """Whether two data folders hold the same tables, byte for byte (comment lines aside)."""
-    def rows(path):
-        return [l for l in Path(path).read_text().splitlines() if l and not l.startswith("#")]
-    names = sorted(p.name for p in Path(a).glob("*.profile.dat")) + ["cases.dat"]
-    diff = [n for n in names if not (Path(b) / n).exists() or rows(Path(a) / n) != rows(Path(b) / n)]
-    return diff
+def trimmed_rows(path):
+    """A table's rows as text; a profile's only in the columns the comparison reads."""
+    names, rows = table(path)
+    if names[0] != "z":
+        return [" ".join(r) for r in rows]
+    keep = [names.index(c) for c in PROFILE_COLUMNS]
+    return [" ".join(r[i] for i in keep) for r in rows]
+
+
+def trim(src, dst):
+    """Copies cases.dat and energies.dat, and each profile reduced to the columns compared."""
+    dst = Path(dst)
+    dst.mkdir(parents=True, exist_ok=True)
+    for f in sorted(Path(src).glob("*.profile.dat")):
+        head = [l for l in f.read_text().splitlines()[:4] if l.startswith("#")]
+        body = "\n".join(trimmed_rows(f))
+        (dst / f.name).write_text("\n".join(head + ["# " + " ".join(PROFILE_COLUMNS)]) + "\n" + body + "\n")
+    for name in ("cases.dat", "energies.dat"):
+        (dst / name).write_text((Path(src) / name).read_text())
+
+
+def differing_tables(new, stored):
+    """The tables of `stored` whose rows `new` does not reproduce exactly."""
+    names = sorted(p.name for p in Path(stored).glob("*.dat"))
+    return [n for n in names if not (Path(new) / n).exists() or trimmed_rows(Path(new) / n) != trimmed_rows(Path(stored) / n)]
 
 
 def main(argv):
-    args = [a for a in argv if not a.startswith("--")]
-    expect = "pass"
-    same_as = None
-    for i, a in enumerate(argv):
+    if argv and argv[0] == "--trim":
+        trim(argv[1], argv[2])
+        return 0
+    expect, same_as, series, dirs = "pass", None, [], []
+    it = iter(argv)
+    for a in it:
         if a == "--expect":
-            expect = argv[i + 1]
-        if a == "--identical-to":
-            same_as = argv[i + 1]
-    args = [a for a in args if a not in (expect, same_as)]
-    ref_dir, new_dir = args
-    lines = compare(ensemble(ref_dir), ensemble(new_dir))
+            expect = next(it)
+        elif a == "--identical-to":
+            same_as = next(it)
+        elif a == "--series":
+            series.append(next(it))
+        else:
+            dirs.append(a)
+    ref_dir, new_dir = dirs
+    ref, new = ensemble(ref_dir), ensemble(new_dir)
+    lines = compare(ref, new, series or sorted(ref[0]))
     for label, text, ok in lines:
-        print(f"{'ok  ' if ok else 'FAIL' if ok is False else 'NONE'} {label:14s} {text}")
-    failed = [label for label, _, ok in lines if ok is False]
+        print(f"{'ok  ' if ok else 'NONE' if ok is None else 'FAIL'} {label:14s} {text}")
+    beyond = [label for label, _, ok in lines if ok is False]
     broken = [label for label, _, ok in lines if ok is None]
-    print(f"thresholds: chi2/point <= {THRESHOLDS['chi2']}, worst |t| <= {THRESHOLDS['worst']}, "
-          f"scalar |t| <= {THRESHOLDS['scalar']}; {len(failed)} of {len(lines)} checks beyond them")
+    print(f"thresholds: chi2/point <= {THRESHOLDS['chi2']:g}, worst |t| <= {THRESHOLDS['worst']:g}, scalar |t| <= "
+          f"{THRESHOLDS['scalar']:g}; {len(beyond)} of {len(lines)} checks beyond them")
     if same_as is not None:
-        diff = identical(new_dir, same_as)
+        diff = differing_tables(new_dir, same_as)
         print("trajectories: identical to the stored runs (deviation exactly 0)" if not diff else
-              f"trajectories: differ from the stored runs in {len(diff)} tables ({', '.join(diff[:4])}...)")
+              f"trajectories: {len(diff)} tables differ from the stored runs ({', '.join(diff[:4])}"
+              f"{', ...' if len(diff) > 4 else ''}); the statistics above decide")
     if broken:
         print(f"FAIL: checks that could not be made: {', '.join(broken)}")
         return 1
     if expect == "differ":
-        if failed:
-            print(f"planted fault detected by: {', '.join(failed)}")
+        if beyond:
+            print(f"the planted fault is detected by: {', '.join(beyond)}")
             return 0
         print("FAIL: the planted fault was not detected")
         return 1
-    return 1 if failed else 0
+    return 1 if beyond else 0
 
 
 if __name__ == "__main__":
