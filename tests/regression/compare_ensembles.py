@@ -12,8 +12,8 @@ Per point (a bin of a profile, or a scalar) the statistic is the two-sample t wi
     t = (mean_new - mean_ref) / (s_pooled sqrt(1/K_ref + 1/K_new)),
 over the bins that every realisation of both ensembles holds, with >= 2 grains on average. A profile
 fails when mean(t^2) (chi^2 per point) or max |t| passes its threshold, a scalar when |t| does. The
-thresholds were calibrated on realisations of the unchanged engine (tests/regression/README.md): the
-largest values of 2000 null draws, with a margin.
+thresholds were calibrated on 20 realisations of each case (tests/regression/calibrate.py): above the
+largest values of 4000 null draws of 16 + 4.
 
 Usage:
   compare_ensembles.py REF_DIR NEW_DIR [--expect pass|differ] [--series NAME]... [--identical-to DIR]
@@ -30,7 +30,9 @@ from pathlib import Path
 
 PROFILES = ("vx", "phi", "Qx")
 SCALARS = ("Q", "v_s", "H", "E_kin", "E_rot")
-THRESHOLDS = {"chi2": 12.0, "worst": 7.0, "scalar": 6.0}
+# Calibrated 2026-12-18 (calibrate.py; tests/regression/README.md): in 4000 null draws of 16 + 4
+# realisations per case the largest values were chi2/point 10.8, worst |t| 7.2, scalar |t| 5.2.
+THRESHOLDS = {"chi2": 12.0, "worst": 7.5, "scalar": 6.0}
 PROFILE_COLUMNS = ("z", "n") + PROFILES
 
 
@@ -162,7 +164,10 @@ def trim(src, dst):
     dst = Path(dst)
     dst.mkdir(parents=True, exist_ok=True)
     for f in sorted(Path(src).glob("*.profile.dat")):
-        head = [l for l in f.read_text().splitlines()[:4] if l.startswith("#")]
+        # The reducer's first two lines (its source run, the scene); its batch-means line is not
+        # what the regression's errors are (they come from the spread between realisations).
+        head = [l for l in f.read_text().splitlines()[:2] if l.startswith("#")]
+        head.append("# columns kept by tests/regression/compare_ensembles.py --trim: the ones the CI regression compares")
         body = "\n".join(trimmed_rows(f))
         (dst / f.name).write_text("\n".join(head + ["# " + " ".join(PROFILE_COLUMNS)]) + "\n" + body + "\n")
     for name in ("cases.dat", "energies.dat"):
