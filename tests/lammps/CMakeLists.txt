@@ -6,6 +6,10 @@ file(MAKE_DIRECTORY ${LAMMPS_WORK})
 # by t ~ 110 from the loose start, the fixed base's by t ~ 60.
 set(LAMMPS_AMPLITUDE 0.1)
 set(LAMMPS_FREQUENCY 1.0)
+# The strongly vibrated case: A = 0.3 d, f = 3 f_g (Gamma = 107, the paper's Fig. 1), which
+# accelerates for hundreds of time units: compared by ensembles of realisations, not batch means.
+set(LAMMPS_STRONG_AMPLITUDE 0.3)
+set(LAMMPS_STRONG_FREQUENCY 3.0)
 
 add_library(lammps_harness STATIC lammps_harness.cpp steady_flow.cpp)
 target_link_libraries(lammps_harness PUBLIC vibrochute_engine)
@@ -13,7 +17,9 @@ target_compile_definitions(lammps_harness PUBLIC
   VIBROCHUTE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   VIBROCHUTE_LAMMPS_WORK="${LAMMPS_WORK}"
   VIBROCHUTE_LAMMPS_AMPLITUDE=${LAMMPS_AMPLITUDE}
-  VIBROCHUTE_LAMMPS_FREQUENCY=${LAMMPS_FREQUENCY})
+  VIBROCHUTE_LAMMPS_FREQUENCY=${LAMMPS_FREQUENCY}
+  VIBROCHUTE_LAMMPS_STRONG_AMPLITUDE=${LAMMPS_STRONG_AMPLITUDE}
+  VIBROCHUTE_LAMMPS_STRONG_FREQUENCY=${LAMMPS_STRONG_FREQUENCY})
 
 # (1) forces, (2) trajectories, CLI files: seconds. (3) steady flow: minutes, LAMMPS and the engine
 # at once, so CTest books two processors for each of its tests.
@@ -34,7 +40,11 @@ add_test(NAME lammps.spinup_fixed
 add_test(NAME lammps.spinup_vibrated
          COMMAND ${SPINUP} --set vibration.amplitude=${LAMMPS_AMPLITUDE} --set vibration.frequency=${LAMMPS_FREQUENCY}
                  --time 120 --save-state ${LAMMPS_WORK}/spinup_vibrated.h5 --dir ${LAMMPS_WORK}/spinup_vibrated)
-set_tests_properties(lammps.spinup_fixed lammps.spinup_vibrated PROPERTIES
+add_test(NAME lammps.spinup_strong
+         COMMAND ${SPINUP} --set vibration.amplitude=${LAMMPS_STRONG_AMPLITUDE}
+                 --set vibration.frequency=${LAMMPS_STRONG_FREQUENCY}
+                 --time 60 --save-state ${LAMMPS_WORK}/spinup_strong.h5 --dir ${LAMMPS_WORK}/spinup_strong)
+set_tests_properties(lammps.spinup_fixed lammps.spinup_vibrated lammps.spinup_strong PROPERTIES
                      LABELS lammps FIXTURES_SETUP lammps_spinup TIMEOUT 300)
 
 gtest_discover_tests(lammps_tests TEST_PREFIX "lammps."

@@ -78,6 +78,11 @@ inline const std::vector<std::string> kVibrated = {
     "vibration.amplitude=" + std::to_string(VIBROCHUTE_LAMMPS_AMPLITUDE),
     "vibration.frequency=" + std::to_string(VIBROCHUTE_LAMMPS_FREQUENCY)};
 
+// The strongly vibrated case (A = 0.3 d, f = 3 f_g), compared by ensembles (steady_flow.hpp).
+inline const std::vector<std::string> kStrong = {
+    "vibration.amplitude=" + std::to_string(VIBROCHUTE_LAMMPS_STRONG_AMPLITUDE),
+    "vibration.frequency=" + std::to_string(VIBROCHUTE_LAMMPS_STRONG_FREQUENCY)};
+
 inline Scene scene_with(const std::vector<std::string>& case_sets, double dt) {
   auto sets = case_sets;
   char buf[64];

@@ -43,4 +43,38 @@ SteadyFlowResult compare_steady_flow(const std::string& lmp, const Simulation& s
 
 void print_table(const std::string& title, const SteadyFlowSpec& spec, const SteadyFlowResult& result);
 
+// A flow that does not settle in reach (a strongly vibrated base accelerates for hundreds of time
+// units, tests/lammps/README.md): batch means inside one run would count the drift as noise, so the
+// errors come from independent realisations instead. Each engine runs `members` copies of the same
+// state, member 0 the state itself and member m its flowing grains displaced by 1e-6 d in a
+// pseudo-random direction (chaos parts them within ~1 sqrt(d/g)), for skip + window; per member the
+// window means of the same four quantities. Verdict per quantity: the two-sample t of the ensembles
+// (pooled variance, 2 members - 2 degrees of freedom) within t_max.
+struct EnsembleFlowSpec {
+  std::string name;
+  double skip = 5, window = 20, sample_interval = 0.02;
+  int members = 6;
+  double t_max = 4;
+};
+
+struct EnsembleRow {
+  std::string quantity;
+  double ours = 0, ours_sd = 0, theirs = 0, theirs_sd = 0;  // ensemble means and member sds
+  double resolution = 0;  // the difference of means at which |t| = t_max
+  double t = 0;
+  bool agrees = false;
+};
+
+struct EnsembleFlowResult {
+  std::vector<EnsembleRow> rows;
+  double engine_seconds = 0, lammps_seconds = 0;
+};
+
+// lammps_mutation: text of the LAMMPS script to replace, and its replacement (a planted fault); empty
+// for none.
+EnsembleFlowResult compare_flow_ensembles(const std::string& lmp, const Simulation& start, const EnsembleFlowSpec& spec,
+                                          const std::pair<std::string, std::string>& lammps_mutation = {});
+
+void print_table(const std::string& title, const EnsembleFlowSpec& spec, const EnsembleFlowResult& result);
+
 }  // namespace vibrochute::lammps_test

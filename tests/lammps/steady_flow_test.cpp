@@ -31,7 +31,27 @@ void steady_flow_parity(const std::string& lmp, const std::string& name, const s
   for (const auto& r : result.rows) EXPECT_TRUE(r.agrees) << r.quantity << ": z = " << r.z;
 }
 
+// (3b) The strongly vibrated base (A = 0.3 d, f = 3 f_g, Gamma = 107) accelerates for hundreds of time
+// units (from v_x 12 at t = 66 to 27 at t = 966 at the paper's dt): no steady window within CI
+// minutes, and batch means would count the drift as noise. Both engines run 6 realisations from the
+// fixture's state (t = 60), 5 + 20 sqrt(d/g) at dt = 4e-4; the window means' ensembles are compared
+// (README.md gives each quantity's resolution).
+void strong_flow_parity(const std::string& lmp, const std::pair<std::string, std::string>& mutation = {}) {
+  const Scene scene = scene_with(kStrong, 4e-4);
+  EnsembleFlowSpec spec;
+  spec.name = "strong";
+  const auto result = compare_flow_ensembles(lmp, state_from_run_file(scene, spinup_file("strong")), spec, mutation);
+  print_table("flow from the same state, strongly vibrated base (A = 0.3 d, f = 3 f_g), theta = 26 deg, dt = 4e-4 "
+              "(CI length)", spec, result);
+  for (const auto& r : result.rows) EXPECT_TRUE(r.agrees) << r.quantity << ": t = " << r.t;
+}
+
 }  // namespace
+
+TEST(LammpsParity, FlowStronglyVibratedBase) {
+  REQUIRE_LMP(lmp);
+  strong_flow_parity(lmp);
+}
 
 TEST(LammpsParity, SteadyFlowFixedBase) {
   REQUIRE_LMP(lmp);

@@ -3,7 +3,9 @@
 // engine: three times the paper's 4000-snapshot averaging, so that each of the 5 batch means spans
 // 3-4 correlation times of mean v_x (tests/lammps/README.md). Prints the table; exit status 1 if a
 // quantity disagrees, 2 if LAMMPS is missing.
-//   lammps_validate [fixed] [vibrated]     (default: both)
+// The strongly vibrated case (A = 0.3 d, f = 3 f_g), which does not settle, by ensembles of 6
+// realisations per engine over 5 + 20 sqrt(d/g) (steady_flow.hpp).
+//   lammps_validate [fixed] [vibrated] [strong]     (default: all three)
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -64,7 +66,11 @@ int main(int argc, char** argv) {
       {"vibrated",
        {"vibration.amplitude=" + std::to_string(VIBROCHUTE_LAMMPS_AMPLITUDE),
         "vibration.frequency=" + std::to_string(VIBROCHUTE_LAMMPS_FREQUENCY)},
-       120.0}};
+       120.0},
+      {"strong",
+       {"vibration.amplitude=" + std::to_string(VIBROCHUTE_LAMMPS_STRONG_AMPLITUDE),
+        "vibration.frequency=" + std::to_string(VIBROCHUTE_LAMMPS_STRONG_FREQUENCY)},
+       60.0}};
   std::vector<std::string> wanted(argv + 1, argv + argc);
   bool all_agree = true;
   try {
@@ -72,6 +78,19 @@ int main(int argc, char** argv) {
       if (!wanted.empty() && std::find(wanted.begin(), wanted.end(), c.name) == wanted.end()) continue;
       const std::string file = spinup(c);
       const Scene scene = scene_for(c, "5e-5");
+      if (c.name == "strong") {  // accelerating: ensembles of realisations (steady_flow.hpp)
+        EnsembleFlowSpec spec;
+        spec.name = "validate_strong";
+        spec.sample_interval = 0.025;
+        std::printf("running strong: %d members x %g sqrt(d/g) at dt = 5e-5 in both engines ...\n", spec.members,
+                    spec.skip + spec.window);
+        std::fflush(stdout);
+        const auto result = compare_flow_ensembles(lmp, state_from_run_file(scene, file), spec);
+        print_table("flow from the same state, strongly vibrated base (A = 0.3 d, f = 3 f_g), theta = 26 deg, "
+                    "dt = 5e-5 (the paper's)", spec, result);
+        for (const auto& r : result.rows) all_agree = all_agree && r.agrees;
+        continue;
+      }
       SteadyFlowSpec spec;
       spec.name = "validate_" + c.name;
       spec.skip = 20;  // re-equilibration after the switch from the spin-up's dt = 2e-4
