@@ -44,7 +44,7 @@ help:
 	@echo "make fig-cost   what accuracy costs in time: error against wall time per knob (campaigns/accuracy-cost.toml)"
 	@echo "make movie      CASE=vibrated|ballistic|fixed (campaigns/movie.toml): figures/out/movie-CASE.mp4 and its phase snapshots"
 	@echo "make bench      speed against LAMMPS (ratio, breakdown, roofline, memory), then the cost of each effect"
-	@echo "make validate   the long LAMMPS steady-flow comparison (tests/lammps/README.md)"
+	@echo "make validate   the long LAMMPS flow comparisons at the paper's dt (tests/lammps/README.md)"
 	@echo "make references regenerate the CI reference curves (figures/reference/)"
 	@echo "make status     cases done / running / failed / missing per figure, and the time left"
 	@echo "make clean      remove build/ (runs/ and figures/ keep their results)"
@@ -137,8 +137,9 @@ status: build
 	@$(BIN) campaign status $(foreach f,$(FIGS) $(STUDIES),$(call manifest,$(f))) --tier $(FIDELITY) $(CHAIN_ARGS)
 
 # LAMMPS validation (tests/lammps/README.md): the steady-flow comparison with a real `lmp` at the
-# paper's dt = 5e-5, fixed and vibrated base; prints the table (quantity, vibrochute, LAMMPS,
-# combined error, verdict). Opt-in, about 25 minutes on two cores. `make test` runs the short one.
+# paper's dt = 5e-5, fixed and vibrated base, and the strongly vibrated base (A = 0.3 d, f = 3 f_g) by
+# ensembles of realisations; prints the tables (quantity, vibrochute, LAMMPS, error, verdict). Opt-in,
+# about 30 minutes on two cores. `make test` runs the short ones.
 .PHONY: validate
 validate: build
 	build/$(PRESET)/tests/lammps/lammps_validate

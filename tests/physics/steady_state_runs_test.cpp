@@ -8,6 +8,7 @@
 // (tests/unit/steady_state_real_test.cpp).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 
 #include "app/run.hpp"
@@ -21,6 +22,7 @@ namespace {
 struct Outcome {
   std::string verdict;
   double verdict_time = 0, mean_vx = 0;
+  double sampled_vx = 0;  // mean v_x over the snapshots (/samples/mean_vx): what the profiles average
   std::size_t snapshots = 0;
 };
 
@@ -40,6 +42,10 @@ Outcome run_at(double theta, const std::string& on_unsteady = "stop", double dur
   o.verdict_time = f.read_double_attr("/steady", "verdict_time");
   o.mean_vx = f.has_attr("/steady", "mean_vx") ? f.read_double_attr("/steady", "mean_vx") : 0.0;
   o.snapshots = static_cast<std::size_t>(f.read_int_attr("/samples", "snapshots"));
+  if (o.snapshots > 0) {
+    const auto v = f.read_doubles("/samples/mean_vx");
+    for (double x : v) o.sampled_vx += x / static_cast<double>(v.size());
+  }
   EXPECT_EQ(sum.steady, o.verdict);
   EXPECT_EQ(sum.snapshots, o.snapshots);
   testing::Test::RecordProperty("verdict", o.verdict);
@@ -57,13 +63,20 @@ TEST(SteadyStateRuns, TwentyDegreesStops) {
   EXPECT_EQ(o.snapshots, 0u) << "on_unsteady = stop: no sampling";
 }
 
+// The steady flow's mean v_x against realisations of this very scene: seeds 1-8 (this run is seed 1)
+// gave, at the steady verdict of the detector before its revision of 2026-12-18, 1.45 1.09 1.43 1.34
+// 1.23 1.25 1.21 1.57 (mean 1.32, sd 0.16) and over the snapshots 1.42 1.12 1.37 1.46 1.47 1.26 1.26
+// 1.38 (mean 1.34, sd 0.12): 250 grains in a 5 x 5 d^2 box fluctuate slowly, by 12 % between
+// realisations and up to 0.24 between the verdict's window and the snapshots of one run. Both must lie
+// within 4 sd of those means (this run, with the revised detector: 1.44 and 1.51).
 TEST(SteadyStateRuns, TwentySixDegreesIsSteadyAndSampled) {
   // The 5 x 5 cell wanders by 6 % over 50-unit means: its record first resolves the tolerance at t ~ 405.
   const Outcome o = run_at(26, "stop", 600);
   EXPECT_EQ(o.verdict, "steady");
   EXPECT_LT(o.verdict_time, 590.0);
-  EXPECT_GT(o.mean_vx, 0.5);
-  EXPECT_LT(o.mean_vx, 3.0);
+  std::printf("mean v_x at the verdict %.4f, over the snapshots %.4f\n", o.mean_vx, o.sampled_vx);
+  EXPECT_NEAR(o.mean_vx, 1.32, 4 * 0.16) << "the detector's mean v_x is not the 26 deg flow's";
+  EXPECT_NEAR(o.sampled_vx, 1.34, 4 * 0.12) << "the snapshots' mean v_x is not the 26 deg flow's";
   EXPECT_EQ(o.snapshots, 100u);
 }
 
