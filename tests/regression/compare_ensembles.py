@@ -151,11 +151,11 @@ def compare(ref, new, series_list):
 
 
 def trimmed_rows(path):
-    """A table's rows as text; a profile's only in the columns the comparison reads."""
+    """A table's rows as text in the columns the comparison reads (a profile's z, n and quantities; a
+    case table's series, k and scalars), so that a new column or a new case id changes nothing."""
     names, rows = table(path)
-    if names[0] != "z":
-        return [" ".join(r) for r in rows]
-    keep = [names.index(c) for c in PROFILE_COLUMNS]
+    wanted = PROFILE_COLUMNS if names[0] == "z" else ("series", "k") + SCALARS
+    keep = [names.index(c) for c in wanted if c in names]
     return [" ".join(r[i] for i in keep) for r in rows]
 
 
