@@ -1,6 +1,8 @@
 // The binary's behaviour on bad input: exit code and a message naming file, key and reason.
 #include <gtest/gtest.h>
 
+#include "run_command.hpp"
+
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -21,20 +23,8 @@ extern char** environ;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string output;
-};
-
-Result run(const std::string& args) {
-  const std::string cmd = std::string(VIBROCHUTE_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (pipe && fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using vibrochute::testing::Result;
+using vibrochute::testing::run;
 
 const std::string paper = VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml";
 

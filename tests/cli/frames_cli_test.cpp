@@ -2,6 +2,8 @@
 // frames and XDMF sidecar as one never interrupted; export-frames refuses bad input with exit 2,
 // naming the option or file and the reason, and writes nothing.
 #include <gtest/gtest.h>
+
+#include "run_command.hpp"
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -57,20 +59,8 @@ bool wait_for(const std::string& path, double seconds) {
   return false;
 }
 
-struct Result {
-  int code;
-  std::string output;
-};
-
-Result run(const std::string& args) {
-  const std::string cmd = std::string(VIBROCHUTE_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (pipe && fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using vibrochute::testing::Result;
+using vibrochute::testing::run;
 
 std::string text_of(const std::string& path) {
   std::ifstream in(path);

@@ -2,6 +2,8 @@
 // box runs; anything else is refused with exit 2, naming the file, the key and the reason, and
 // writes nothing.
 #include <gtest/gtest.h>
+
+#include "run_command.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -20,20 +22,8 @@ namespace {
 const std::string kTmp = (fs::temp_directory_path() / ("vibrochute_warm_cli_" + std::to_string(getpid()))).string();
 const std::string kPaper = VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml";
 
-struct Result {
-  int code;
-  std::string output;
-};
-
-Result run(const std::string& args) {
-  const std::string cmd = std::string(VIBROCHUTE_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (pipe && fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using vibrochute::testing::Result;
+using vibrochute::testing::run;
 
 // A short run of 300 grains on the small base; `extra` overrides.
 std::string run_args(const std::string& out, const std::string& extra) {
