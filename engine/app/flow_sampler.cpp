@@ -20,8 +20,9 @@ FlowSampler::FlowSampler(const Scene& s)
     : mode_(s.steady.mode), on_unsteady_(s.steady.on_unsteady), dt_(s.run.dt), duration_(s.run.duration),
       vibrated_(s.vibrated()), snapshots_(static_cast<std::size_t>(s.sampling.snapshots)),
       phases_(s.vibrated() ? static_cast<std::size_t>(s.sampling.phases) : 1),
-      interval_steps_(s.sampling.interval_steps),
-      cycles_(s.vibrated() ? s.vibration.frequency : 0.0, kBlockTime, s.run.dt) {
+      interval_steps_(s.sampling.interval_steps), approach_(s.approach.on()), approach_dt_(s.start_dt()),
+      settle_(s.approach.on() ? s.approach.settle : 0.0), clock_(s.start_dt()),
+      cycles_(s.vibrated() ? s.vibration.frequency : 0.0, kBlockTime, s.start_dt()) {
   criteria_.start_time = s.steady.start_time;
   criteria_.check_interval = s.steady.check_interval;
   criteria_.window = s.steady.window;
@@ -37,12 +38,13 @@ FlowSampler::FlowSampler(const Scene& s)
   } else {
     sampling_time_ = static_cast<double>(snapshots_) * static_cast<double>(interval_steps_) * dt_;
   }
-  bound_time_ = std::max(0.0, duration_ - sampling_time_);
+  bound_time_ = std::max(0.0, duration_ - sampling_time_ - settle_);
   // A drift is judged over the averaging window at least: the sampled mean must not creep.
   criteria_.drift_horizon = std::max(s.steady.drift_horizon, sampling_time_);
-  check_every_ = std::max<std::int64_t>(1, steps_of(criteria_.check_interval, dt_));
-  bound_step_ = steps_of(bound_time_, dt_);
-  start_step_ = steps_of(criteria_.start_time, dt_);
+  // The wait runs at the first time step (approach.dt with a coarse-dt approach).
+  check_every_ = std::max<std::int64_t>(1, steps_of(criteria_.check_interval, approach_dt_));
+  bound_step_ = steps_of(bound_time_, approach_dt_);
+  start_step_ = steps_of(criteria_.start_time, approach_dt_);
   samples_.bins = DepthBins(0.0, s.sampling.bin_width, s.sampling.z_top);
   samples_.area = s.box.area();
   samples_.phases = phases_;
@@ -63,11 +65,15 @@ void FlowSampler::event(const Simulation& sim) {
     take(sim);
     return;
   }
+  if (stage_ == Stage::settling) {  // settled at run.dt
+    start_sampling(sim);
+    return;
+  }
   if (stage_ != Stage::transient) return;
   if (mode_ == "fixed") {
     verdict_ = "fixed";
     verdict_time_ = sim.time();
-    start_sampling(sim);
+    verdict_reached(sim);
     return;
   }
   // detect
@@ -93,7 +99,7 @@ void FlowSampler::event(const Simulation& sim) {
         stage_ = Stage::done;
         next_event_ = std::numeric_limits<std::int64_t>::max();
       } else {
-        start_sampling(sim);
+        verdict_reached(sim);
       }
       return;
     }
@@ -101,7 +107,7 @@ void FlowSampler::event(const Simulation& sim) {
   if (now >= bound_step_) {
     verdict_ = "bound";
     verdict_time_ = sim.time();
-    start_sampling(sim);
+    verdict_reached(sim);
     return;
   }
   // Here start_step_ <= now < bound_step_ (events fall on the check grid from start_time, or the bound).
@@ -113,7 +119,24 @@ std::int64_t FlowSampler::sample_step(std::size_t k) const {
   // Absolute targets, so phases never drift: t_k = (c0 + k / phases) / f.
   const double t = (static_cast<double>(first_cycle_) + static_cast<double>(k) / static_cast<double>(phases_)) /
                    frequency_;
-  return steps_of(t, dt_);
+  return clock_.step_at(t);
+}
+
+void FlowSampler::verdict_reached(const Simulation& sim) {
+  if (!approach_) {
+    start_sampling(sim);
+    return;
+  }
+  stage_ = Stage::settling;  // switch_due() until the run hands the switched clock over
+  next_event_ = std::numeric_limits<std::int64_t>::max();
+}
+
+void FlowSampler::set_clock(const StepClock& clock) {
+  clock_ = clock;
+  cycles_.set_clock(clock);
+  // Settling ends approach.settle after the switch (the same step whether or not the run resumed).
+  if (stage_ == Stage::settling && clock.switched())
+    next_event_ = clock.step_at(clock.switch_time + settle_);
 }
 
 void FlowSampler::start_sampling(const Simulation& sim) {
@@ -145,6 +168,12 @@ void FlowSampler::take(const Simulation& sim) {
 std::vector<std::string> FlowSampler::report() const {
   std::vector<std::string> out;
   if (mode_ == "off") return out;
+  if (clock_.switched()) {
+    std::ostringstream a;
+    a << "approach: dt = " << clock_.dt0 << " until the verdict, run.dt = " << clock_.dt1 << " from t = "
+      << clock_.switch_time << "; sampling from t = " << clock_.switch_time + settle_ << " (approach.settle)";
+    out.push_back(a.str());
+  }
   std::ostringstream s;
   if (verdict_ == "transient") {
     s << "warning: steady state: the run ended (run.duration = " << duration_ << ") before sampling began";
@@ -195,6 +224,12 @@ void FlowSampler::write(H5File& f) const {
   f.attr("/steady", "accel_decay_time", criteria_.accel_decay_time);
   f.attr("/steady", "drift_tolerance", criteria_.drift_tolerance);
   f.attr("/steady", "drift_horizon", criteria_.drift_horizon);
+  if (approach_) {  // the coarse-dt approach's switch
+    f.attr("/steady", "approach_dt", clock_.dt0);
+    f.attr("/steady", "approach_settle", settle_);
+    f.attr("/steady", "switch_time", clock_.switched() ? clock_.switch_time : std::numeric_limits<double>::quiet_NaN());
+    f.attr("/steady", "switch_step", clock_.switched() ? clock_.switch_step : std::int64_t{-1});
+  }
   f.attr("/steady", "block_period", cycles_.block_period());
   f.attr("/steady", "probes_per_block", static_cast<std::int64_t>(cycles_.probes_per_block()));
   if (have_verdict_) {

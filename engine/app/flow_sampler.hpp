@@ -11,6 +11,10 @@
 // (the step nearest to omega t = 2 pi (c + k / phases), starting at the next cycle's phase 0), so the
 // interval follows f. The run ends with the last snapshot (or at run.duration, whichever is first).
 // Everything happens in after_step, which costs one comparison on the steps in between.
+// The coarse-dt approach (scene [approach]): the wait above runs at approach.dt; at the verdict the
+// sampler asks for the switch to run.dt (switch_due), the run makes it and hands the new clock over
+// (set_clock), and sampling starts approach.settle later, so every snapshot comes from run.dt's
+// dynamics. The bound leaves room for the settling too.
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -37,6 +41,10 @@ class FlowSampler {
   // Sampling complete, or the run was told to stop at an unsteady verdict.
   bool finished() const { return stage_ == Stage::done; }
   bool sampling() const { return stage_ == Stage::sampling; }
+  // The coarse-dt approach's verdict is in: the run should switch to run.dt now.
+  bool switch_due() const { return stage_ == Stage::settling && !clock_.switched(); }
+  // The run's clock (core/step_clock.hpp), after a switch or a restart: schedules by time from it.
+  void set_clock(const StepClock& clock);
 
   // "steady" | "stopping" | "accelerating" (detector verdicts), "bound" (no verdict by the bound),
   // "fixed" (steady.mode = fixed), "off", or "transient" while still waiting.
@@ -51,9 +59,12 @@ class FlowSampler {
   void load(const H5File& f, const std::string& group);
 
  private:
-  enum class Stage { transient, sampling, done };
+  // Values are stored in checkpoints: append only.
+  enum class Stage { transient, sampling, done, settling };
   void event(const Simulation& sim);
   void start_sampling(const Simulation& sim);
+  // The verdict is in: sample now, or (coarse-dt approach) switch and settle first.
+  void verdict_reached(const Simulation& sim);
   void take(const Simulation& sim);
   std::int64_t sample_step(std::size_t k) const;
 
@@ -64,6 +75,9 @@ class FlowSampler {
   bool vibrated_;
   std::size_t snapshots_, phases_;
   std::int64_t interval_steps_;
+  bool approach_;
+  double approach_dt_, settle_;
+  StepClock clock_;  // approach.dt, then run.dt once switched; run.dt throughout without an approach
   double sampling_time_, bound_time_;
   std::int64_t check_every_, bound_step_, start_step_;
   CycleAverage cycles_;  // the detector's input, probed from the first step to the last

@@ -159,6 +159,9 @@ std::int64_t steps_for(double interval, double dt) {
 
 RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   const auto advice = advise_time_step(scene);
+  if (scene.approach.on())
+    std::fprintf(stderr, "approach: the transient at dt = %g (t_c/%.0f), run.dt = %g from the verdict + %g on\n",
+                 scene.approach.dt, advice.collision_time / scene.approach.dt, scene.run.dt, scene.approach.settle);
   if (scene.run.dt > advice.accuracy_limit)
     std::fprintf(stderr, "warning: run.dt = %g is above t_c/50 = %g: collisions are resolved by fewer than 50 steps\n",
                  scene.run.dt, advice.accuracy_limit);
@@ -175,20 +178,35 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   }
   Physics physics = physics_from_scene(scene);
   physics.ledger = options.ledger;  // the energy ledger (sim/energy_ledger.hpp): columns of /timeseries
+  // The coarse-dt approach: the transient at approach.dt, run.dt from the sampler's verdict on.
+  physics.dt = scene.start_dt();
   Simulation sim(std::move(grains), physics);
   sim.set_threads(options.threads);
 
-  const std::int64_t total = std::llround(scene.run.duration / scene.run.dt);
-  const std::int64_t ts_every = steps_for(scene.run.timeseries_interval, scene.run.dt);
-  const std::int64_t snap_every = scene.run.snapshot_interval > 0 ? steps_for(scene.run.snapshot_interval, scene.run.dt) : 0;
+  // Counted in the current time step's segment (core/step_clock.hpp); one segment without an approach.
+  std::int64_t total = 0, ts_every = 0, snap_every = 0;
+  auto schedule = [&] {
+    const double dt = sim.physics().dt;
+    total = sim.clock().step_at(scene.run.duration);
+    ts_every = steps_for(scene.run.timeseries_interval, dt);
+    snap_every = scene.run.snapshot_interval > 0 ? steps_for(scene.run.snapshot_interval, dt) : 0;
+  };
+  schedule();
   TimeSeries series;
   series.ledger = sim.ledger_enabled();
   Snapshots snaps;
   FlowSampler sampler(scene);  // steady state, then the paper's snapshots of depth profiles
   FrameRecorder frames(scene, options.out);  // io/frames.hpp: off unless frames.interval > 0
   const auto& motion = sim.physics().motion;
+  // The switch keeps every grain's state and spring; the sampler and the frames retime by it.
+  auto retime = [&] {
+    sampler.set_clock(sim.clock());
+    frames.set_clock(sim.clock());
+    schedule();
+  };
   auto observe = [&] {
-    if (sim.steps() % ts_every == 0) {
+    const std::int64_t in_segment = sim.steps() - sim.clock().segment_start(sim.steps());
+    if (in_segment % ts_every == 0) {
       const auto builds = static_cast<std::int64_t>(sim.neighbors().builds());
       if (series.ledger) {
         const MechanicalEnergy e = sim.mechanical_energy();
@@ -199,9 +217,13 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
         series.record(sim.time(), sim.grains(), sim.stats(), motion.offset(sim.time()), builds);
       }
     }
-    if (snap_every && sim.steps() % snap_every == 0) snaps.record(sim.time(), sim.grains());
+    if (snap_every && in_segment % snap_every == 0) snaps.record(sim.time(), sim.grains());
     sampler.after_step(sim);
     frames.after_step(sim);
+    if (sampler.switch_due()) {
+      sim.switch_time_step(scene.run.dt);
+      retime();
+    }
   };
 
   // Resume from this run's checkpoint if it holds the same scene; otherwise start at t = 0.
@@ -214,6 +236,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
       auto f = H5File::open(checkpoint);
       if (f.read_string_attr("/", "scene") == scene_text) {
         read_checkpoint(f, sim, series, sampler, snaps, frames);
+        retime();
         wall_before = f.read_double_attr("/", "wall_seconds");
         cpu_before = f.has_attr("/", "cpu_seconds") ? f.read_double_attr("/", "cpu_seconds") : 0.0;
         resumed = true;

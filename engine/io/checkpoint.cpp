@@ -28,6 +28,12 @@ void write_simulation_state(H5File& f, const std::string& group, const Simulatio
   f.attr(group, "n_flowing", static_cast<std::int64_t>(g.n_flowing));
   f.attr(group, "step", sim.steps());
   f.attr(group, "time", sim.time());
+  if (sim.clock().switched()) {  // the coarse-dt approach's switch (core/step_clock.hpp)
+    f.attr(group, "dt0", sim.clock().dt0);
+    f.attr(group, "switch_step", sim.clock().switch_step);
+    f.attr(group, "switch_time", sim.clock().switch_time);
+    f.attr(group, "dt1", sim.clock().dt1);
+  }
   f.attr(group, "neighbor_builds", static_cast<std::int64_t>(sim.neighbors().builds()));
   const auto open = sim.neighbors().open_contacts(g);
   std::vector<std::int64_t> ids;
@@ -61,6 +67,15 @@ void read_simulation_state(const H5File& f, const std::string& group, Simulation
     g.*col = std::move(v);
   }
   sim.set_steps(f.read_int_attr(group, "step"));
+  if (f.has_attr(group, "switch_step")) {
+    StepClock clock(f.read_double_attr(group, "dt0"));
+    clock = clock.switched_at(f.read_int_attr(group, "switch_step"), f.read_double_attr(group, "dt1"));
+    if (clock.switch_time != f.read_double_attr(group, "switch_time"))
+      throw std::runtime_error(f.path() + ": " + group + " has a switch time that does not follow from its steps");
+    if (clock.dt0 != sim.clock().dt0)
+      throw std::runtime_error(f.path() + ": " + group + " began at another time step than the scene's");
+    sim.set_clock(clock);
+  }
   const auto cid = f.read_ints(group + "/contacts/ids");
   const auto spring = f.read_doubles(group + "/contacts/spring");
   std::vector<NeighborList::OpenContact> open(cid.size() / 2);

@@ -10,7 +10,7 @@ namespace vibrochute {
 namespace fs = std::filesystem;
 
 FrameRecorder::FrameRecorder(const Scene& s, const std::string& run_file, std::size_t segment_bytes)
-    : interval_(s.frames.interval), start_time_(s.frames.start), dt_(s.run.dt), box_(s.box),
+    : interval_(s.frames.interval), start_time_(s.frames.start), clock_(s.start_dt()), box_(s.box),
       amplitude_(s.vibrated() ? s.vibration.amplitude : 0.0), frequency_(s.vibrated() ? s.vibration.frequency : 0.0),
       gravity_angle_(s.gravity.angle),
       dir_(run_file + ".frames"), segment_bytes_(segment_bytes) {
@@ -18,7 +18,12 @@ FrameRecorder::FrameRecorder(const Scene& s, const std::string& run_file, std::s
 }
 
 std::int64_t FrameRecorder::step_of(std::size_t k) const {
-  return std::llround((start_time_ + static_cast<double>(k) * interval_) / dt_);
+  return clock_.step_at(start_time_ + static_cast<double>(k) * interval_);
+}
+
+void FrameRecorder::set_clock(const StepClock& clock) {
+  clock_ = clock;
+  if (on()) next_step_ = step_of(count());
 }
 
 std::string FrameRecorder::segment_path(std::size_t first) const {

@@ -19,6 +19,7 @@
 
 #include "core/box.hpp"
 #include "core/grains.hpp"
+#include "core/step_clock.hpp"
 #include "io/hdf5_file.hpp"
 #include "scene/scene.hpp"
 #include "sim/simulation.hpp"
@@ -38,6 +39,8 @@ class FrameRecorder {
     if (sim.steps() >= next_step_) record(sim);
   }
   std::size_t count() const { return committed_ + t_.size(); }
+  // The run's time step changed (core/step_clock.hpp): frames keep their times, not their steps.
+  void set_clock(const StepClock& clock);
 
   // A fresh run: segments of an earlier attempt are removed.
   void start();
@@ -57,7 +60,8 @@ class FrameRecorder {
   std::string segment_path(std::size_t first) const;
   std::vector<std::size_t> segment_starts() const;
 
-  double interval_, start_time_, dt_;
+  double interval_, start_time_;
+  StepClock clock_;
   Box box_;
   double amplitude_, frequency_, gravity_angle_;
   std::string dir_;

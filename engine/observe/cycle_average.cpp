@@ -5,7 +5,7 @@
 
 namespace vibrochute {
 
-CycleAverage::CycleAverage(double frequency, double block_time, double dt, std::size_t probes_per_cycle) : dt_(dt) {
+CycleAverage::CycleAverage(double frequency, double block_time, double dt, std::size_t probes_per_cycle) : clock_(dt) {
   if (frequency > 0) {
     const double cycles = std::max(1.0, std::round(block_time * frequency));
     block_period_ = cycles / frequency;
@@ -15,7 +15,7 @@ CycleAverage::CycleAverage(double frequency, double block_time, double dt, std::
     probes_per_block_ = 10;
   }
   // A probe closer than a step to the next would probe one step twice: fewer probes then.
-  const auto max_probes = static_cast<std::size_t>(std::max(1.0, std::floor(block_period_ / dt_)));
+  const auto max_probes = static_cast<std::size_t>(std::max(1.0, std::floor(block_period_ / dt)));
   probes_per_block_ = std::min(probes_per_block_, max_probes);
   next_step_ = step_of_probe(0);
 }
@@ -23,7 +23,12 @@ CycleAverage::CycleAverage(double frequency, double block_time, double dt, std::
 std::int64_t CycleAverage::step_of_probe(std::int64_t k) const {
   // Probes at the middle of P equal sub-intervals of each block: t = (k + 1/2) B / P.
   const double t = (static_cast<double>(k) + 0.5) * block_period_ / static_cast<double>(probes_per_block_);
-  return std::llround(t / dt_);
+  return clock_.step_at(t);
+}
+
+void CycleAverage::set_clock(const StepClock& clock) {
+  clock_ = clock;
+  next_step_ = step_of_probe(probe_);
 }
 
 void CycleAverage::probe(double mean_vx) {

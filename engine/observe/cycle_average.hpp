@@ -7,10 +7,12 @@
 // averaged over blocks of whole cycles, about `block_time` long: a block mean holds no vibration
 // harmonic below probes_per_cycle. On a fixed base a block is block_time with 10 probes.
 // The probe steps are absolute (nearest step to t = k B / P), so a resumed run probes the same steps.
+// dt is the run's first time step; a coarse-dt approach hands the switched clock over (set_clock).
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "core/step_clock.hpp"
 #include "io/hdf5_file.hpp"
 
 namespace vibrochute {
@@ -24,6 +26,9 @@ class CycleAverage {
   // Call at next_step() with v̄_x there; closes a block after its last probe.
   void probe(double mean_vx);
 
+  // The run's time step changed (core/step_clock.hpp): the probes keep their times, not their steps.
+  void set_clock(const StepClock& clock);
+
   double block_period() const { return block_period_; }  // B, sqrt(d/g)
   std::size_t probes_per_block() const { return probes_per_block_; }
   // Completed blocks: centre time and mean.
@@ -35,7 +40,8 @@ class CycleAverage {
 
  private:
   std::int64_t step_of_probe(std::int64_t k) const;
-  double dt_, block_period_;
+  StepClock clock_;
+  double block_period_;
   std::size_t probes_per_block_;
   std::int64_t probe_ = 0;  // index of the next probe
   std::int64_t next_step_ = 0;

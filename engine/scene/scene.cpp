@@ -73,6 +73,11 @@ std::vector<Field> fields(Scene& s) {
       {"run.from", &s.run.from,
        "warm start: a finished run file (same base, grains, N and box) whose final state the flowing grains "
        "start from, springs included; time and base motion start afresh (empty: the initial packing)"},
+      {"approach.dt", &s.approach.dt,
+       "coarse-dt approach: the transient's time step until the sampler's verdict (steady, or the bound), then "
+       "run.dt for approach.settle and the whole sampling window; springs carry over (0: off, run.dt throughout)"},
+      {"approach.settle", &s.approach.settle,
+       "coarse-dt approach: time at run.dt between the switch and the first snapshot (sqrt(d/g))"},
       {"frames.interval", &s.frames.interval,
        "time between frames (sqrt(d/g)); 0: none. A frame holds every grain's position, velocity and spin, "
        "the base, the time: /frames of the run file and an XDMF sidecar (ParaView); never changes a trajectory"},
@@ -268,6 +273,7 @@ std::string toml_text(const Scene& scene, bool identity_only) {
     if (identity_only && f.key.rfind("frames.", 0) == 0 && scene.frames.interval == 0) continue;
     // Absent unless set, so that the text (and every case id) of a scene without it is unchanged.
     if (f.key == "run.from" && copy.run.from.empty()) continue;
+    if (f.key.rfind("approach.", 0) == 0 && !copy.approach.on()) continue;
     const auto dot = f.key.rfind('.');
     const std::string sec = dot == std::string::npos ? "" : f.key.substr(0, dot);
     const std::string name = dot == std::string::npos ? f.key : f.key.substr(dot + 1);
@@ -404,6 +410,20 @@ void validate(const Scene& s, const std::string& file) {
     why << "dt = " << s.run.dt << " exceeds the stability bound " << advice.stability_limit
         << " (2/(sqrt(12) omega0), t_c = " << advice.collision_time << "); see `vibrochute check`";
     throw SceneError(file, "run.dt", why.str());
+  }
+  require(s.approach.dt >= 0, file, "approach.dt", "must be >= 0 (0: no coarse-dt approach)");
+  if (s.approach.on()) {
+    require(s.approach.dt > s.run.dt, file, "approach.dt",
+            "must exceed run.dt (" + format_double(s.run.dt) + "), the time step it switches to");
+    if (s.approach.dt > advice.stability_limit) {
+      std::ostringstream why;
+      why << "dt = " << s.approach.dt << " exceeds the stability bound " << advice.stability_limit
+          << " (2/(sqrt(12) omega0), t_c = " << advice.collision_time << "); see `vibrochute check`";
+      throw SceneError(file, "approach.dt", why.str());
+    }
+    require(s.steady.mode != "off", file, "approach.dt",
+            "needs steady.mode = detect or fixed: with steady.mode = off nothing says when to switch to run.dt");
+    require(s.approach.settle >= 0, file, "approach.settle", "must be >= 0");
   }
   if (s.base.pour_dt > advice.stability_limit) {
     throw SceneError(file, "base.pour_dt", "exceeds the stability bound " + format_double(advice.stability_limit));

@@ -70,6 +70,12 @@ struct Scene {
     // empty: the initial packing. Written into a scene's text only when set.
     std::string from;
   } run;
+  struct ApproachSpec {                   // the coarse-dt approach (app/run.cpp, issue 16)
+    double dt = 0.0;                      // 0: off; else the transient runs at this dt until the
+                                          // sampler's verdict, then run.dt from there to the end
+    double settle = 50.0;                 // time at run.dt between the switch and the first snapshot
+    bool on() const { return dt > 0.0; }
+  } approach;
   struct FrameSpec {                      // io/frames.hpp: trajectories for ParaView, OVITO, movies
     double interval = 0.0;                // sqrt(d/g) between frames; 0: no frames
     double start = 0.0;                   // time of the first frame; frame k at start + k interval
@@ -106,6 +112,8 @@ struct Scene {
 
   bool vibrated() const { return vibration.amplitude > 0.0 && vibration.frequency > 0.0; }
   double omega() const;  // 2 pi f
+  // The time step of the run's first step: approach.dt when the coarse-dt approach is on.
+  double start_dt() const { return approach.on() ? approach.dt : run.dt; }
 };
 
 // Loads a scene file, applies `key.path=value` overrides in order, validates. Throws SceneError.

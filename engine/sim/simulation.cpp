@@ -79,6 +79,7 @@ Simulation::Simulation(Grains grains, const Physics& physics)
   }
   if (grains_.size() > 0xffffffffu) throw std::invalid_argument("too many grains");
   factors_ = IntegrationFactors(grains_, physics.dt);
+  clock_ = StepClock(physics.dt);
 
   // Resolve the composition once.
   const bool hertz = physics.normal == "hertz";
@@ -109,6 +110,18 @@ void Simulation::resolve(bool moving) {
 }
 
 void Simulation::set_steps(std::int64_t steps) { steps_ = steps; }
+
+void Simulation::switch_time_step(double dt) {
+  if (!(dt > 0)) throw std::invalid_argument("switch_time_step: dt must be > 0");
+  if (clock_.switched()) throw std::logic_error("switch_time_step: a run's time step changes once");
+  set_clock(clock_.switched_at(steps_, dt));
+}
+
+void Simulation::set_clock(const StepClock& clock) {
+  clock_ = clock;
+  physics_.dt = clock_.dt_at(steps_);
+  refresh_integration_factors();
+}
 
 void Simulation::set_threads(int threads) {
   if (threads < 1) throw std::invalid_argument("threads must be at least 1, got " + std::to_string(threads));

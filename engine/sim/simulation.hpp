@@ -10,6 +10,7 @@
 #include "contact/pair_forces.hpp"
 #include "core/box.hpp"
 #include "core/grains.hpp"
+#include "core/step_clock.hpp"
 #include "core/team.hpp"
 #include "integrate/velocity_verlet.hpp"
 #include "neighbor/neighbor_list.hpp"
@@ -51,8 +52,15 @@ class Simulation {
     for (std::int64_t k = 0; k < steps; ++k) step();
   }
 
-  double time() const { return static_cast<double>(steps_) * physics_.dt; }
+  double time() const { return clock_.time_at(steps_); }
   std::int64_t steps() const { return steps_; }
+  // Steps <-> time (core/step_clock.hpp): one dt unless switch_time_step was called.
+  const StepClock& clock() const { return clock_; }
+  // From the next step on, step by dt (the coarse-dt approach's switch to run.dt): positions,
+  // velocities, forces and springs carry over; time and the base phase stay continuous.
+  void switch_time_step(double dt);
+  // Restores a clock (restarts), the time step with it.
+  void set_clock(const StepClock& clock);
   Grains& grains() { return grains_; }
   const Grains& grains() const { return grains_; }
   const Physics& physics() const { return physics_; }
@@ -105,6 +113,7 @@ class Simulation {
   EnergyLedger ledger_;
   IntegrationFactors factors_;
   std::int64_t steps_ = 0;
+  StepClock clock_;
   double gx_ = 0, gz_ = 0;
   void (*step_fn_)(Simulation&) = nullptr;
   void (*forces_fn_)(Simulation&, bool) = nullptr;

@@ -145,8 +145,9 @@ TEST_F(Resume, ACheckpointOfAnotherSceneIsNotUsed) {
 TEST_F(Resume, WarmStartedRunResumesBitForBit) {
   const auto warm_args = [](const std::string& out, double every) {
     auto args = run_args(out, every);
+    // 4000 snapshots (133 cycles) run to run.duration: long enough to be killed on a fast machine.
     args.insert(args.end(), {"--from", kTmp + "/straight.h5", "--set", "vibration.amplitude=0.1", "--set",
-                             "vibration.frequency=3"});
+                             "vibration.frequency=3", "--set", "sampling.snapshots=4000"});
     return args;
   };
   const std::string straight = kTmp + "/warm_straight.h5", out = kTmp + "/warm_killed.h5";
@@ -154,13 +155,40 @@ TEST_F(Resume, WarmStartedRunResumesBitForBit) {
   ASSERT_EQ(wait_exit(spawn(warm_args(straight, 0))), 0);
   fs::remove(out);
   fs::remove(out + ".checkpoint");
-  const pid_t pid = spawn(warm_args(out, 0.3));
+  const pid_t pid = spawn(warm_args(out, 0.1));
   ASSERT_TRUE(wait_for(out + ".checkpoint", 60)) << "no checkpoint appeared";
   kill(pid, SIGKILL);
   wait_exit(pid);
   ASSERT_FALSE(fs::exists(out)) << "the run finished before it could be killed: make it longer";
-  EXPECT_EQ(wait_exit(spawn(warm_args(out, 0.3))), 0);
+  EXPECT_EQ(wait_exit(spawn(warm_args(out, 0.1))), 0);
   expect_same_run(straight, out);
   EXPECT_EQ(H5File::open(out).read_string_attr("/", "from_digest"),
             H5File::open(kTmp + "/straight.h5").read_string_attr("/final", "digest"));
+}
+
+// A coarse-dt approach run (scene [approach]) killed after its switch to run.dt resumes at run.dt,
+// with the same clock, and ends with the same run file as the same run uninterrupted.
+TEST_F(Resume, CoarseApproachRunResumesAfterItsSwitchBitForBit) {
+  const auto coarse_args = [](const std::string& out, double every) {
+    auto args = run_args(out, every);
+    args.insert(args.end(), {"--set", "approach.dt=2e-4", "--set", "approach.settle=1", "--set",
+                             "steady.start_time=0.5", "--set", "vibration.amplitude=0.1", "--set",
+                             "vibration.frequency=3", "--set", "sampling.snapshots=4000"});
+    return args;
+  };
+  const std::string straight = kTmp + "/coarse_straight.h5", out = kTmp + "/coarse_killed.h5";
+  fs::remove(straight);
+  ASSERT_EQ(wait_exit(spawn(coarse_args(straight, 0))), 0);
+  fs::remove(out);
+  fs::remove(out + ".checkpoint");
+  const pid_t pid = spawn(coarse_args(out, 0.1));
+  ASSERT_TRUE(wait_for(out + ".checkpoint", 60)) << "no checkpoint appeared";
+  kill(pid, SIGKILL);
+  wait_exit(pid);
+  ASSERT_FALSE(fs::exists(out)) << "the run finished before it could be killed: make it longer";
+  // The coarse part (0.5 time units) is over long before the first checkpoint: it resumes at run.dt.
+  EXPECT_TRUE(H5File::open(out + ".checkpoint").has_attr("/state", "switch_step")) << "checkpoint before the switch";
+  EXPECT_EQ(wait_exit(spawn(coarse_args(out, 0.1))), 0);
+  expect_same_run(straight, out);
+  EXPECT_EQ(H5File::open(out).read_double_attr("/steady", "switch_time"), 0.5);
 }
