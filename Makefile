@@ -30,7 +30,7 @@ CHAIN_ARGS := $(if $(CHAIN),--chain $(CHAIN)) $(if $(CHAIN_SPLIT),--chain-split 
 # The figures whose tables `make claims` reads, and the flow-range cases (campaigns/flow-range.toml).
 CLAIM_FIGS := fig-2 fig-4 fig-5 fig-6 fig-7 fig-8 fig-A1 fig-A2 flow-range
 
-.PHONY: help deps build test peer-count test-asan test-long clean figures status references bench claims movie $(FIGS) $(STUDIES)
+.PHONY: help deps build test peer-count test-asan test-long clean figures status references bench claims movie approach-validation $(FIGS) $(STUDIES)
 
 help:
 	@echo "make deps       install the Debian packages the project needs (when missing)"
@@ -41,6 +41,7 @@ help:
 	@echo "make figures    every figure of the paper at FIDELITY=$(FIDELITY) (smoke | quick | paper)"
 	@echo "make fig-N      one figure: figures/out/fig-N.png (fig-1 ... fig-8, fig-A1, fig-A2)"
 	@echo "make claims     the paper's claims against our numbers at FIDELITY: figures/out/claims.md (runs what is missing)"
+	@echo "make approach-validation FIDELITY=paper   coarse-dt approach against cold runs: figures/out/approach-validation.md"
 	@echo "make fig-cost   what accuracy costs in time: error against wall time per knob (campaigns/accuracy-cost.toml)"
 	@echo "make movie      CASE=vibrated|ballistic|fixed (campaigns/movie.toml): figures/out/movie-CASE.mp4 and its phase snapshots"
 	@echo "make bench      speed against LAMMPS (ratio, breakdown, roofline, memory), then the cost of each effect"
@@ -111,6 +112,17 @@ $(FIGS) $(STUDIES): build
 claims: build
 	$(call plan_figures,$(CLAIM_FIGS))
 	@/usr/bin/python3 figures/claims.py figures/data/$(FIDELITY) --out figures/out/claims.md
+
+# The coarse-dt approach against cold runs at the paper's dt (campaigns/approach-validation.toml,
+# issue 16): 8 cases in each series, then figures/out/approach-validation.md. Meaningful at
+# FIDELITY=paper (other tiers cut the transient before any verdict).
+approach-validation: build
+	@mkdir -p build/plan
+	@$(BIN) campaign plan campaigns/approach-validation.toml --tier $(FIDELITY) --makefile build/plan/approach-validation.$(FIDELITY).mk
+	@$(MAKE) --no-print-directory -j $(CASE_JOBS) -f campaigns/campaign.mk FIGS=approach-validation FIDELITY=$(FIDELITY) \
+	  VIBROCHUTE=$(abspath $(BIN)) figures/data/$(FIDELITY)/approach-validation/cases.dat
+	@/usr/bin/python3 figures/approach_validation.py figures/data/$(FIDELITY)/approach-validation runs/$(FIDELITY) \
+	  --out figures/out/approach-validation.md
 
 # A movie of one case of campaigns/movie.toml (CASE = its series): the case runs with frames (once,
 # cached like any case), then figures/movie.sh draws it: figures/out/movie-CASE.mp4 (and -phases.png).

@@ -51,8 +51,11 @@ Simulation state_from_run_file(const Scene& scene, const std::string& run_file) 
   g.n_flowing = n;
   for (std::size_t k = 0; k < base.size(); ++k)
     g.add(base.x[k], base.y[k], base.z[k], base.radius[k], mass_of(base.radius[k]), static_cast<std::int64_t>(n + k));
-  // /final@step is an integer attribute; read_double_attr converts it.
-  const auto step = static_cast<std::int64_t>(std::llround(f.read_double_attr("/final", "step")));
+  // /final@step is an integer attribute; read_double_attr converts it. A coarse-dt approach took
+  // steps of two sizes (/steady@switch_step): the state stands at the run.dt step of its time then.
+  auto step = static_cast<std::int64_t>(std::llround(f.read_double_attr("/final", "step")));
+  if (f.has_attr("/steady", "switch_step") && f.read_int_attr("/steady", "switch_step") >= 0)
+    step = std::llround(f.read_double_attr("/final", "time") / scene.run.dt);
   Simulation sim(std::move(g), physics_from_scene(scene));
   sim.set_steps(step);
   sim.setup();
