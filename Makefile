@@ -30,7 +30,7 @@ CHAIN_ARGS := $(if $(CHAIN),--chain $(CHAIN)) $(if $(CHAIN_SPLIT),--chain-split 
 # The figures whose tables `make claims` reads, and the flow-range cases (campaigns/flow-range.toml).
 CLAIM_FIGS := fig-2 fig-4 fig-5 fig-6 fig-7 fig-8 fig-A1 fig-A2 flow-range
 
-.PHONY: help deps build test peer-count test-asan test-long clean figures status references bench claims movie approach-validation $(FIGS) $(STUDIES)
+.PHONY: help deps build test peer-count test-asan test-long clean figures status references bench claims movie approach-validation publish results $(FIGS) $(STUDIES)
 
 help:
 	@echo "make deps       install the Debian packages the project needs (when missing)"
@@ -42,6 +42,8 @@ help:
 	@echo "make fig-N      one figure: figures/out/fig-N.png (fig-1 ... fig-8, fig-A1, fig-A2)"
 	@echo "make claims     the paper's claims against our numbers at FIDELITY: figures/out/claims.md (runs what is missing)"
 	@echo "make approach-validation FIDELITY=paper   coarse-dt approach against cold runs: figures/out/approach-validation.md"
+	@echo "make results    every figure and claims.md redrawn from the published results/paper/ (seconds, no simulation)"
+	@echo "make publish    copy FIDELITY's figures, tables and claims into results/FIDELITY/ (PROVENANCE.toml)"
 	@echo "make fig-cost   what accuracy costs in time: error against wall time per knob (campaigns/accuracy-cost.toml)"
 	@echo "make movie      CASE=vibrated|ballistic|fixed (campaigns/movie.toml): figures/out/movie-CASE.mp4 and its phase snapshots"
 	@echo "make bench      speed against LAMMPS (ratio, breakdown, roofline, memory), then the cost of each effect"
@@ -99,7 +101,8 @@ define plan_figures
 	@start=$$(date +%s); \
 	$(MAKE) --no-print-directory -j $(CASE_JOBS) -f campaigns/campaign.mk FIGS="$(1)" FIDELITY=$(FIDELITY) VIBROCHUTE=$(abspath $(BIN)) \
 	  CHAIN_ARGS="$(CHAIN_ARGS)" \
-	  && echo "[figures] $(1) at $(FIDELITY) fidelity: $$(( $$(date +%s) - start )) s"
+	  && wall=$$(( $$(date +%s) - start )) && echo "[figures] $(1) at $(FIDELITY) fidelity: $$wall s" \
+	  && mkdir -p runs/$(FIDELITY) && echo "$$(date -u +%FT%TZ) $$wall s on $$(nproc) cores: $(1)" >> runs/$(FIDELITY)/campaign-times.log
 endef
 
 figures: build
@@ -123,6 +126,17 @@ approach-validation: build
 	  VIBROCHUTE=$(abspath $(BIN)) figures/data/$(FIDELITY)/approach-validation/cases.dat
 	@/usr/bin/python3 figures/approach_validation.py figures/data/$(FIDELITY)/approach-validation runs/$(FIDELITY) \
 	  --out figures/out/approach-validation.md
+
+# Published results (README, Results): `make publish FIDELITY=paper` copies every figure's tables, PNG
+# and PDF and claims.md into results/<tier>/ with PROVENANCE.toml (refused unless every figure and the
+# claims are there and every run is of the engine's physics version); `make results` redraws every
+# figure and claims.md from results/paper/ into figures/out/ in seconds, simulating nothing.
+RESULTS ?= results/paper
+publish: build
+	@/usr/bin/python3 figures/publish.py $(BIN) $(FIDELITY) $(FIGS) flow-range
+
+results:
+	@figures/draw_results.sh $(RESULTS) figures/out
 
 # A movie of one case of campaigns/movie.toml (CASE = its series): the case runs with frames (once,
 # cached like any case), then figures/movie.sh draws it: figures/out/movie-CASE.mp4 (and -phases.png).

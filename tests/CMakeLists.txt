@@ -59,6 +59,13 @@ if(NOT EXISTS /usr/bin/pvpython)
                  "without it unless NO_PARAVIEW=1 opts out")
 endif()
 
+# The published results (results/paper/, README Results): of the engine's physics version, and every
+# figure redrawn from them by `make results`. Skipped while nothing is published.
+add_test(NAME results.published
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/results/check_results.sh $<TARGET_FILE:vibrochute> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/results)
+set_tests_properties(results.published PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+
 # LAMMPS parity checks (tests/lammps/CMakeLists.txt), label `lammps`.
 add_subdirectory(lammps)
 

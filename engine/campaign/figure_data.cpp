@@ -17,6 +17,7 @@
 #include "io/frames.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/version.hpp"
+#include "sim/physics_version.hpp"
 
 namespace vibrochute {
 namespace fs = std::filesystem;
@@ -36,7 +37,7 @@ std::ofstream open_table(const std::string& path, const std::string& title, cons
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot write");
   out << "# " << title << "\n# figure " << plan.manifest.figure << ", tier " << plan.tier.name << ", vibrochute "
-      << engine_version() << " (" << git_hash() << ")\n";
+      << engine_version() << " (" << git_hash() << "), physics " << kPhysicsVersion << "\n";
   out.precision(10);
   return out;
 }
@@ -163,8 +164,10 @@ void write_figure_data(const Plan& plan, const std::string& dir) {
         << "# units: theta deg, A d, f f_g, Q and Q_se rho d^3 sqrt(g/d), v_s sqrt(gd), H d\n"
         << "# steady: 1 when sampled after a steady verdict; 0 marks a row sampled without one (bound, fixed, "
            "accelerating, stopping: its values are not the steady flow's)\n"
+        << "# physics: the physics version of the engine that made the run (engine/sim/physics_version.hpp; 0: "
+           "made before versions); cpu_seconds: the run's CPU time, every thread, resumed attempts included\n"
         << "# series k theta A f S Gamma Q Q_se Q_n Q_n_se v_s v_s_se H H_se mean_vx mean_vx_se verdict stem case_id "
-           "verdict_time steady\n";
+           "verdict_time steady physics cpu_seconds\n";
   bool first = true;
   std::vector<std::string> stems;
   for (std::size_t n = 0; n < plan.cases.size(); ++n) {
@@ -189,7 +192,10 @@ void write_figure_data(const Plan& plan, const std::string& dir) {
           << " " << Num{r.Q_n} << " " << Num{r.Q_n_se} << " " << Num{q.slip} << " " << Num{q.slip_se} << " "
           << Num{q.H} << " " << Num{q.H_se} << " " << Num{q.mean_vx} << " " << Num{q.mean_vx_se} << " "
           << (r.verdict.empty() ? "none" : r.verdict) << " " << stem << " " << c.id << " " << Num{r.verdict_time} << " "
-          << (r.verdict == "steady" ? 1 : 0) << "\n";
+          << (r.verdict == "steady" ? 1 : 0) << " "
+          << (f.has_attr("/", "physics_version") ? f.read_int_attr("/", "physics_version") : 0) << " "
+          << Num{f.has_attr("/", "cpu_seconds") ? f.read_double_attr("/", "cpu_seconds")
+                                                : std::numeric_limits<double>::quiet_NaN()} << "\n";
   }
   if (plan.manifest.has_study) write_cost_tables(plan, reduced, stems, dir);
   std::ofstream gp(dir + "/figure.gp");

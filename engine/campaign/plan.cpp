@@ -10,6 +10,7 @@
 
 #include "campaign/cost_study.hpp"
 #include "io/warm_start.hpp"
+#include "sim/physics_version.hpp"
 
 namespace vibrochute {
 namespace fs = std::filesystem;
@@ -25,10 +26,12 @@ std::string hash_hex(const std::string& text) {
   return buf;
 }
 
+std::string physics_tag() { return "vibrochute-physics-" + std::to_string(kPhysicsVersion); }
+
 std::string case_id(const Scene& scene) {
   // Neither the guards (they only stop a run) nor how a run reports itself are part of what it
   // computes: identity_toml leaves them out, so new guard keys or thresholds rerun nothing.
-  return hash_hex(std::string(kPhysicsVersion) + "\n" + identity_toml(scene));
+  return hash_hex(physics_tag() + "\n" + identity_toml(scene));
 }
 
 Scene base_scene(const Scene& scene) {
@@ -201,7 +204,7 @@ Plan make_plan(const std::string& manifest_path, const std::string& tiers_path, 
     ResolvedCase rc;
     rc.spec = spec;
     const Scene b = base_scene(scene);
-    rc.base_id = hash_hex(std::string(kPhysicsVersion) + "\n" + identity_toml(b));  // as case_id
+    rc.base_id = hash_hex(physics_tag() + "\n" + identity_toml(b));  // as case_id
     plan.bases.emplace(rc.base_id, b);
     // The id names the base by its identity, not by where this root keeps it: the same case planned
     // under two roots is one case, with one id.

@@ -11,8 +11,9 @@
 
 namespace vibrochute {
 
-// Bumped whenever a change alters trajectories, so that finished runs are not mistaken for current.
-inline constexpr const char* kPhysicsVersion = "vibrochute-physics-1";
+// Part of every case's identity (sim/physics_version.hpp): a new physics version reruns every case,
+// so finished runs are not mistaken for current.
+std::string physics_tag();
 
 struct ResolvedCase {
   CaseSpec spec;

@@ -11,6 +11,7 @@
 #include "cli/export_lammps_command.hpp"
 #include "cli/usage_error.hpp"
 #include "io/version.hpp"
+#include "sim/physics_version.hpp"
 #include "scene/scene.hpp"
 #include "scene/time_step.hpp"
 
@@ -61,7 +62,8 @@ void print_check(const Scene& s) {
 int main(int argc, char** argv) {
   CLI::App app{"vibrochute: DEM of granular flows over normally vibrated inclined bases\n"
                "Units: lengths in d, time in sqrt(d/g), frequency in f_g = sqrt(g/d), mass in m_d."};
-  app.set_version_flag("--version", std::string(engine_version()) + " (" + git_hash() + ")");
+  app.set_version_flag("--version", std::string(engine_version()) + " (" + git_hash() + "), physics " +
+                                        std::to_string(kPhysicsVersion));
   app.require_subcommand(1);
 
   std::string scene_path, out;

@@ -3,6 +3,7 @@
 #include <ctime>
 
 #include "io/version.hpp"
+#include "sim/physics_version.hpp"
 
 namespace vibrochute {
 
@@ -18,6 +19,7 @@ void write_provenance(H5File& f, const Scene& scene, const Provenance& p) {
   f.attr("/", "engine_version", std::string(engine_version()));
   f.attr("/", "git_hash", std::string(git_hash()));
   f.attr("/", "git_dirty", std::string(git_dirty() ? "true" : "false"));
+  f.attr("/", "physics_version", static_cast<std::int64_t>(kPhysicsVersion));
   f.attr("/", "scene", to_toml(scene));
   f.attr("/", "seed", scene.seed);
   f.attr("/", "base_seed", scene.base.seed);

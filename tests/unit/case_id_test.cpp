@@ -47,7 +47,7 @@ TEST(CaseId, BaseIdentityIgnoresGuardsToo) {
   ASSERT_FALSE(plan.cases.empty());
   for (const auto& c : plan.cases) {
     const Scene b = base_scene(c.scene);
-    EXPECT_EQ(c.base_id, hash_hex(std::string(kPhysicsVersion) + "\n" + identity_toml(b)));
+    EXPECT_EQ(c.base_id, hash_hex(physics_tag() + "\n" + identity_toml(b)));
     Scene identity = c.scene;
     identity.base.file = "bases/" + c.base_id + ".h5";
     EXPECT_EQ(c.id, case_id(identity));
