@@ -41,7 +41,7 @@ help:
 	@echo "make figures    every figure of the paper at FIDELITY=$(FIDELITY) (smoke | quick | paper)"
 	@echo "make fig-N      one figure: figures/out/fig-N.png (fig-1 ... fig-8, fig-A1, fig-A2)"
 	@echo "make claims     the paper's claims against our numbers at FIDELITY: figures/out/claims.md (runs what is missing)"
-	@echo "make approach-validation FIDELITY=paper   coarse-dt approach against cold runs: figures/out/approach-validation.md"
+	@echo "make approach-validation FIDELITY=paper   coarse dt and warm starts against cold runs: figures/out/approach-validation.md"
 	@echo "make results    every figure and claims.md redrawn from the published results/paper/ (seconds, no simulation)"
 	@echo "make publish    copy FIDELITY's figures, tables and claims into results/FIDELITY/ (PROVENANCE.toml)"
 	@echo "make fig-cost   what accuracy costs in time: error against wall time per knob (campaigns/accuracy-cost.toml)"
@@ -116,15 +116,16 @@ claims: build
 	$(call plan_figures,$(CLAIM_FIGS))
 	@/usr/bin/python3 figures/claims.py figures/data/$(FIDELITY) --out figures/out/claims.md
 
-# The coarse-dt approach against cold runs at the paper's dt (campaigns/approach-validation.toml,
-# issue 16): 8 cases in each series, then figures/out/approach-validation.md. Meaningful at
-# FIDELITY=paper (other tiers cut the transient before any verdict).
+# Cheap transients against cold runs at the paper's dt (issue 16): the coarse-dt approach
+# (campaigns/approach-validation.toml: 8 cases cold and coarse) and warm starts (warm-validation*.toml),
+# then figures/out/approach-validation.md. Meaningful at FIDELITY=paper (other tiers cut the transient).
+VALIDATIONS := approach-validation warm-validation warm-validation-neighbour
 approach-validation: build
 	@mkdir -p build/plan
-	@$(BIN) campaign plan campaigns/approach-validation.toml --tier $(FIDELITY) --makefile build/plan/approach-validation.$(FIDELITY).mk
-	@$(MAKE) --no-print-directory -j $(CASE_JOBS) -f campaigns/campaign.mk FIGS=approach-validation FIDELITY=$(FIDELITY) \
-	  VIBROCHUTE=$(abspath $(BIN)) figures/data/$(FIDELITY)/approach-validation/cases.dat
-	@/usr/bin/python3 figures/approach_validation.py figures/data/$(FIDELITY)/approach-validation runs/$(FIDELITY) \
+	@$(foreach m,$(VALIDATIONS),$(BIN) campaign plan campaigns/$(m).toml --tier $(FIDELITY) --makefile build/plan/$(m).$(FIDELITY).mk &&) true
+	@$(MAKE) --no-print-directory -j $(CASE_JOBS) -f campaigns/campaign.mk FIGS="$(VALIDATIONS)" FIDELITY=$(FIDELITY) \
+	  VIBROCHUTE=$(abspath $(BIN)) $(foreach m,$(VALIDATIONS),figures/data/$(FIDELITY)/$(m)/cases.dat)
+	@/usr/bin/python3 figures/continuation_validation.py figures/data/$(FIDELITY) runs/$(FIDELITY) \
 	  --out figures/out/approach-validation.md
 
 # Published results (README, Results): `make publish FIDELITY=paper` copies every figure's tables, PNG

@@ -66,6 +66,11 @@ add_test(NAME results.published
                  ${CMAKE_CURRENT_BINARY_DIR}/results)
 set_tests_properties(results.published PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
 
+# Warm starts and the coarse-dt approach against cold runs at the paper's dt (README, The coarse-dt
+# approach): hours from nothing, so label long.
+add_test(NAME long.transient_validation COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/long/transient_validation.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(long.transient_validation PROPERTIES LABELS long TIMEOUT 36000)
+
 # LAMMPS parity checks (tests/lammps/CMakeLists.txt), label `lammps`.
 add_subdirectory(lammps)
 
