@@ -179,7 +179,8 @@ std::vector<std::string> FlowSampler::report() const {
     s << "warning: steady state: the run ended (run.duration = " << duration_ << ") before sampling began";
   } else if (verdict_ == "bound") {
     s << "warning: steady state not reached by the bound t = " << bound_time_ << " (run.duration " << duration_
-      << " minus the sampling time " << sampling_time_ << "); sampled from t = " << verdict_time_
+      << " minus the sampling time " << sampling_time_ << (approach_ ? " and approach.settle" : "")
+      << "); sampled from t = " << verdict_time_
       << " anyway, flagged in /steady";
     if (have_verdict_) s << "; last check: " << last_.reason;
   } else if (verdict_ == "fixed") {
