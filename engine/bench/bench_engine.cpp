@@ -101,8 +101,8 @@ void BM_SelectContacts(benchmark::State& state) {
   ContactWorkspace ws;
   for (auto _ : state) benchmark::DoNotOptimize(detail::select_contacts(sim->grains(), sim->neighbors().pairs(), ws));
   report(state, *sim);
-  state.counters["near_builds"] = static_cast<double>(ws.near_builds);
-  state.counters["near"] = static_cast<double>(ws.near.size());
+  state.counters["near_builds"] = static_cast<double>(ws.near.builds);
+  state.counters["near"] = static_cast<double>(ws.near.pairs.size());
 }
 void BM_ForcesProduction(benchmark::State& s) { forces<HookeNormal, HistoryTangential, false>(s, kFixed); }
 void BM_ForcesReference(benchmark::State& s) { forces<HookeNormal, HistoryTangential, true>(s, kFixed); }

@@ -1,6 +1,10 @@
-#include <algorithm>
+#include "contact/contact_selection.hpp"
 
-#include "contact/pair_forces.hpp"
+#include <algorithm>
+#include <bit>
+#include <cstring>
+
+#include "contact/pair_view.hpp"
 #include "core/scalar_loops.hpp"
 #include "neighbor/displacement.hpp"
 
@@ -10,31 +14,12 @@ namespace {
 // Flags per candidate: bit 0 within r_i + r_j + near_skin, bit 1 in contact.
 constexpr std::uint8_t kNear = 1, kTouch = kTouchFlag;
 
-// What the contact tests read: the grains' positions and radii, the list's pairs and image shifts.
-struct PairView {
-  const double *x, *y, *z, *rad, *sx, *sy;
-  const std::uint32_t *pi, *pj;
-  PairView(const Grains& g, const PairList& pl)
-      : x(g.x.data()), y(g.y.data()), z(g.z.data()), rad(g.radius.data()), sx(pl.sx.data()), sy(pl.sy.data()),
-        pi(pl.i.data()), pj(pl.j.data()) {}
-  // |x_i - x_j|^2 of pair p at its periodic image, and r_i + r_j.
-  [[gnu::always_inline]] void separation(std::size_t p, double& rsq, double& radsum) const {
-    const std::uint32_t i = pi[p], j = pj[p];
-    const double dx = x[i] - x[j] + sx[p];
-    const double dy = y[i] - y[j] + sy[p];
-    const double dz = z[i] - z[j];
-    rsq = dx * dx + dy * dy + dz * dz;
-    radsum = rad[i] + rad[j];
-  }
-};
-
 // Candidates [begin, end): contact flags (and near flags).
 VIBROCHUTE_SCALAR void flag_all(const Grains& g, const PairList& pl, double near_skin, std::size_t begin,
                                 std::size_t end, std::uint8_t* __restrict flags) {
   const PairView v(g, pl);
   for (std::size_t p = begin; p < end; ++p) {
-    double rsq, radsum;
-    v.separation(p, rsq, radsum);
+    const double rsq = v.separation(p).rsq, radsum = v.radsum(p);
     const double reach = radsum + near_skin;
     flags[p] = static_cast<std::uint8_t>((rsq < radsum * radsum ? kTouch : 0) | (rsq < reach * reach ? kNear : 0));
   }
@@ -45,8 +30,7 @@ VIBROCHUTE_SCALAR void flag_near(const Grains& g, const PairList& pl, const std:
                                  std::size_t begin, std::size_t end, std::uint8_t* __restrict flags) {
   const PairView v(g, pl);
   for (std::size_t k = begin; k < end; ++k) {
-    double rsq, radsum;
-    v.separation(near[k], rsq, radsum);
+    const double rsq = v.separation(near[k]).rsq, radsum = v.radsum(near[k]);
     flags[k] = rsq < radsum * radsum ? 1 : 0;
   }
 }
@@ -71,10 +55,10 @@ std::size_t compact(const std::uint8_t* flags, std::size_t begin, std::size_t en
 
 bool near_list_stale(const Grains& g, const PairList& pl, const ContactWorkspace& ws) {
   // Validity depends on the pairs and the positions only (radii never change within a list).
-  if (ws.near_generation != pl.generation || ws.near_x0.size() != g.size()) return true;
-  const double half = 0.5 * ws.near_skin;
-  return max_displacement_sq(g.x.data(), g.y.data(), g.z.data(), ws.near_x0.data(), ws.near_y0.data(),
-                             ws.near_z0.data(), g.size()) > half * half;
+  if (ws.near.generation != pl.generation || ws.near.x0.size() != g.size()) return true;
+  const double half = 0.5 * ws.near.skin;
+  return max_displacement_sq(g.x.data(), g.y.data(), g.z.data(), ws.near.x0.data(), ws.near.y0.data(),
+                             ws.near.z0.data(), g.size()) > half * half;
 }
 
 // Member t's share of n flags, in whole words of 8 (compact reads words).
@@ -87,19 +71,19 @@ Range word_share(std::size_t n, int t, int members) {
 
 bool prepare_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws, int members) {
   const std::size_t n = pl.size();
-  const bool full = ws.near_skin <= 0.0 || near_list_stale(g, pl, ws);
-  const std::size_t tested = full ? n : ws.near.size();
+  const bool full = ws.near.skin <= 0.0 || near_list_stale(g, pl, ws);
+  const std::size_t tested = full ? n : ws.near.pairs.size();
   // Flags padded to whole 8-byte words, the padding zero, so the compaction reads a word at a time.
-  std::vector<std::uint8_t>& flags = full ? ws.touch : ws.near_touch;
+  std::vector<std::uint8_t>& flags = full ? ws.touch : ws.near.touch;
   const std::size_t padded = (tested + 7) / 8 * 8;
   grow_to(flags, padded);
   std::fill(flags.begin() + static_cast<std::ptrdiff_t>(tested), flags.begin() + static_cast<std::ptrdiff_t>(padded),
             std::uint8_t{0});
   grow_to(ws.selected, tested);
   grow_to(ws.touching, tested);
-  if (full && ws.near_skin > 0.0) {
+  if (full && ws.near.skin > 0.0) {
     grow_to(ws.near_selected, n);
-    if (ws.near.capacity() < n) ws.near.reserve(n + n / 4 + 16);  // finish_selection fills it up to n
+    if (ws.near.pairs.capacity() < n) ws.near.pairs.reserve(n + n / 4 + 16);  // finish_selection fills it up to n
   }
   ws.batch.reserve(tested);
   ws.member_contacts.assign(static_cast<std::size_t>(members), 0);
@@ -113,49 +97,49 @@ Range select_share(const Grains& g, const PairList& pl, ContactWorkspace& ws, bo
   if (full) {
     const Range r = word_share(pl.size(), t, members);
     std::uint8_t* flags = ws.touch.data();
-    flag_all(g, pl, std::max(ws.near_skin, 0.0), r.begin, r.end, flags);
+    flag_all(g, pl, std::max(ws.near.skin, 0.0), r.begin, r.end, flags);
     const std::size_t end = (r.end + 7) / 8 * 8;
-    if (ws.near_skin > 0.0) ws.member_near[member] = compact(flags, r.begin, end, kNear, ws.near_selected.data() + r.begin);
+    if (ws.near.skin > 0.0) ws.member_near[member] = compact(flags, r.begin, end, kNear, ws.near_selected.data() + r.begin);
     ws.member_contacts[member] = compact(flags, r.begin, end, kTouch, ws.selected.data() + r.begin);
     return {r.begin, r.begin + ws.member_contacts[member]};
   }
   // The near list only: contact flags per near pair, their compaction, then near index -> pair.
   // Flags of candidates are not rewritten here: the spring reset compares the contact lists of
-  // consecutive calls instead (pair_forces.hpp).
-  const Range r = word_share(ws.near.size(), t, members);
-  flag_near(g, pl, ws.near.data(), r.begin, r.end, ws.near_touch.data());
+  // consecutive calls instead (reset_springs_share).
+  const Range r = word_share(ws.near.pairs.size(), t, members);
+  flag_near(g, pl, ws.near.pairs.data(), r.begin, r.end, ws.near.touch.data());
   std::uint32_t* __restrict out = ws.selected.data() + r.begin;
-  const std::size_t m = compact(ws.near_touch.data(), r.begin, (r.end + 7) / 8 * 8, 1, out);
-  const std::uint32_t* __restrict near = ws.near.data();
+  const std::size_t m = compact(ws.near.touch.data(), r.begin, (r.end + 7) / 8 * 8, 1, out);
+  const std::uint32_t* __restrict near = ws.near.pairs.data();
   for (std::size_t k = 0; k < m; ++k) out[k] = near[out[k]];
   ws.member_contacts[member] = m;
   return {r.begin, r.begin + m};
 }
 
 void finish_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int members) {
-  if (!full || ws.near_skin <= 0.0) return;
+  if (!full || ws.near.skin <= 0.0) return;
   // The members' near segments, end to end: the near list, ascending.
   std::size_t k = 0;
-  if (ws.near.size() < pl.size()) ws.near.resize(pl.size());
+  if (ws.near.pairs.size() < pl.size()) ws.near.pairs.resize(pl.size());
   for (int t = 0; t < members; ++t) {
     const Range r = word_share(pl.size(), t, members);
     const std::size_t c = ws.member_near[static_cast<std::size_t>(t)];
     std::copy_n(ws.near_selected.begin() + static_cast<std::ptrdiff_t>(r.begin), c,
-                ws.near.begin() + static_cast<std::ptrdiff_t>(k));
+                ws.near.pairs.begin() + static_cast<std::ptrdiff_t>(k));
     k += c;
   }
-  ws.near.resize(k);
-  ws.near_x0.assign(g.x.begin(), g.x.end());
-  ws.near_y0.assign(g.y.begin(), g.y.end());
-  ws.near_z0.assign(g.z.begin(), g.z.end());
-  ws.near_generation = pl.generation;
-  ++ws.near_builds;
+  ws.near.pairs.resize(k);
+  ws.near.x0.assign(g.x.begin(), g.x.end());
+  ws.near.y0.assign(g.y.begin(), g.y.end());
+  ws.near.z0.assign(g.z.begin(), g.z.end());
+  ws.near.generation = pl.generation;
+  ++ws.near.builds;
 }
 
 void reset_springs_share(PairList& pl, const ContactWorkspace& ws, std::size_t m, int t, int members) {
-  const Range r = share(ws.was_count, t, members);
+  const Range r = share(ws.was.count, t, members);
   const std::uint32_t* touching = ws.touching.data();
-  const std::uint32_t* was = ws.was_touching.data();
+  const std::uint32_t* was = ws.was.pairs.data();
   if (r.begin == r.end) return;
   std::size_t k = static_cast<std::size_t>(std::lower_bound(touching, touching + m, was[r.begin]) - touching);
   for (std::size_t q = r.begin; q < r.end; ++q) {

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "contact/contact_laws.hpp"
 #include "io/version.hpp"
 
 namespace vibrochute {
@@ -62,9 +63,11 @@ void write_script(Dialect dialect, const ScriptContext& x, const std::string& pa
   const BaseMotion& motion = p.motion;
   const double theta = p.gravity_angle;
   const ContactParams& c = p.contact;
-  const bool hertz = p.normal == "hertz";
-  // Frictionless: xmu = 0 caps every tangential force at zero, as the engine's NoTangential law.
-  const double mu = p.friction ? c.mu : 0.0;
+  // The laws' own names for the two programs' pair styles (contact/contact_laws.hpp), and the
+  // friction coefficient they export (0 for NoTangential: xmu = 0 caps every tangential force at zero).
+  const LawNames& normal = NormalLaws::names_of(p.normal);
+  const LawNames& tangential = TangentialLaws::names_of(p.tangential);
+  const double mu = TangentialLaws::visit(p.tangential, [&c]<class T>(T) { return T::exported_friction(c); });
   const std::string binary = lig ? "liggghts" : "lmp";
   const std::string out_default = lig ? o.stem + "_liggghts" : o.stem;
   const std::string script = lig ? o.stem + "_liggghts.in" : o.stem + ".in";
@@ -105,11 +108,10 @@ void write_script(Dialect dialect, const ScriptContext& x, const std::string& pa
     // tangential force is the spring alone, capped at mu |F_n| with |F_n| the total normal force.
     out << liggghts_property("kn", c.kn) << liggghts_property("kt", c.kt) << liggghts_property("gamman", c.gamma_n)
         << liggghts_property("gammat", c.gamma_t) << liggghts_property("coefficientFriction", mu)
-        << "pair_style gran model " << (hertz ? "hertz/stiffness" : "hooke/stiffness")
-        << " tangential history tangential_damping off" << (hertz ? "" : " absolute_damping off")  // hertz: m_eff always
-        << " limitForce off\n";
+        << "pair_style gran model " << normal.liggghts << " tangential " << tangential.liggghts
+        << tangential.liggghts_options << normal.liggghts_options << " limitForce off\n";
   } else {
-    out << "pair_style " << (hertz ? "gran/hertz/history " : "gran/hooke/history ") << num(c.kn) << " " << num(c.kt)
+    out << "pair_style gran/" << normal.lammps << "/" << tangential.lammps << " " << num(c.kn) << " " << num(c.kt)
         << " " << num(c.gamma_n) << " " << num(c.gamma_t) << " " << num(mu) << " " << (c.gamma_t > 0 ? 1 : 0) << "\n";
   }
   out << "pair_coeff * *\n"
@@ -175,7 +177,8 @@ void write_script(Dialect dialect, const ScriptContext& x, const std::string& pa
 }  // namespace
 
 std::string liggghts_cannot_express(const Physics& p) {
-  if (p.friction && p.contact.gamma_t > 0)
+  const bool friction = TangentialLaws::visit(p.tangential, []<class T>(T) { return T::has_force; });
+  if (friction && p.contact.gamma_t > 0)
     return "gamma_t > 0: LIGGGHTS drops the tangential damping while a contact slides "
            "(gran_tangential_history doc), LAMMPS and the engine cap spring + damping together";
   return "";

@@ -11,6 +11,7 @@
 #include <toml++/toml.h>
 #include <variant>
 
+#include "contact/contact_laws.hpp"
 #include "scene/time_step.hpp"
 
 namespace vibrochute {
@@ -45,8 +46,8 @@ std::vector<Field> fields(Scene& s) {
       {"grains.initial_packing", &s.grains.initial_packing, "loose | dense"},
       {"grains.loose_fraction", &s.grains.loose_fraction, "phi_i of the loose random placement"},
       {"grains.dense_settle_time", &s.grains.dense_settle_time, "dense: longest settling before t = 0"},
-      {"contact.normal", &s.contact.normal, "hooke (Silbert L3) | hertz (H3)"},
-      {"contact.tangential", &s.contact.tangential, "history (Coulomb-capped spring) | none"},
+      {"contact.normal", &s.contact.normal, NormalLaws::summary()},
+      {"contact.tangential", &s.contact.tangential, TangentialLaws::summary()},
       {"contact.kn", &s.contact.kn, "normal stiffness k_n (m_d g / d)"},
       {"contact.kt_over_kn", &s.contact.kt_over_kn, "k_t / k_n"},
       {"contact.gamma_n", &s.contact.gamma_n, "normal damping gamma_n (sqrt(g/d))"},
@@ -328,10 +329,10 @@ void validate(const Scene& s, const std::string& file) {
   require(s.grains.loose_fraction > 0 && s.grains.loose_fraction <= 0.35, file, "grains.loose_fraction",
           "must lie in (0, 0.35]: random sequential placement jams near 0.38");
   require(s.grains.dense_settle_time > 0, file, "grains.dense_settle_time", "must be > 0");
-  require(one_of(s.contact.normal, {"hooke", "hertz"}), file, "contact.normal",
-          "must be \"hooke\" or \"hertz\", got \"" + s.contact.normal + "\"");
-  require(one_of(s.contact.tangential, {"history", "none"}), file, "contact.tangential",
-          "must be \"history\" or \"none\", got \"" + s.contact.tangential + "\"");
+  require(NormalLaws::contains(s.contact.normal), file, "contact.normal",
+          "must be " + NormalLaws::alternatives() + ", got \"" + s.contact.normal + "\"");
+  require(TangentialLaws::contains(s.contact.tangential), file, "contact.tangential",
+          "must be " + TangentialLaws::alternatives() + ", got \"" + s.contact.tangential + "\"");
   require(s.contact.kn > 0, file, "contact.kn", "must be > 0");
   require(s.contact.kt_over_kn >= 0, file, "contact.kt_over_kn", "must be >= 0");
   require(s.contact.gamma_n >= 0, file, "contact.gamma_n", "must be >= 0");

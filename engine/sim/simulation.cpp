@@ -5,6 +5,8 @@
 #include <string>
 #include <stdexcept>
 
+#include "contact/contact_power.hpp"
+#include "contact/pair_view.hpp"
 #include "integrate/velocity_verlet.hpp"
 
 namespace vibrochute {
@@ -18,8 +20,11 @@ Physics physics_from_scene(const Scene& s) {
   p.contact.gamma_t = s.contact.gamma_t;
   p.contact.mu = s.contact.friction;
   p.normal = s.contact.normal;
-  // With mu = 0 the Coulomb cap makes every tangential force zero: no history, no torque.
-  p.friction = s.contact.tangential == "history" && s.contact.friction > 0 && p.contact.kt > 0;
+  // A tangential law whose force vanishes for these constants (history with mu = 0: the Coulomb cap
+  // makes every tangential force zero) runs as none: no history, no torque.
+  p.tangential = TangentialLaws::visit(s.contact.tangential, [&p]<class Tangential>(Tangential) {
+    return Tangential::vanishes(p.contact) ? NoTangential::names.scene : Tangential::names.scene;
+  });
   p.gravity_angle = s.gravity.angle;
   p.gravity = s.gravity.magnitude;
   if (s.vibrated()) p.motion = BaseMotion{s.vibration.amplitude, s.omega()};
@@ -81,32 +86,26 @@ Simulation::Simulation(Grains grains, const Physics& physics)
   factors_ = IntegrationFactors(grains_, physics.dt);
   clock_ = StepClock(physics.dt);
 
-  // Resolve the composition once.
-  const bool hertz = physics.normal == "hertz";
-  if (!hertz && physics.normal != "hooke") throw std::invalid_argument("unknown normal law " + physics.normal);
+  // Resolve the composition once: the laws the physics names (the lists in contact_laws.hpp), the
+  // base motion and the ledger.
   if (physics.ledger && physics.floor) throw std::invalid_argument("the energy ledger does not book the floor wall");
-  const bool fric = physics.friction, moving = physics.motion.moving();
-  kernel_name_ = std::string(hertz ? "hertz" : "hooke") + (fric ? "+history" : "+frictionless") +
-                 (moving ? "+vibrated" : "+fixed") + (physics.ledger ? "+ledger" : "");
-  if (hertz) {
-    if (fric) resolve<HertzNormal, HistoryTangential>(moving);
-    else resolve<HertzNormal, NoTangential>(moving);
-  } else {
-    if (fric) resolve<HookeNormal, HistoryTangential>(moving);
-    else resolve<HookeNormal, NoTangential>(moving);
-  }
+  const bool moving = physics.motion.moving(), with_ledger = physics.ledger;
+  NormalLaws::visit(physics.normal, [&]<class Normal>(Normal) {
+    TangentialLaws::visit(physics.tangential, [&]<class Tangential>(Tangential) {
+      kernel_ = moving ? (with_ledger ? &kernel<Normal, Tangential, true, true>() : &kernel<Normal, Tangential, true, false>())
+                       : (with_ledger ? &kernel<Normal, Tangential, false, true>() : &kernel<Normal, Tangential, false, false>());
+      kernel_name_ = std::string(Normal::names.kernel) + "+" + std::string(Tangential::names.kernel) +
+                     (moving ? "+vibrated" : "+fixed") + (with_ledger ? "+ledger" : "");
+    });
+  });
 }
 
-template <class Normal, class Tangential>
-void Simulation::resolve(bool moving) {
-  if (physics_.ledger) {
-    forces_fn_ = &forces_impl<Normal, Tangential, true>;
-    step_fn_ = moving ? &step_impl<Normal, Tangential, true, true> : &step_impl<Normal, Tangential, false, true>;
-    ledger_start_fn_ = moving ? &ledger_start<Tangential, true> : &ledger_start<Tangential, false>;
-  } else {
-    forces_fn_ = &forces_impl<Normal, Tangential, false>;
-    step_fn_ = moving ? &step_impl<Normal, Tangential, true, false> : &step_impl<Normal, Tangential, false, false>;
-  }
+template <class Normal, class Tangential, bool Moving, bool Ledger>
+const Simulation::Kernel& Simulation::kernel() {
+  static constexpr Kernel k{&step_impl<Normal, Tangential, Moving, Ledger>, &forces_impl<Normal, Tangential, Ledger>,
+                            Ledger ? &ledger_start<Tangential, Moving> : nullptr,
+                            &add_elastic_energy<Normal, Tangential>};
+  return k;
 }
 
 void Simulation::set_steps(std::int64_t steps) { steps_ = steps; }
@@ -135,11 +134,12 @@ template <class Normal, class Tangential, bool Ledger>
 void Simulation::forces_impl(Simulation& s, bool update_history) {
   Grains& g = s.grains_;
   g.zero_forces();
-  const auto body = [&s, &g](int, std::size_t b, std::size_t e) {
+  // Contact forces; then, per member, once its grains' contact forces are summed: gravity (and the floor).
+  const auto gravity = [&s, &g](int, std::size_t b, std::size_t e) {
     add_body_forces(g, s.gx_, s.gz_, s.physics_.floor, s.physics_.contact, b, e);
   };
   s.stats_ = add_pair_forces<Normal, Tangential, Ledger>(g, s.neighbors_.pairs(), s.physics_.contact, s.physics_.dt,
-                                                         update_history, s.workspace_, s.team_.get(), body);
+                                                         update_history, s.workspace_, s.team_.get(), gravity);
 }
 
 template <class Tangential, bool Moving>
@@ -173,7 +173,7 @@ double Simulation::work_of_gravity() const {
 
 template <class Normal, class Tangential, bool Moving, bool Ledger>
 void Simulation::step_impl(Simulation& s) {
-  constexpr bool rotation = Tangential::has_force;
+  constexpr bool rotation = Tangential::needs_rotation;
   Grains& g = s.grains_;
   const double dt = s.physics_.dt;
   Team* team = s.team_.get();
@@ -193,13 +193,15 @@ void Simulation::step_impl(Simulation& s) {
     s.neighbors_.build(g);
     if constexpr (Ledger) s.ledger_.mass_x0 += mass_moment(g, g.x);
   }
-  // Forces, then per member, once its grains' contact forces are summed: gravity and the second half kick.
-  const auto finish = [&](int, std::size_t b, std::size_t e) {
+  // The contact forces; then, per member, as soon as its grains' contact forces are summed (no
+  // barrier between): gravity and the second half kick of those grains. So the step's second half
+  // runs inside the force call, here.
+  const auto gravity_and_second_half_kick = [&](int, std::size_t b, std::size_t e) {
     add_body_forces(g, s.gx_, s.gz_, s.physics_.floor, s.physics_.contact, b, e);
     final_integrate<rotation>(g, s.factors_, b, e);
   };
   s.stats_ = add_pair_forces<Normal, Tangential, Ledger>(g, s.neighbors_.pairs(), s.physics_.contact, dt, true,
-                                                         s.workspace_, team, finish);
+                                                         s.workspace_, team, gravity_and_second_half_kick);
   if constexpr (Ledger) {
     // Trapezoid of each power between the last force evaluation and this one (energy_ledger.hpp).
     EnergyLedger& l = s.ledger_;
@@ -221,23 +223,26 @@ MechanicalEnergy Simulation::mechanical_energy() const {
     const double inertia = 0.4 * g.mass[k] * g.radius[k] * g.radius[k];
     e.rotational += 0.5 * inertia * (g.wx[k] * g.wx[k] + g.wy[k] * g.wy[k] + g.wz[k] * g.wz[k]);
   }
-  const PairList& pl = neighbors_.pairs();
-  const ContactParams& c = physics_.contact;
-  const bool hertz = physics_.normal == "hertz";
+  kernel_->add_elastic_energy(*this, e);
+  return e;
+}
+
+// The contacts' elastic energy, each law's own (contact_laws.hpp).
+template <class Normal, class Tangential>
+void Simulation::add_elastic_energy(const Simulation& s, MechanicalEnergy& e) {
+  const Grains& g = s.grains_;
+  const PairList& pl = s.neighbors_.pairs();
+  const ContactParams& c = s.physics_.contact;
+  const PairView pairs(g, pl);
   for (std::size_t p = 0; p < pl.size(); ++p) {
-    const std::uint32_t i = pl.i[p], j = pl.j[p];
-    const double dx = g.x[i] - g.x[j] + pl.sx[p], dy = g.y[i] - g.y[j] + pl.sy[p], dz = g.z[i] - g.z[j];
-    const double rsq = dx * dx + dy * dy + dz * dz;
-    const double radsum = g.radius[i] + g.radius[j];
+    const double rsq = pairs.separation(p).rsq, radsum = pairs.radsum(p);
     if (rsq >= radsum * radsum) continue;
     const double overlap = radsum - std::sqrt(rsq);
-    // F_n = kn delta p(delta): U_n = kn delta^2 / 2 (p = 1) or 2/5 kn delta^2 p (p = sqrt(delta R_eff)).
-    const double poly = hertz ? HertzNormal::factor(overlap, g.radius[i], g.radius[j], radsum) : 1.0;
-    e.normal_elastic += (hertz ? 0.4 : 0.5) * c.kn * overlap * overlap * poly;
-    if (physics_.friction)
-      e.tangential_elastic += 0.5 * c.kt * poly * (pl.hx[p] * pl.hx[p] + pl.hy[p] * pl.hy[p] + pl.hz[p] * pl.hz[p]);
+    const double poly = Normal::factor(overlap, g.radius[pl.i[p]], g.radius[pl.j[p]], radsum);
+    e.normal_elastic += Normal::elastic_energy(c, overlap, poly);
+    if constexpr (Tangential::needs_history)
+      e.tangential_elastic += Tangential::elastic_energy(c, poly, pl.hx[p], pl.hy[p], pl.hz[p]);
   }
-  return e;
 }
 
 void Simulation::setup() {
@@ -248,12 +253,12 @@ void Simulation::setup() {
 
 void Simulation::setup_keeping_list() {
   if (physics_.motion.moving()) physics_.motion.apply(grains_, time());
-  forces_fn_(*this, false);
-  if (physics_.ledger) ledger_start_fn_(*this);
+  kernel_->forces(*this, false);
+  if (physics_.ledger) kernel_->ledger_start(*this);
 }
 
-void Simulation::step() { step_fn_(*this); }
+void Simulation::step() { kernel_->step(*this); }
 
-void Simulation::compute_forces(bool update_history) { forces_fn_(*this, update_history); }
+void Simulation::compute_forces(bool update_history) { kernel_->forces(*this, update_history); }
 
 }  // namespace vibrochute

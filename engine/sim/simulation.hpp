@@ -7,6 +7,7 @@
 #include <string>
 
 #include "contact/contact_laws.hpp"
+#include "contact/contact_selection.hpp"
 #include "contact/pair_forces.hpp"
 #include "core/box.hpp"
 #include "core/grains.hpp"
@@ -23,8 +24,8 @@ namespace vibrochute {
 struct Physics {
   Box box;
   ContactParams contact;
-  std::string normal = "hooke";         // hooke | hertz
-  bool friction = true;                 // false: frictionless, no history, no rotation
+  std::string normal = "hooke";         // a NormalLaws name (contact/contact_laws.hpp)
+  std::string tangential = "history";   // a TangentialLaws name; "none": frictionless, no history, no rotation
   double gravity_angle = 0;             // degrees
   double gravity = 1;                   // g
   BaseMotion motion;
@@ -93,6 +94,16 @@ class Simulation {
   LedgerBalance ledger_balance() const { return balance(ledger_, mechanical_energy(), work_of_gravity()); }
 
  private:
+  // The instantiation of the templated step a scene resolved to: its law pair (contact_laws.hpp),
+  // base motion and ledger, chosen once at construction.
+  struct Kernel {
+    void (*step)(Simulation&);
+    void (*forces)(Simulation&, bool update_history);
+    void (*ledger_start)(Simulation&);  // null without the ledger
+    void (*add_elastic_energy)(const Simulation&, MechanicalEnergy&);
+  };
+  template <class Normal, class Tangential, bool Moving, bool Ledger>
+  static const Kernel& kernel();
   template <class Normal, class Tangential, bool Moving, bool Ledger>
   static void step_impl(Simulation& s);
   template <class Normal, class Tangential, bool Ledger>
@@ -102,7 +113,7 @@ class Simulation {
   template <class Tangential, bool Moving>
   static void ledger_start(Simulation& s);
   template <class Normal, class Tangential>
-  void resolve(bool moving);
+  static void add_elastic_energy(const Simulation& s, MechanicalEnergy& e);
 
   Grains grains_;
   Physics physics_;
@@ -115,9 +126,7 @@ class Simulation {
   std::int64_t steps_ = 0;
   StepClock clock_;
   double gx_ = 0, gz_ = 0;
-  void (*step_fn_)(Simulation&) = nullptr;
-  void (*forces_fn_)(Simulation&, bool) = nullptr;
-  void (*ledger_start_fn_)(Simulation&) = nullptr;
+  const Kernel* kernel_ = nullptr;
   std::string kernel_name_;
 };
 

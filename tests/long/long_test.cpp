@@ -22,7 +22,7 @@ TEST(Long, EnergyConservedOverAMillionSteps) {
   // W_gravity - (E(t) - E(0)) is its error (W_gravity = -M g (z_cm(t) - z_cm(0))).
   const Scene s = paper_scene({"gravity.angle=0", "contact.gamma_n=0", "contact.friction=0"});
   Physics physics = physics_from_scene(s);
-  ASSERT_FALSE(physics.friction);
+  ASSERT_EQ(physics.tangential, "none");
   physics.ledger = true;
   // The paper's base (poured with damping: an elastic bed would never come to rest).
   Simulation sim(make_initial_grains(s, paper_base(paper_scene())), physics);

@@ -53,7 +53,7 @@ double energy_error(double dt, std::int64_t steps, std::size_t* contacts_seen = 
   Physics phys = paper_physics(10.0);
   phys.contact.gamma_n = 0;
   phys.contact.mu = 0;
-  phys.friction = false;
+  phys.tangential = "none";
   phys.dt = dt;
   Simulation sim(gas(300, 10.0, 42, 0.2), phys);
   sim.setup();

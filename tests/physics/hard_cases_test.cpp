@@ -188,7 +188,7 @@ double chain_speed_growth(const Scene& s, double dt, std::int64_t steps) {
   Physics p;
   p.box = Box{n * spacing, 4.0};
   p.contact = ContactParams{s.contact.kn, 0.0, 0.0, 0.0, 0.0};
-  p.friction = false;
+  p.tangential = "none";
   p.gravity = 0;
   p.dt = dt;
   Grains g;

@@ -85,7 +85,7 @@ TEST(Ledger, HertzAndFrictionlessCollisionsClose) {
   Physics hertz = with_ledger(paper_physics());
   hertz.normal = "hertz";
   Physics frictionless = with_ledger(paper_physics());
-  frictionless.friction = false;
+  frictionless.tangential = "none";
   for (const Physics& p : {hertz, frictionless}) {
     Simulation sim = collision(3.0, 0.4, p);
     const double e0 = sim.mechanical_energy().total();

@@ -6,6 +6,7 @@
 
 #include <cstring>
 
+#include "contact/contact_power.hpp"
 #include "contact/pair_forces.hpp"
 #include "core/rng.hpp"
 #include "core/team.hpp"
@@ -48,7 +49,7 @@ void expect_identical_over_steps(std::uint64_t seed, const ContactParams& c, std
   nl.build(g);
   PairList ref = nl.pairs(), ref_ledger = nl.pairs(), prod_ledger = nl.pairs();
   ContactWorkspace ws, ws_ledger, record;
-  ws.near_skin = ws_ledger.near_skin = 0.1;  // grains move ~0.017 a call: a wider near list than the default's
+  ws.near.skin = ws_ledger.near.skin = 0.1;  // grains move ~0.017 a call: a wider near list than the default's
   Rng rng(seed + 100);
   for (int step = 0; step < 60; ++step) {
     Grains a = g, b = g, al = g, bl = g;
@@ -89,8 +90,8 @@ void expect_identical_over_steps(std::uint64_t seed, const ContactParams& c, std
     }
   }
   // Grains move ~0.017 a step: the near list (skin 0.1) was remade every few calls, and used between.
-  EXPECT_GT(ws.near_builds, 5u);
-  EXPECT_LT(ws.near_builds, 45u);
+  EXPECT_GT(ws.near.builds, 5u);
+  EXPECT_LT(ws.near.builds, 45u);
 }
 
 }  // namespace

@@ -1,0 +1,74 @@
+#pragma once
+// Which candidate pairs touch: the selection the production force loop starts with, the near list
+// that keeps it short, and the contacts of the previous call (whose springs are zeroed when they
+// part). Implemented in select_contacts.cpp; nothing here depends on a law.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "contact/contact_batch.hpp"
+#include "core/grains.hpp"
+#include "core/team.hpp"
+#include "neighbor/pair_list.hpp"
+
+namespace vibrochute {
+
+// The near list: the candidates closer than r_i + r_j + skin when it was made, ascending. While no
+// grain has moved skin / 2 since, every pair in contact is in it, so the selection tests these
+// instead of every candidate (a second-level Verlet list inside the first: the neighbour list's
+// skin keeps builds rare, this one keeps the per-step test short). Remade when the pair list changes
+// (generation) or a grain has moved too far; the result is the same bits.
+struct NearList {
+  double skin = 0.02;                  // d; 0 turns the near list off
+  std::vector<std::uint32_t> pairs;
+  std::vector<double> x0, y0, z0;      // the positions it was made at
+  std::vector<std::uint8_t> touch;     // per near pair: 1 when in contact
+  std::uint64_t generation = 0;        // the pair list's it was made from
+  std::size_t builds = 0;
+};
+
+// The pairs in contact at the previous call, [0, count) of pairs, against the list of `generation`.
+struct PreviousContacts {
+  std::vector<std::uint32_t> pairs;
+  std::size_t count = 0;
+  std::uint64_t generation = 0;
+};
+
+// Scratch of the force loop, owned by the simulation so the step loop never allocates.
+struct ContactWorkspace {
+  std::vector<std::uint8_t> touch;      // per candidate pair: flags of the selection pass (detail::kTouchFlag)
+  std::vector<std::uint32_t> touching;  // the pairs in contact, ascending
+  // Each member of a team selects the contacts of its share of the tested pairs into `selected` at
+  // its share's start (and, on a full pass, the near pairs into near_selected); member_* are their counts.
+  std::vector<std::uint32_t> selected, near_selected;
+  std::vector<std::size_t> member_contacts, member_near;
+  std::vector<double> member_max_overlap;
+  NearList near;
+  PreviousContacts was;
+  std::size_t count = 0;  // contacts in touching[0, count) and batch, last call
+  ContactBatch batch;
+};
+
+namespace detail {
+
+// The selection of the pairs in contact, in three parts so a team can share the middle one:
+//  - prepare_selection (one thread): tests either every candidate (a new pair list, or the near
+//    list stale) or only the near list; returns which (true: every candidate, flagged in ws.touch
+//    & kTouchFlag), and sizes every buffer so the members allocate nothing;
+//  - select_share (member t of `members`): its share of the tested pairs; returns where its
+//    contacts lie, ascending, in ws.selected;
+//  - finish_selection (one thread): on a full pass, joins the members' near pairs into the near list.
+// select_contacts is the three for one thread, the contacts in ws.touching.
+inline constexpr std::uint8_t kTouchFlag = 2;
+bool prepare_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws, int members);
+Range select_share(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int t, int members);
+void finish_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int members);
+std::size_t select_contacts(const Grains& g, const PairList& pl, ContactWorkspace& ws);
+
+// Zeroes the springs of the pairs that stopped touching, member t's share: the previous call's
+// contacts (ws.was) that are not in this call's (touching[0, m); both lists ascend). Disjoint from
+// the pairs whose springs the law advances.
+void reset_springs_share(PairList& pl, const ContactWorkspace& ws, std::size_t m, int t, int members);
+
+}  // namespace detail
+}  // namespace vibrochute
