@@ -6,6 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "app/make_simulation.hpp"
 #include "build/bumpy_base.hpp"
 #include "build/initial_packing.hpp"
 #include "io/base_file.hpp"
@@ -15,8 +16,7 @@
 namespace vibrochute {
 
 Simulation flow_state(const Scene& scene, double time) {
-  const BumpyBase base = scene.base.file.empty() ? build_bumpy_base(scene) : read_base_file(scene.base.file);
-  Simulation sim(make_initial_grains(scene, base), physics_from_scene(scene));
+  Simulation sim = make_simulation(scene, scene_base(scene));
   sim.setup();
   sim.run(std::llround(time / scene.run.dt));
   return sim;
@@ -56,7 +56,7 @@ Simulation state_from_run_file(const Scene& scene, const std::string& run_file) 
   auto step = static_cast<std::int64_t>(std::llround(f.read_double_attr("/final", "step")));
   if (f.has_attr("/steady", "switch_step") && f.read_int_attr("/steady", "switch_step") >= 0)
     step = std::llround(f.read_double_attr("/final", "time") / scene.run.dt);
-  Simulation sim(std::move(g), physics_from_scene(scene));
+  Simulation sim = make_simulation(scene, std::move(g));
   sim.set_steps(step);
   sim.setup();
   return sim;

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "app/flow_sampler.hpp"
+#include "app/make_simulation.hpp"
 #include "app/progress.hpp"
 #include "build/bumpy_base.hpp"
 #include "build/initial_packing.hpp"
@@ -27,14 +28,6 @@
 
 namespace vibrochute {
 namespace {
-
-BumpyBase obtain_base(const Scene& scene) {
-  if (!scene.base.file.empty()) return read_base_file(scene.base.file);
-  ProgressLine line("base pour", scene.base.max_pour_time, scene.run.progress);
-  auto base = build_bumpy_base(scene, [&](double t, double) { line.update(t, 0); });
-  line.finish("done: " + std::to_string(base.size()) + " base grains");
-  return base;
-}
 
 struct Snapshots {
   std::vector<double> t, position, velocity;
@@ -165,23 +158,16 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   if (scene.run.dt > advice.accuracy_limit)
     std::fprintf(stderr, "warning: run.dt = %g is above t_c/50 = %g: collisions are resolved by fewer than 50 steps\n",
                  scene.run.dt, advice.accuracy_limit);
-  const BumpyBase base = obtain_base(scene);
+  const BumpyBase base = scene_base(scene, /*progress=*/true);
   // A warm start (io/warm_start.hpp) takes the flowing grains from a finished run instead.
   std::optional<WarmStart> warm;
   if (!scene.run.from.empty()) warm = load_warm_start(scene, base);
-  Grains grains;
-  if (warm) {
-    grains = std::move(warm->grains);  // start_warm needs the rest of it
-  } else {
-    ProgressLine line("dense settle", scene.grains.dense_settle_time, scene.run.progress);
-    grains = make_initial_grains(scene, base, [&](double t) { line.update(t, 0); });
-  }
-  Physics physics = physics_from_scene(scene);
-  physics.ledger = options.ledger;  // the energy ledger (sim/energy_ledger.hpp): columns of /timeseries
-  // The coarse-dt approach: the transient at approach.dt, run.dt from the sampler's verdict on.
-  physics.dt = scene.start_dt();
-  Simulation sim(std::move(grains), physics);
-  sim.set_threads(options.threads);
+  // The energy ledger: columns of /timeseries. The coarse-dt approach: the transient at approach.dt,
+  // run.dt from the sampler's verdict on.
+  const SimulationOptions how{.ledger = options.ledger, .dt = scene.start_dt(), .threads = options.threads,
+                              .progress = true};
+  Simulation sim = warm ? make_simulation(scene, std::move(warm->grains), how)  // start_warm needs the rest of it
+                        : make_simulation(scene, base, how);
 
   // Counted in the current time step's segment (core/step_clock.hpp); one segment without an approach.
   std::int64_t total = 0, ts_every = 0, snap_every = 0;

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "app/make_simulation.hpp"
 #include "build/bumpy_base.hpp"
 #include "build/initial_packing.hpp"
 #include "campaign/plan.hpp"
@@ -23,13 +24,11 @@ std::unique_ptr<Simulation> flowing_state(const std::string& source_dir, const s
     std::filesystem::rename(base_cache + ".partial", base_cache);
   }
   const BumpyBase base = read_base_file(base_cache);
-  Physics physics = physics_from_scene(scene);
-  auto sim = std::make_unique<Simulation>(make_initial_grains(scene, base), physics);
+  auto sim = std::make_unique<Simulation>(make_simulation(scene, base));
   const std::string cache = "build/bench/flow-" + hash_hex(to_toml(scene) + std::to_string(settle)) + ".h5";
   auto with_ledger = [&] {
     if (!ledger) return std::move(sim);
-    physics.ledger = true;
-    auto led = std::make_unique<Simulation>(make_initial_grains(scene, base), physics);
+    auto led = std::make_unique<Simulation>(make_simulation(scene, base, {.ledger = true}));
     read_simulation_state(H5File::open(cache), "/state", *led, /*ledger=*/false);  // the sums start at zero
     return led;
   };

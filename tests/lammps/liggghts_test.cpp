@@ -18,6 +18,7 @@
 #include <numbers>
 #include <numeric>
 
+#include "app/make_simulation.hpp"
 #include "app/export_lammps.hpp"
 #include "cases.hpp"
 #include "io/lammps_export.hpp"
@@ -139,7 +140,7 @@ Simulation few_grains(const Scene& scene, const std::vector<std::array<double, 4
   for (const auto& [x, y, z, r] : flowing) g.add(x, y, z, r, mass(r), id++);
   g.n_flowing = g.size();
   for (const auto& [x, y, z, r] : base) g.add(x, y, z, r, mass(r), id++);
-  return Simulation(std::move(g), physics_from_scene(scene));
+  return make_simulation(scene, std::move(g));
 }
 
 // (3a) Lever arm. Grain A (r = 0.5) touches grain B (r = 0.3) along x with overlap ~0.01 d; B spins

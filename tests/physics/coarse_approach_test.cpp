@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "app/make_simulation.hpp"
 #include "build/bumpy_base.hpp"
 #include "build/initial_packing.hpp"
 #include "io/checkpoint.hpp"
@@ -99,11 +100,7 @@ TEST(CoarseApproach, CheckpointAfterTheSwitchResumesBitForBit) {
 // phase is continuous (no jolt), and a second switch is refused.
 TEST(CoarseApproach, LedgerAndBasePhaseAreContinuousAcrossTheSwitch) {
   const Scene s = small_vibrated();
-  Physics physics = physics_from_scene(s);
-  physics.ledger = true;
-  physics.dt = 2e-4;
-  const BumpyBase base = build_bumpy_base(s);
-  Simulation sim(make_initial_grains(s, base), physics);
+  Simulation sim = make_simulation(s, build_bumpy_base(s), {.ledger = true, .dt = 2e-4});
   sim.setup();
   sim.run(12345);
   const double t = sim.time();

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "app/make_simulation.hpp"
 #include "app/run.hpp"
 #include "build/initial_packing.hpp"
 #include "io/checkpoint.hpp"
@@ -128,7 +129,7 @@ TEST_F(Frames, ResumedRecorderWritesTheSameFrames) {
   const Scene scene = probe;
   const std::int64_t total = std::llround(scene.run.duration / scene.run.dt);
   auto fresh = [&] {
-    auto sim = std::make_unique<Simulation>(make_initial_grains(scene, base), physics_from_scene(scene));
+    auto sim = std::make_unique<Simulation>(make_simulation(scene, base));
     return sim;
   };
   const std::size_t one_frame = 8 * (3 * 3 * 250 + 2 * 3 * base.size());

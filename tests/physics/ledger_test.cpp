@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "app/make_simulation.hpp"
 #include "paper_runs.hpp"
 #include "scene/time_step.hpp"
 #include "two_grain.hpp"
@@ -172,9 +173,7 @@ TEST(Ledger, UnbookedEnergyShowsAsAResidual) {
       << "friction dropped from the books";
 
   Scene s = paper_scene({"gravity.angle=26"});
-  Physics physics = physics_from_scene(s);
-  physics.ledger = true;
-  Simulation sim(make_initial_grains(s, paper_base(s)), physics);
+  Simulation sim = make_simulation(s, paper_base(s), {.ledger = true});
   sim.setup();
   for (int k = 0; k < 100000; ++k) {
     sim.step();

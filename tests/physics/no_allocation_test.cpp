@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "app/make_simulation.hpp"
 #include "build/bumpy_base.hpp"
 #include "build/initial_packing.hpp"
 #include "scene/scene.hpp"
@@ -34,11 +35,8 @@ std::size_t allocations_in_steps(int threads, bool vibrated) {
   std::vector<std::string> sets = {"grains.count=300", "base.bed_count=250", "gravity.angle=24"};
   if (vibrated) sets.insert(sets.end(), {"vibration.amplitude=0.2", "vibration.frequency=2"});
   const Scene s = load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml", sets);
-  Physics physics = physics_from_scene(s);
-  physics.ledger = true;  // as runs step it
-  const BumpyBase base = build_bumpy_base(s);
-  Simulation sim(make_initial_grains(s, base), physics);
-  sim.set_threads(threads);
+  // The ledger on, as runs step it.
+  Simulation sim = make_simulation(s, build_bumpy_base(s), {.ledger = true, .threads = threads});
   sim.setup();
   // Landed and flowing (t = 20): the lists have grown to their working size (buffers keep 25 %
   // headroom over their largest size, engine/contact/pair_forces.hpp grow_to). Before t ~ 10 the

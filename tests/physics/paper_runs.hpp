@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "app/make_simulation.hpp"
 #include "build/bumpy_base.hpp"
 #include "build/initial_packing.hpp"
 #include "campaign/plan.hpp"
@@ -60,10 +61,7 @@ struct PaperRunOptions {
 // (run.timeseries_interval) of the run file; the overlap is read at every step.
 inline PaperRun run_paper_scene(const Scene& scene, double dt, double duration, const PaperRunOptions& options = {}) {
   const BumpyBase base = paper_base(scene);
-  Physics physics = physics_from_scene(scene);
-  physics.dt = dt;
-  physics.ledger = options.ledger;
-  Simulation sim(make_initial_grains(scene, base), physics);
+  Simulation sim = make_simulation(scene, base, {.ledger = options.ledger, .dt = dt});
   sim.setup();
   Guards guards(options.limits ? *options.limits : guard_limits(scene));  // the energy and kinetic ones too
   PaperRun r;

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "app/make_simulation.hpp"
 #include "app/run.hpp"
 #include "build/bumpy_base.hpp"
 #include "build/initial_packing.hpp"
@@ -92,7 +93,7 @@ TEST(BumpyBase, SameSeedSameBaseOtherSeedOther) {
 
 TEST(BaseKinematics, BaseGrainsFollowTheSineExactlyAtEveryStep) {
   const Scene s = paper({"grains.count=200", "vibration.amplitude=0.3", "vibration.frequency=3"});
-  Simulation sim(make_initial_grains(s, paper_base()), physics_from_scene(s));
+  Simulation sim = make_simulation(s, paper_base());
   sim.setup();
   const double A = 0.3, w = 2 * M_PI * 3;
   const std::vector<double> x0(sim.grains().x.begin() + 200, sim.grains().x.end());
@@ -116,7 +117,7 @@ TEST(BaseKinematics, BaseGrainsFollowTheSineExactlyAtEveryStep) {
 // one 0.5 d thicker empties the 1.75 d bin.
 TEST(FlowOnBase, LowestFlowingGrainsSitInTheBinCentredAt1p75) {
   const Scene s = paper();
-  Simulation sim(make_initial_grains(s, paper_base()), physics_from_scene(s));
+  Simulation sim = make_simulation(s, paper_base());
   sim.setup();
   sim.run(static_cast<std::int64_t>(10.0 / s.run.dt));  // the column has fallen onto the base
   const int snapshots = 20;

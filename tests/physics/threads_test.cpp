@@ -7,6 +7,7 @@
 #include <cstring>
 #include <optional>
 
+#include "app/make_simulation.hpp"
 #include "build/bumpy_base.hpp"
 #include "build/initial_packing.hpp"
 #include "scene/scene.hpp"
@@ -82,7 +83,7 @@ TEST(Threads, VibratedBaseIsBitIdenticalOnTwoAndThreeThreads) {
 TEST(Threads, ACopyRunsOnAsManyThreads) {
   const Scene s = load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml", {"grains.count=50", "base.bed_count=250"});
   const BumpyBase base = build_bumpy_base(s);
-  Simulation a(make_initial_grains(s, base), physics_from_scene(s));
+  Simulation a = make_simulation(s, base);
   a.set_threads(2);
   const Simulation b = a;
   EXPECT_EQ(b.threads(), 2);
