@@ -255,8 +255,8 @@ std::vector<SummaryColumn> summary_columns() {
       {"theta", "deg", "inclination", [](const ReducedRun& r) { return num(r.scene.gravity.angle); }},
       {"A", "d", "vibration amplitude", [](const ReducedRun& r) { return num(r.scene.vibrated() ? r.scene.vibration.amplitude : 0.0); }},
       {"f", "f_g", "vibration frequency", [](const ReducedRun& r) { return num(r.scene.vibrated() ? r.scene.vibration.frequency : 0.0); }},
-      {"S", "1", "A^2 omega^2 / (g d)", [](const ReducedRun& r) { return num(vibration_energy_ratio(r.scene)); }},
-      {"Gamma", "1", "A omega^2 / g", [](const ReducedRun& r) { return num(vibration_acceleration_ratio(r.scene)); }},
+      {"S", "1", "A^2 omega^2 / (g d)", [](const ReducedRun& r) { return num(r.scene.S()); }},
+      {"Gamma", "1", "A omega^2 / g", [](const ReducedRun& r) { return num(r.scene.Gamma()); }},
       {"Q", "rho d^3 sqrt(g/d)", "depth-integrated mass flow rate sum_i V_i c_xi", [](const ReducedRun& r) { return num(r.flow.Q); }},
       {"Q_se", "rho d^3 sqrt(g/d)", "its standard error", [](const ReducedRun& r) { return num(r.flow.Q_se); }},
       {"Q_n", "1", "Q / Q of the fixed base at the same theta", [](const ReducedRun& r) { return num(r.Q_n); }},
@@ -404,17 +404,6 @@ std::string partner_key(const Scene& s) {
 }
 
 }  // namespace
-
-double vibration_energy_ratio(const Scene& s) {
-  if (!s.vibrated()) return 0.0;
-  const double aw = s.vibration.amplitude * s.omega();
-  return aw * aw / (s.gravity.magnitude * s.grains.diameter);
-}
-
-double vibration_acceleration_ratio(const Scene& s) {
-  if (!s.vibrated()) return 0.0;
-  return s.vibration.amplitude * s.omega() * s.omega() / s.gravity.magnitude;
-}
 
 ReducedRun reduce_run(const std::string& path, const ReduceOptions& o) {
   ReducedRun r;

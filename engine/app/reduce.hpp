@@ -54,8 +54,5 @@ void pair_with_fixed_base(std::vector<ReducedRun>& runs);
 // The whole subcommand: reduce, pair, write /reduced and the tables. Returns the runs.
 std::vector<ReducedRun> reduce_runs(const std::vector<std::string>& paths, const ReduceOptions& options);
 
-// S = A^2 omega^2 / (g d) and Gamma = A omega^2 / g of a scene (0 for a fixed base).
-double vibration_energy_ratio(const Scene& s);
-double vibration_acceleration_ratio(const Scene& s);
 
 }  // namespace vibrochute

@@ -185,7 +185,7 @@ void write_figure_data(const Plan& plan, const std::string& dir) {
       const std::string from = ro.to + "/" + r.label + "." + ext + ".dat";
       if (fs::exists(from)) fs::copy_file(from, dir + "/" + stem + "." + ext + ".dat", fs::copy_options::overwrite_existing);
     }
-    const double S = vibration_energy_ratio(c.scene), Gamma = vibration_acceleration_ratio(c.scene);
+    const double S = c.scene.S(), Gamma = c.scene.Gamma();
     const auto& q = r.flow;
     cases << c.spec.series << " " << k << " " << c.scene.gravity.angle << " " << c.scene.vibration.amplitude << " "
           << c.scene.vibration.frequency << " " << Num{S} << " " << Num{Gamma} << " " << Num{q.Q} << " " << Num{q.Q_se}

@@ -62,11 +62,8 @@ void write_if_changed(const std::string& path, const std::string& text) {
   fs::rename(tmp, path);
 }
 
-// The order of a chain: S = (A omega)^2 / (g d), then Gamma = A omega^2 / g (two pairs may share S).
-std::tuple<double, double> chain_order(const Scene& s) {
-  const double w = s.omega(), a = s.vibration.amplitude;
-  return {a * a * w * w / (s.gravity.magnitude * s.grains.diameter), a * w * w / s.gravity.magnitude};
-}
+// The order of a chain: S, then Gamma (two pairs may share S).
+std::tuple<double, double> chain_order(const Scene& s) { return {s.S(), s.Gamma()}; }
 
 // What the cases of one chain share: every key of their identity but the vibration's.
 std::string group_key(Scene s) {

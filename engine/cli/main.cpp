@@ -43,7 +43,7 @@ void print_check(const Scene& s) {
   if (s.vibrated()) {
     const double w = s.omega(), A = s.vibration.amplitude;
     std::printf("  vibration: A = %g d, f = %g f_g, base speed A omega = %.4g sqrt(gd), S = %.4g, Gamma = %.4g\n", A,
-                s.vibration.frequency, A * w, A * A * w * w / g, A * w * w / g);
+                s.vibration.frequency, A * w, s.S(), s.Gamma());
   }
   // Largest impact: a grain launched by the base at A omega falls back at A omega (plus a fall of
   // one flowing layer, ~10 d) onto the base rising at A omega. Its overlap against a frozen base

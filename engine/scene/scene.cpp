@@ -22,6 +22,14 @@ SceneError::SceneError(const std::string& f, const std::string& k, const std::st
 
 double Scene::omega() const { return 2.0 * std::numbers::pi * vibration.frequency; }
 
+double Scene::S() const {
+  if (!vibrated()) return 0.0;
+  const double aw = vibration.amplitude * omega();
+  return aw * aw / (gravity.magnitude * grains.diameter);
+}
+
+double Scene::Gamma() const { return vibrated() ? vibration.amplitude * omega() * omega() / gravity.magnitude : 0.0; }
+
 namespace {
 
 using Slot = std::variant<double*, std::int64_t*, std::string*>;

@@ -112,6 +112,10 @@ struct Scene {
 
   bool vibrated() const { return vibration.amplitude > 0.0 && vibration.frequency > 0.0; }
   double omega() const;  // 2 pi f
+  // The paper's two measures of the vibration (0 on a fixed base): S = (A omega)^2 / (g d), the base's
+  // kinetic energy scale against a grain's potential one, and Gamma = A omega^2 / g, its peak acceleration.
+  double S() const;
+  double Gamma() const;
   // The time step of the run's first step: approach.dt when the coarse-dt approach is on.
   double start_dt() const { return approach.on() ? approach.dt : run.dt; }
 };

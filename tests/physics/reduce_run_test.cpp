@@ -134,8 +134,8 @@ TEST(ReduceRun, VibratedSnapshotsSitAtEqualPhasesAndPairWithTheFixedBase) {
   const ReducedRun& v = runs[1];
   EXPECT_EQ(v.fixed_label, "partner");
   EXPECT_NEAR(v.Q_n, v.flow.Q / runs[0].flow.Q, 1e-12 * v.Q_n);
-  EXPECT_NEAR(vibration_energy_ratio(v.scene), A * A * std::pow(2 * std::numbers::pi * freq, 2), 1e-12);
-  EXPECT_NEAR(vibration_acceleration_ratio(v.scene), A * std::pow(2 * std::numbers::pi * freq, 2), 1e-12);
+  EXPECT_NEAR(v.scene.S(), A * A * std::pow(2 * std::numbers::pi * freq, 2), 1e-12);
+  EXPECT_NEAR(v.scene.Gamma(), A * std::pow(2 * std::numbers::pi * freq, 2), 1e-12);
   ASSERT_EQ(v.phases.phases, 40u);
   for (const auto& p : v.phases.profile) EXPECT_EQ(p.snapshots, 10u);
   // The phase table: 40 blocks (gnuplot indices), one row per bin from 1.75 d in each.
