@@ -43,7 +43,7 @@ help:
 	@echo "make claims     the paper's claims against our numbers at FIDELITY: figures/out/claims.md (runs what is missing)"
 	@echo "make approach-validation FIDELITY=paper   coarse dt and warm starts against cold runs: figures/out/approach-validation.md"
 	@echo "make results    every figure and claims.md redrawn from the published results/paper/ (seconds, no simulation)"
-	@echo "make publish    copy FIDELITY's figures, tables and claims into results/FIDELITY/ (PROVENANCE.toml)"
+	@echo "make publish    copy FIDELITY's figures and tables into results/FIDELITY/ (PUBLISH=\"fig-4 fig-5\": those only), claims.md, PROVENANCE.toml"
 	@echo "make fig-cost   what accuracy costs in time: error against wall time per knob (campaigns/accuracy-cost.toml)"
 	@echo "make movie      CASE=vibrated|ballistic|fixed (campaigns/movie.toml): figures/out/movie-CASE.mp4 and its phase snapshots"
 	@echo "make bench      speed against LAMMPS (ratio, breakdown, roofline, memory), then the cost of each effect"
@@ -128,13 +128,15 @@ approach-validation: build
 	@/usr/bin/python3 figures/continuation_validation.py figures/data/$(FIDELITY) runs/$(FIDELITY) \
 	  --out figures/out/approach-validation.md
 
-# Published results (README, Results): `make publish FIDELITY=paper` copies every figure's tables, PNG
-# and PDF and claims.md into results/<tier>/ with PROVENANCE.toml (refused unless every figure and the
-# claims are there and every run is of the engine's physics version); `make results` redraws every
-# figure and claims.md from results/paper/ into figures/out/ in seconds, simulating nothing.
+# Published results (README, Results): `make publish FIDELITY=paper` copies each figure's tables, PNG
+# and PDF into results/<tier>/ (PUBLISH: every figure and flow-range, or those named, e.g.
+# PUBLISH="fig-4 fig-5": figures already published stay), evaluates claims.md from what is there and writes
+# PROVENANCE.toml (refused unless each named figure is complete and of the engine's physics version);
+# `make results` redraws every published figure and claims.md into figures/out/ in seconds, simulating nothing.
 RESULTS ?= results/paper
+PUBLISH ?= $(FIGS) flow-range
 publish: build
-	@/usr/bin/python3 figures/publish.py $(BIN) $(FIDELITY) $(FIGS) flow-range
+	@/usr/bin/python3 figures/publish.py $(BIN) $(FIDELITY) $(PUBLISH)
 
 results:
 	@figures/draw_results.sh $(RESULTS) figures/out

@@ -60,10 +60,13 @@ class Claims:
         self.data = Path(data)
         self.rows = []
         self.tiers = set()
+        self.absent = []  # figures whose tables are not in the folder: their claims are not evaluated
 
     def cases(self, fig):
         p = self.data / fig / 'cases.dat'
         if not p.exists():
+            if fig not in self.absent:
+                self.absent.append(fig)
             return None
         self.tiers.add(tier_of(p))
         return read_table(p)
@@ -462,6 +465,9 @@ def main():
     c = Claims(args.data)
     for f in (max_qn, frequency_gain, amplitude_gain, equal_q_pair, collapse, flow_range, packing, profiles, bagnold):
         f(c)
+    for fig in c.absent:
+        c.add('—', f'every claim read from {fig}', 'n/a', '', 'not measurable',
+              f'{fig} is not in {args.data} (not run or not published at this tier)')
     tiers = ', '.join(sorted(c.tiers)) or 'none'
     counts = {v: sum(1 for r in c.rows if r[4] == v) for v in ('holds', 'does not hold', 'not measurable')}
     lines = [f'# The paper\'s claims against our numbers', '',

@@ -1,13 +1,17 @@
 #!/usr/bin/python3
-"""Publish a tier's reduced results into the repository (`make publish FIDELITY=paper`).
+"""Publish a tier's reduced results into the repository (`make publish FIDELITY=paper [FIGS=...]`).
 
 Usage: figures/publish.py VIBROCHUTE TIER FIGURE... [--to results/paper]
-Copies each figure's tables (figures/data/<tier>/<figure>/: cases.dat, figure.gp, and the tables its
-figures/<figure>.gp and claims.py read: profiles, Bagnold fits, time series, verdicts; small text) and its PNG and PDF (figures/out/<tier>/), and
-figures/out/claims.md, into the results folder, and writes PROVENANCE.toml there: git hash, engine and
-physics versions, tier, date, machine, the runs' CPU time and the campaign's logged wall times. It
-refuses (exit 2, naming the file) a figure whose tables are missing or whose runs were made with
-another physics version than the engine's: results are published only whole and current.
+Copies each named figure's tables (figures/data/<tier>/<figure>/: cases.dat, figure.gp, and the tables
+its figures/<figure>.gp and claims.py read: profiles, Bagnold fits, time series, verdicts; small text)
+and its PNG and PDF (figures/out/<tier>/) into the results folder, replacing that figure's earlier
+publication and keeping the other figures already there: a campaign too long for one sitting is
+published figure by figure. Then claims.md is evaluated afresh from everything published (claims of
+figures not yet there say so), and PROVENANCE.toml records, per figure, the git hash, engine and physics
+versions, date, machine, the runs' CPU time and the campaign's logged wall times.
+Refused (exit 2, naming the file): a figure whose tables or plots are missing, a run of another physics
+version than the engine's, a results folder published with another physics version (remove it and
+publish every figure anew) or of another tier.
 """
 import argparse
 import datetime
@@ -17,6 +21,7 @@ import re
 import shutil
 import subprocess
 import sys
+import tomllib
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -46,6 +51,30 @@ def cpu_model():
     return platform.processor() or "unknown"
 
 
+def q(s):
+    return '"' + str(s).replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+def check_figure(data, out, fig, tier, physics):
+    """The figure's rows: (count, CPU seconds, rows sampled without a steady verdict). Exits on a fault."""
+    table = data / fig / "cases.dat"
+    if not table.exists():
+        fail(f"{table}: missing (run `make {fig} FIDELITY={tier}` first)")
+    for ext in ("png", "pdf"):
+        if not (out / f"{fig}.{ext}").exists():
+            fail(f"{out / f'{fig}.{ext}'}: missing (run `make {fig} FIDELITY={tier}`)")
+    cpu, rows, unsteady = 0.0, 0, 0
+    for row in read_table(table):
+        if int(row.get("physics", 0)) != physics:
+            fail(f"{table}: case {row['case_id']} was run with physics version {int(row.get('physics', 0))}, "
+                 f"the engine's is {physics}: rerun it (make {fig} FIDELITY={tier})")
+        c = row.get("cpu_seconds", 0.0)
+        cpu += c if isinstance(c, float) and c == c else 0.0
+        rows += 1
+        unsteady += int(row.get("steady", 0)) == 0 and row["series"] != "fixed" and row["verdict"] != "steady"
+    return rows, cpu, unsteady
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("vibrochute")
@@ -56,30 +85,32 @@ def main():
     to = Path(a.to or f"results/{a.tier}")
     version, git_hash, physics = engine_versions(a.vibrochute)
     data, out = Path("figures/data") / a.tier, Path("figures/out") / a.tier
-    claims = Path("figures/out/claims.md")
-    cpu, cases, unsteady = 0.0, 0, 0
-    for fig in a.figures:
-        table = data / fig / "cases.dat"
-        if not table.exists():
-            fail(f"{table}: missing (run `make figures FIDELITY={a.tier}` first)")
-        for ext in ("png", "pdf"):
-            if not (out / f"{fig}.{ext}").exists():
-                fail(f"{out / f'{fig}.{ext}'}: missing (run `make {fig} FIDELITY={a.tier}`)")
-        for row in read_table(table):
-            if int(row.get("physics", 0)) != physics:
-                fail(f"{table}: case {row['case_id']} was run with physics version {int(row.get('physics', 0))}, "
-                     f"the engine's is {physics}: rerun it (make figures FIDELITY={a.tier})")
-            cpu += float(row.get("cpu_seconds", 0.0)) if row.get("cpu_seconds") == row.get("cpu_seconds") else 0.0
-            cases += 1
-            unsteady += int(row.get("steady", 0)) == 0 and row["series"] != "fixed" and row["verdict"] != "steady"
-    if not claims.exists() or f"(tier: {a.tier})" not in claims.read_text()[:2000]:
-        fail(f"{claims}: missing or not of tier {a.tier} (run `make claims FIDELITY={a.tier}`)")
-    if to.exists():
-        shutil.rmtree(to)
-    (to / "figures").mkdir(parents=True)
+    prov_file = to / "PROVENANCE.toml"
+    published = {}
+    if prov_file.exists():
+        try:
+            old = tomllib.loads(prov_file.read_text())
+        except tomllib.TOMLDecodeError as e:
+            fail(f"{prov_file}: not readable TOML ({e}): remove {to} and publish every figure anew")
+        if old.get("physics_version") != physics:
+            fail(f"{prov_file}: published with physics version {old.get('physics_version')}, the engine's is {physics}: "
+                 f"remove {to} and publish every figure anew from runs of this version")
+        if old.get("tier") != a.tier:
+            fail(f"{prov_file}: key 'tier': holds tier {old.get('tier')}, not {a.tier}")
+        published = old.get("figure", {})
+    counts = {fig: check_figure(data, out, fig, a.tier, physics) for fig in a.figures}  # all checked before any copy
+
+    log = Path("runs") / a.tier / "campaign-times.log"
+    walls = log.read_text().strip().splitlines() if log.exists() else []
+    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], capture_output=True,
+                           text=True).stdout.strip() != ""
+    now = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+    (to / "figures").mkdir(parents=True, exist_ok=True)
     for fig in a.figures:
         # What the figure's script and claims.py read (the per-phase tables are large and read by neither).
         wanted = set(re.findall(r"\.([a-z]+)\.dat", Path(f"figures/{fig}.gp").read_text())) | {"profile", "bagnold"}
+        if (to / fig).exists():
+            shutil.rmtree(to / fig)
         (to / fig).mkdir()
         for f in sorted((data / fig).iterdir()):
             m = re.match(r".*\.([a-z]+)\.dat$", f.name)
@@ -87,28 +118,36 @@ def main():
                 shutil.copy2(f, to / fig / f.name)
         for ext in ("png", "pdf"):
             shutil.copy2(out / f"{fig}.{ext}", to / "figures" / f"{fig}.{ext}")
-    shutil.copy2(claims, to / "claims.md")
-    log = Path("runs") / a.tier / "campaign-times.log"
-    walls = log.read_text().strip().splitlines() if log.exists() else []
-    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], capture_output=True,
-                           text=True).stdout.strip() != ""
+        rows, cpu, unsteady = counts[fig]
+        published[fig] = {
+            "engine_version": version, "git_hash": git_hash, "git_dirty": dirty, "published_utc": now,
+            "machine": f"{platform.node()}: {os.cpu_count()} cores, {cpu_model()}",
+            "rows": rows, "cpu_hours": round(cpu / 3600, 3), "rows_without_steady_verdict": unsteady,
+            "campaign_wall_times": [w for w in walls if re.search(rf"(: |\s){re.escape(fig)}(\s|$)", w)],
+        }
+
+    # The claims, evaluated from what is published now (claims.py says which figures are absent).
+    subprocess.run([sys.executable, str(Path(__file__).with_name("claims.py")), str(to), "--out", str(to / "claims.md")],
+                   check=True, capture_output=True)
+    names = sorted(published)
     prov = [
-        "# Provenance of the published results (figures/publish.py). Redraw: make results.",
-        f'tier = "{a.tier}"',
-        f'engine_version = "{version}"',
-        f'git_hash = "{git_hash}"',
-        f"git_dirty = {'true' if dirty else 'false'}",
+        "# Provenance of the published results (figures/publish.py). Redraw them: make results.",
+        f"tier = {q(a.tier)}",
         f"physics_version = {physics}",
-        f'published_utc = "{datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")}"',
-        f'machine = "{platform.node()}: {os.cpu_count()} cores, {cpu_model()}"',
-        f"figures = [{', '.join(repr(f).replace(chr(39), chr(34)) for f in a.figures)}]",
-        f"rows = {cases}  # cases.dat rows over all figures (a case shared by figures counts in each)",
-        f"cpu_hours = {cpu / 3600:.2f}  # the rows' run CPU time summed (shared cases counted in each figure)",
-        f"rows_without_steady_verdict = {unsteady}",
-        "campaign_wall_times = [  # runs/<tier>/campaign-times.log: each `make` of the figures at this tier",
-    ] + [f'  "{w}",' for w in walls] + ["]"]
-    (to / "PROVENANCE.toml").write_text("\n".join(prov) + "\n")
-    print(f"[publish] {to}: {len(a.figures)} figures, {cases} rows, claims.md, PROVENANCE.toml")
+        f"figures = [{', '.join(q(f) for f in names)}]",
+        f"cpu_hours = {sum(published[f]['cpu_hours'] for f in names):.2f}  # per figure, summed: a case shared by figures counts in each",
+    ]
+    for fig in names:
+        p = published[fig]
+        prov += ["", f"[figure.{q(fig)}]"]
+        for k in ("engine_version", "git_hash", "git_dirty", "published_utc", "machine", "rows", "cpu_hours",
+                  "rows_without_steady_verdict"):
+            v = p.get(k)
+            prov.append(f"{k} = {('true' if v else 'false') if isinstance(v, bool) else (v if isinstance(v, (int, float)) else q(v))}")
+        prov.append("campaign_wall_times = [" + ", ".join(q(w) for w in p.get("campaign_wall_times", [])) + "]")
+    prov_file.write_text("\n".join(prov) + "\n")
+    tomllib.loads(prov_file.read_text())  # what was written reads back
+    print(f"[publish] {to}: {', '.join(a.figures)} published; {len(names)} figures there; claims.md, PROVENANCE.toml")
 
 
 if __name__ == "__main__":

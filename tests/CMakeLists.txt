@@ -65,6 +65,10 @@ add_test(NAME results.published
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/results/check_results.sh $<TARGET_FILE:vibrochute> ${CMAKE_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/results)
 set_tests_properties(results.published PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+# `make publish`, figure by figure, on hand-made tables: what it keeps, replaces and refuses.
+add_test(NAME results.publish_by_figure
+         COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/results/publish_test.py $<TARGET_FILE:vibrochute> ${CMAKE_SOURCE_DIR})
+set_tests_properties(results.publish_by_figure PROPERTIES LABELS cli)
 
 # Warm starts and the coarse-dt approach against cold runs at the paper's dt (README, The coarse-dt
 # approach): hours from nothing, so label long.
