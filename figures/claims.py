@@ -393,21 +393,35 @@ def shown_profile(c, fig, stem):
     return [r for r in read_table(p) if r.get('vx_ok') == 1 and math.isfinite(r.get('vx', float('nan')))]
 
 
+def measured_profile(c, fig, stem):
+    """The bins the display rule shows (se <= 2 %) when at least 4 pass; otherwise, so that a slow, noisy flow
+    (the fixed base at 23 deg) is still judged, the bins from 1.75 d up with se <= 10 % of v_x. Returns (rows, note)."""
+    shown = shown_profile(c, fig, stem)
+    if len(shown) >= 4:
+        return shown, ''
+    p = c.data / fig / f'{stem}.profile.dat'
+    rows = [r for r in read_table(p) if r['z'] >= 1.75 and math.isfinite(r.get('vx', float('nan'))) and
+            math.isfinite(r.get('vx_se', float('nan'))) and r['vx_se'] <= 0.1 * abs(r['vx'])] if p.exists() else []
+    return rows, f'; {len(shown)} bins pass the display rule (se ≤ 2 %), so the {len(rows)} with se ≤ 10 % are used'
+
+
 def profiles(c):
     fig4, fig5 = c.cases('fig-4'), c.cases('fig-5')
     fixed_nl = []
     if fig4:
         for r in find(fig4, series='fixed'):
-            prof = shown_profile(c, 'fig-4', r['stem'])
+            prof, note = measured_profile(c, 'fig-4', r['stem'])
             nl = linearity(prof)
             top = max((p['vx'] for p in prof), default=float('nan'))
             fixed_nl.append(nl)
             if not steady(r):
                 verdict, why = 'not measurable', unsteady_note(r)
+            elif not math.isfinite(nl):
+                verdict, why = 'not measurable', f'fewer than 4 bins measured well enough to fit a line{note}'
             else:
                 ok = nl <= 0.05 and abs(r['v_s']) <= 0.1 * top
                 verdict = 'holds' if ok else 'does not hold'
-                why = f'rms residual of a line {100 * nl:.1f} % of mean v_x (≤ 5 %), v_s / v_top = {r["v_s"] / top:.2f} (≤ 0.1)'
+                why = f'rms residual of a line {100 * nl:.1f} % of mean v_x (≤ 5 %), v_s / v_top = {r["v_s"] / top:.2f} (≤ 0.1)' + note
             c.add('III.B, Fig. 4', f'fixed base θ = {r["theta"]:g}°: v_x(z) nearly linear, v_s ≈ 0',
                   f'nonlinearity {pct(nl)}, v_s = {fmt(r["v_s"], r["v_s_se"])}', 'linear, v_s ≈ 0', verdict, why)
     if fig5:
