@@ -4,7 +4,8 @@
 Usage: figures/continuation_validation.py DATA_DIR RUNS_DIR [--out FILE] [--check Z]
 DATA_DIR is figures/data/<tier>; RUNS_DIR is runs/<tier>, where each case's run.h5 gives its CPU time.
 The cold runs (loose start, dt = 5e-5 throughout) are approach-validation's series `cold`. Against
-each, where present: `coarse` of approach-validation (the coarse-dt approach), `warm` of
+each, where present: `cold-seed2` of approach-validation (the null: another realisation of the cold
+run), `coarse` of approach-validation (the coarse-dt approach), `warm` of
 warm-validation (a warm start from the fixed base of its theta) and `warm` of
 warm-validation-neighbour (warm from S = 200 with the coarse-dt approach). For each of Q, mean v_x,
 v_s and H: both values with their standard errors (batch means over batches of >= 10 tau_int where the
@@ -21,7 +22,10 @@ from claims import read_table  # noqa: E402
 
 QUANTITIES = [("Q", "Q"), ("mean_vx", "v̄_x"), ("v_s", "v_s"), ("H", "H")]
 # (figure folder, series, what the method is)
+# The first is the null: the cold run again from another placement of the grains (seed 2, same base), so
+# its z shows how far two cold realisations differ against the batch-means error bars.
 METHODS = [
+    ("approach-validation", "cold-seed2", "cold, seed 2 (null)"),
     ("approach-validation", "coarse", "coarse dt"),
     ("warm-validation", "warm", "warm from fixed"),
     ("warm-validation-neighbour", "warm", "warm from S=200 + coarse dt"),
@@ -68,7 +72,7 @@ def main():
              " | ".join(f"{n} cold | {n} method | z" for _, n in QUANTITIES) + " | CPU s cold / method |",
              "|" + "---|" * (7 + 3 * len(QUANTITIES) + 1)]
     worst, failures, compared = 0.0, [], 0
-    cpu = {}
+    cpu, zs = {}, {}
     for folder, series, label in METHODS:
         path = Path(a.data) / folder / "cases.dat"
         if not path.exists():
@@ -84,6 +88,7 @@ def main():
                 z = (vw - vc) / math.hypot(sc, sw) if math.hypot(sc, sw) > 0 else math.nan
                 cells += [fmt(vc, sc), fmt(vw, sw), f"{z:+.1f}" if math.isfinite(z) else "–"]
                 if both_steady and math.isfinite(z):
+                    zs.setdefault(label, []).append(z)
                     worst = max(worst, abs(z))
                     if a.check is not None and abs(z) > a.check:
                         failures.append(f"{label}, theta {k[0]:g}, A {k[1]:g}, f {k[2]:g}: {col} z = {z:+.2f}")
@@ -97,6 +102,9 @@ def main():
             cells.append(f"{tc:.0f} / {tw:.0f}")
             lines.append("| " + " | ".join(cells) + " |")
     lines += ["", f"{compared} pairs steady in both; largest |z| among them {worst:.2f}."]
+    for label, z in zs.items():
+        lines.append(f"- {label}: rms z {math.sqrt(sum(x * x for x in z) / len(z)):.2f} over {len(z)} comparisons "
+                     f"(1 if the error bars are right and the method unbiased), largest |z| {max(abs(x) for x in z):.1f}.")
     for label, (tc, tw, n) in cpu.items():
         lines.append(f"- {label}: {n} cases, CPU cold {tc / 60:.1f} min, {label} {tw / 60:.1f} min ({tc / tw:.2f}x).")
     text = "\n".join(lines) + "\n"
