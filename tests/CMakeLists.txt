@@ -104,6 +104,11 @@ add_test(NAME campaign.chains_under_make
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaign/run_chain_test.sh $<TARGET_FILE:vibrochute> ${CMAKE_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/chains)
 set_tests_properties(campaign.chains_under_make PROPERTIES LABELS campaign TIMEOUT 600)
+# Two run-case of one case at once: the second waits and skips; a killed holder is taken over.
+add_test(NAME campaign.concurrent_run_case
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaign/concurrent_run_case_test.sh $<TARGET_FILE:vibrochute>
+                 ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/concurrent)
+set_tests_properties(campaign.concurrent_run_case PROPERTIES LABELS campaign TIMEOUT 300)
 
 # A campaign on a real Slurm (tests/slurm/run_slurm_test.sh): a one-node cluster on localhost from
 # Debian's slurm-wlm and munge runs the smoke tier of tests/slurm/campaign.toml as a job array, with a

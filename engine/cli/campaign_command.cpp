@@ -1,10 +1,14 @@
 #include "cli/campaign_command.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -71,9 +75,42 @@ void guarded(F&& f) {
   }
 }
 
+// One process runs a case at a time: a second `campaign run-case` of the same folder (two makes over
+// one tier, a make beside a Slurm task) waits for the first and then finds the case done, instead of
+// writing the same checkpoint and partial run file. flock(2) is released by the kernel when its
+// holder dies, so a killed run never leaves its case locked. (The Slurm task script locks run.lock
+// around this command; this lock is another file, so the two never wait on each other.)
+class CaseLock {
+ public:
+  CaseLock(const std::string& dir, const std::string& label) {
+    const std::string path = dir + "/case.lock";
+    fd_ = ::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw std::runtime_error(path + ": cannot open the case's lock: " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) == 0) return;
+    if (errno != EWOULDBLOCK) {
+      std::fprintf(stderr, "[run] %s: warning: no lock on %s (%s): running unlocked\n", label.c_str(), path.c_str(),
+                   std::strerror(errno));
+      return;
+    }
+    std::string holder;
+    std::ifstream(running_file(dir)) >> holder;
+    std::fprintf(stderr, "[wait] %s: another process (pid %s) is running it; waiting for it to finish\n", label.c_str(),
+                 holder.empty() ? "?" : holder.c_str());
+    while (::flock(fd_, LOCK_EX) != 0)
+      if (errno != EINTR) throw std::runtime_error(path + ": waiting for the case's lock: " + std::strerror(errno));
+  }
+  ~CaseLock() { ::close(fd_); }
+  CaseLock(const CaseLock&) = delete;
+  CaseLock& operator=(const CaseLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 void run_case(const Args& a) {
   const std::string dir = a.dir;
   const Scene scene = load_scene(dir + "/case.toml", {"run.progress=lines"});
+  const CaseLock lock(dir, a.label);
   // A chain link (run.from) runs after its predecessor, and again when the predecessor's final
   // state is no longer the one it started from.
   const std::string predecessor =
