@@ -366,7 +366,12 @@ def packing(c):
         lo, de = lo[0], de[0]
         d = lo['mean_vx'] - de['mean_vx']
         se = math.hypot(lo['mean_vx_se'], de['mean_vx_se'])
-        if not steady(lo, de):
+        # One start flowing steadily while the other stops is an answer, not a missing one.
+        stops = [r for r in (lo, de) if r['verdict'] == 'stopping']
+        if len(stops) == 1 and steady(*[r for r in (lo, de) if r is not stops[0]]):
+            verdict = 'does not hold'
+            why = f"the {stops[0]['series']} start stops (verdict stopping at t = {stops[0]['verdict_time']:g}), the other flows"
+        elif not steady(lo, de):
             verdict, why = 'not measurable', unsteady_note(lo, de)
         else:
             ok = abs(d) <= 3 * se or abs(d) <= 0.03 * abs(lo['mean_vx'])

@@ -4,7 +4,8 @@
 A fig-8 table at the paper tier where Q_n is an exact function of S (it collapses with S, not with Γ),
 and a fig-A1 table with equal loose and dense v̄_x: those claims must hold. The same tables with Q_n a
 function of Γ instead, and v̄_x 20 % apart, must make them fail. A row sampled without a steady verdict
-must turn its claims into "not measurable". So the machinery, not the physics, is tested, and each
+must turn its claims into "not measurable"; a dense start that stops while the loose one flows
+makes the packing claim fail. So the machinery, not the physics, is tested, and each
 verdict is shown to be able to change.
 """
 import math
@@ -37,11 +38,12 @@ def fig8(folder, by, steady=1):
     (d / 'cases.dat').write_text('# test\n# figure fig-8, tier paper, vibrochute test\n' + HEADER + '\n'.join(rows) + '\n')
 
 
-def figA1(folder, dense_v):
+def figA1(folder, dense_v, dense_verdict='steady'):
     rows = []
     for k, theta in enumerate((23.0, 26.0, 29.0), 1):
         rows.append(f"loose {k} {theta} 0 0 0 0 100 1 NaN NaN 0 0 10 0.1 1.4 0.01 steady loose-{k} x 300 1")
-        rows.append(f"dense {k} {theta} 0 0 0 0 100 1 NaN NaN 0 0 10 0.1 {dense_v} 0.01 steady dense-{k} x 300 1")
+        ok = 1 if dense_verdict == 'steady' else 0
+        rows.append(f"dense {k} {theta} 0 0 0 0 100 1 NaN NaN 0 0 10 0.1 {dense_v} 0.01 {dense_verdict} dense-{k} x 300 {ok}")
     d = folder / 'fig-A1'
     d.mkdir(parents=True)
     (d / 'cases.dat').write_text('# test\n# figure fig-A1, tier paper, vibrochute test\n' + HEADER + '\n'.join(rows) + '\n')
@@ -70,13 +72,17 @@ def main():
         fig8(good, 'S'); figA1(good, 1.4)
         fig8(bad, 'Gamma'); figA1(bad, 1.4 * 1.2)
         fig8(unsteady, 'S', steady=0); figA1(unsteady, 1.4)
-        g, b, u = verdicts(good), verdicts(bad), verdicts(unsteady)
+        stops = Path(tmp, 'stops')
+        fig8(stops, 'S'); figA1(stops, 0.0, 'stopping')
+        g, b, u, st = verdicts(good), verdicts(bad), verdicts(unsteady), verdicts(stops)
         for theta in (23, 26, 29):
             expect(g, f'θ = {theta}°: Q_n collapses with S', 'holds')
             expect(b, f'θ = {theta}°: Q_n collapses with S', 'does not hold')
             expect(u, f'θ = {theta}°: Q_n collapses with S', 'not measurable')
             expect(g, f'θ = {theta}°: steady v̄_x independent of φ_i', 'holds')
             expect(b, f'θ = {theta}°: steady v̄_x independent of φ_i', 'does not hold')
+            # A dense start that stops while the loose one flows is an answer: the claim does not hold.
+            expect(st, f'θ = {theta}°: steady v̄_x independent of φ_i', 'does not hold')
             expect(g, f'θ = {theta}°: equal S', 'holds')
         expect(g, 'Q_n falls with θ at fixed S', 'holds')
         expect(g, 'max Q_n at θ = 23°', 'does not hold')  # the synthetic Q_n stays far below 100
