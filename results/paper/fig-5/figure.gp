@@ -1,0 +1,5 @@
+# generated: variables for figures/fig-5.gp
+tier = 'paper'
+version = '0.1.0 8084317b'
+n_fixed = 1
+n_vibrated = 3
