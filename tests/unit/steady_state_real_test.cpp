@@ -100,3 +100,21 @@ TEST(SteadyStateReal, Vibrated29A05F5IsStillApproachingAt1040) {
   // v̄_x 74.0, 76.3, 77.9 over the last three hundreds: never called steady (nor accelerating) on the way.
   check({"vib_29_0.5_5", 5.0, FlowState::relaxing, 1041});
 }
+TEST(SteadyStateReal, Cold29A05F5IsSteadyBy2400) {
+  // The paper tier's cold run of the slowest case (README, The coarse-dt approach): relaxing for
+  // thousands of time units, never called accelerating, steady at t = 2360.
+  check({"cold_29_0.5_5", 5.0, FlowState::steady, 2400});
+}
+// KNOWN FAILURE, disabled (README, The coarse-dt approach): the same case under the coarse-dt approach
+// (dt = 2e-4 to its verdict) is called accelerating at t = 775 (decay rate of the slope -0.0012 +- 0.0007
+// over three windows) and sampled 17 % low. Not a chance wobble alone: over t = 615-815 its slope stays
+// at 0.034 g (decay rate -0.0004 +- 0.0003), a quasi-linear stretch of a multi-time-scale approach that
+// the 4-window fit also calls accelerating (and then calls the cold run accelerating too); requiring the
+// 3-window test twice, a window apart, passes this and the cold run but resolves a constant 0.03 g only
+// after t = 400 (SteadyState.AcceleratingFlowIsAccelerating wants 250). Enable it with the fix.
+TEST(SteadyStateReal, DISABLED_Coarse29A05F5IsNeverAccelerating) {
+  const Series s = load("coarse_29_0.5_5");
+  const SteadyVerdict v = replay(s, 5.0);
+  std::printf("coarse_29_0.5_5: %s at t = %g; %s\n", flow_state_name(v.state), v.time, v.reason.c_str());
+  EXPECT_NE(v.state, FlowState::accelerating) << v.reason << " at t = " << v.time;
+}
