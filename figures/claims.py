@@ -322,8 +322,8 @@ def collapse(c):
 
 def flow_range(c):
     rows = []
-    for fig in ('fig-2', 'fig-4', 'fig-8', 'fig-A1'):
-        t = c.cases(fig)
+    for fig in ('fig-2', 'fig-4', 'fig-8', 'fig-A1'):  # any one will do: a missing one is not "absent" here
+        t = c.cases(fig) if (c.data / fig / 'cases.dat').exists() else None
         if t:
             rows = [r for r in t if r['series'] in ('fixed', 'loose')]
             break
@@ -391,23 +391,30 @@ def linearity(rows_of_profile):
     return float(np.sqrt(np.mean(res ** 2)) / abs(np.mean(v)))
 
 
-def shown_profile(c, fig, stem):
+def profile_rows(c, fig, stem):
     p = c.data / fig / f'{stem}.profile.dat'
-    if not p.exists():
-        return []
-    return [r for r in read_table(p) if r.get('vx_ok') == 1 and math.isfinite(r.get('vx', float('nan')))]
+    return read_table(p) if p.exists() else []
+
+
+def shown(rows):
+    """The bins the paper's display rule shows (se <= 2 %: the table's vx_ok flag)."""
+    return [r for r in rows if r.get('vx_ok') == 1 and math.isfinite(r.get('vx', float('nan')))]
+
+
+def shown_profile(c, fig, stem):
+    return shown(profile_rows(c, fig, stem))
 
 
 def measured_profile(c, fig, stem):
-    """The bins the display rule shows (se <= 2 %) when at least 4 pass; otherwise, so that a slow, noisy flow
-    (the fixed base at 23 deg) is still judged, the bins from 1.75 d up with se <= 10 % of v_x. Returns (rows, note)."""
-    shown = shown_profile(c, fig, stem)
-    if len(shown) >= 4:
-        return shown, ''
-    p = c.data / fig / f'{stem}.profile.dat'
-    rows = [r for r in read_table(p) if r['z'] >= 1.75 and math.isfinite(r.get('vx', float('nan'))) and
-            math.isfinite(r.get('vx_se', float('nan'))) and r['vx_se'] <= 0.1 * abs(r['vx'])] if p.exists() else []
-    return rows, f'; {len(shown)} bins pass the display rule (se ≤ 2 %), so the {len(rows)} with se ≤ 10 % are used'
+    """The bins the display rule shows when at least 4 pass; otherwise, so that a slow, noisy flow (the
+    fixed base at 23 deg) is still judged, the bins from 1.75 d up with se <= 10 % of v_x. Returns (rows, note)."""
+    rows = profile_rows(c, fig, stem)
+    rule = shown(rows)
+    if len(rule) >= 4:
+        return rule, ''
+    good = [r for r in rows if r['z'] >= 1.75 and math.isfinite(r.get('vx', float('nan'))) and
+            math.isfinite(r.get('vx_se', float('nan'))) and r['vx_se'] <= 0.1 * abs(r['vx'])]
+    return good, f'; {len(rule)} bins pass the display rule (se ≤ 2 %), so the {len(good)} with se ≤ 10 % are used'
 
 
 def profiles(c):

@@ -54,5 +54,4 @@ void pair_with_fixed_base(std::vector<ReducedRun>& runs);
 // The whole subcommand: reduce, pair, write /reduced and the tables. Returns the runs.
 std::vector<ReducedRun> reduce_runs(const std::vector<std::string>& paths, const ReduceOptions& options);
 
-
 }  // namespace vibrochute
