@@ -20,7 +20,8 @@ FlowSampler::FlowSampler(const Scene& s)
     : mode_(s.steady.mode), on_unsteady_(s.steady.on_unsteady), dt_(s.run.dt), duration_(s.run.duration),
       vibrated_(s.vibrated()), snapshots_(static_cast<std::size_t>(s.sampling.snapshots)),
       phases_(s.vibrated() ? static_cast<std::size_t>(s.sampling.phases) : 1),
-      interval_steps_(s.sampling.interval_steps), approach_(s.approach.on()), approach_dt_(s.start_dt()),
+      interval_steps_(s.sampling.interval_steps), approach_(s.approach.on()),
+      approach_waits_accelerating_(s.approach.on() && s.approach.accelerating == "wait"), approach_dt_(s.start_dt()),
       settle_(s.approach.on() ? s.approach.settle : 0.0), clock_(s.start_dt()),
       cycles_(s.vibrated() ? s.vibration.frequency : 0.0, kBlockTime, s.start_dt()) {
   criteria_.start_time = s.steady.start_time;
@@ -89,9 +90,12 @@ void FlowSampler::event(const Simulation& sim) {
     check_tolerance_.push_back(last_.tolerance);
     check_slope_.push_back(last_.slope);
     // transient and relaxing: not yet. "wait": a stopping or accelerating verdict is not taken either;
-    // keep checking until the flow is steady or the bound is reached.
+    // keep checking until the flow is steady or the bound is reached. At the coarse dt of an approach an
+    // accelerating verdict is not taken (approach.accelerating = wait): checking on at the coarse dt is
+    // cheap, and one was seen false on a quasi-linear stretch of a slow approach (29 deg, S = 247).
     const bool pending = last_.state == FlowState::transient || last_.state == FlowState::relaxing;
-    const bool waiting = last_.state != FlowState::steady && on_unsteady_ == "wait";
+    const bool waiting = (last_.state != FlowState::steady && on_unsteady_ == "wait") ||
+                         (last_.state == FlowState::accelerating && approach_waits_accelerating_);
     if (!pending && !waiting) {
       verdict_ = flow_state_name(last_.state);
       verdict_time_ = sim.time();

@@ -76,6 +76,7 @@ class FlowSampler {
   std::size_t snapshots_, phases_;
   std::int64_t interval_steps_;
   bool approach_;
+  bool approach_waits_accelerating_;  // approach.accelerating = wait
   double approach_dt_, settle_;
   StepClock clock_;  // approach.dt, then run.dt once switched; run.dt throughout without an approach
   double sampling_time_, bound_time_;

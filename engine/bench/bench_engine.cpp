@@ -76,6 +76,16 @@ void step_fixed_through(benchmark::State& state, bool moving_kernel) {
   state.SetLabel(sim.kernel_name());
 }
 void BM_StepFixedComposed(benchmark::State& s) { step_fixed_through(s, false); }
+// One neighbour-list build (NeighborList::build) on the flowing state: its cost per build, which the
+// step pays once every so many steps (the `candidates` counter: the pairs it makes).
+void rebuild_pairs(benchmark::State& state, const std::vector<std::string>& sets) {
+  auto sim = bench::flowing_state(VIBROCHUTE_SOURCE_DIR, sets);
+  for (auto _ : state) sim->neighbors().build(sim->grains());
+  state.counters["candidates"] = static_cast<double>(sim->neighbors().pairs().size());
+  state.counters["grains"] = static_cast<double>(sim->grains().size());
+}
+void BM_NeighborRebuildFixed(benchmark::State& s) { rebuild_pairs(s, kFixed); }
+void BM_NeighborRebuildVibrated(benchmark::State& s) { rebuild_pairs(s, kVibrated); }
 void BM_StepFixedThroughMovingKernel(benchmark::State& s) { step_fixed_through(s, true); }
 
 // Force evaluation alone: the production loop against the reference (unoptimised) loop, and a
@@ -113,6 +123,8 @@ void BM_ForcesFrictionlessGeneric(benchmark::State& s) { forces<HookeNormal, His
 
 // A fixed number of steps, so that with and without the ledger the same trajectory is timed (the
 // ledger changes no force: tests/unit/pair_forces_test.cpp, tests/physics/ledger_test.cpp).
+BENCHMARK(BM_NeighborRebuildFixed)->MinTime(1.0);
+BENCHMARK(BM_NeighborRebuildVibrated)->MinTime(1.0);
 BENCHMARK(BM_StepFixed)->Iterations(60000);
 BENCHMARK(BM_StepFixedLedger)->Iterations(60000);
 BENCHMARK(BM_StepFixedFramesOff)->Iterations(60000);

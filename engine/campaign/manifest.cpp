@@ -60,8 +60,24 @@ Manifest load_manifest(const std::string& path) {
   for (auto&& [k, node] : t) {
     const std::string key(k.str());
     if (key != "figure" && key != "description" && key != "scene" && key != "series" && key != "study" &&
-        key != "plot" && key != "notes" && key != "chain")
-      throw SceneError(path, key, "unknown manifest key (figure, description, scene, series, study, plot, notes, chain)");
+        key != "plot" && key != "notes" && key != "chain" && key != "tier")
+      throw SceneError(path, key,
+                       "unknown manifest key (figure, description, scene, series, study, plot, notes, chain, tier)");
+  }
+  if (const auto* tiers = t.get("tier")) {
+    if (!tiers->is_table()) throw SceneError(path, "tier", "must be tables, e.g. [tier.paper] set = { ... }");
+    for (auto&& [name, node] : *tiers->as_table()) {
+      const std::string where = "tier." + std::string(name.str());
+      const auto* tt = node.as_table();
+      if (!tt) throw SceneError(path, where, "must be a table, e.g. [" + where + "] set = { ... }");
+      auto& sets = m.tier_sets[std::string(name.str())];
+      for (auto&& [k, v] : *tt) {
+        if (k.str() != "set") throw SceneError(path, where + "." + std::string(k.str()), "unknown tier key (set)");
+        const auto* set = v.as_table();
+        if (!set) throw SceneError(path, where + ".set", "must be a table of key = value overrides");
+        for (auto&& [sk, sv] : *set) sets.push_back(std::string(sk.str()) + "=" + toml_literal(sv, path, where + ".set"));
+      }
+    }
   }
   if (const auto* chain = t.get("chain")) m.chain = load_chain_options(*chain, path, "chain");
   m.figure = t["figure"].value_or(std::string());

@@ -2,6 +2,7 @@
 // A figure's campaign manifest (campaigns/<fig>.toml): the cases it needs, as overrides of a scene,
 // written as grids (cartesian products), zips (parallel lists) and constant sets; and the fidelity
 // tiers (campaigns/tiers.toml), each a set of overrides applied under every case's own.
+#include <map>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,9 @@ struct Manifest {
   std::vector<CaseSpec> cases;
   bool has_study = false;   // a [study] table: its cases depend on the tier (campaign/cost_study.hpp)
   ChainOptions chain;       // `chain = { start = ..., split = ... }`
+  // `[tier.<name>] set = { ... }`: overrides for this figure's cases at that tier only, applied over
+  // the tier's and under each case's own (e.g. fig-8's coarse-dt approach at the paper tier).
+  std::map<std::string, std::vector<std::string>> tier_sets;
 };
 
 struct Tier {

@@ -183,6 +183,17 @@ Plan make_plan(const std::string& manifest_path, const std::string& tiers_path, 
   plan.manifest = load_manifest(manifest_path);
   plan.tier = load_tier(tiers_path, tier);
   plan.root = root;
+  // A manifest's tier table must name a tier that exists (a misspelt one would silently do nothing).
+  for (const auto& [name, sets] : plan.manifest.tier_sets) {
+    try {
+      load_tier(tiers_path, name);
+    } catch (const SceneError& e) {
+      throw SceneError(manifest_path, "tier." + name, e.reason + " in " + tiers_path);
+    }
+  }
+  const auto own = plan.manifest.tier_sets.find(tier);
+  const std::vector<std::string> figure_tier_sets =
+      own == plan.manifest.tier_sets.end() ? std::vector<std::string>{} : own->second;
   // A study's cases carry their whole setting (the tier chose the study's scale instead).
   if (plan.manifest.has_study)
     plan.manifest.cases = cost_study_cases(load_cost_study(manifest_path), tier, manifest_path, tiers_path,
@@ -190,6 +201,7 @@ Plan make_plan(const std::string& manifest_path, const std::string& tiers_path, 
   std::vector<Scene> identity;  // each case's scene as its id is computed
   for (const auto& spec : plan.manifest.cases) {
     std::vector<std::string> sets = plan.manifest.has_study ? std::vector<std::string>{} : plan.tier.sets;
+    sets.insert(sets.end(), figure_tier_sets.begin(), figure_tier_sets.end());
     sets.insert(sets.end(), spec.sets.begin(), spec.sets.end());
     Scene scene;
     try {

@@ -87,6 +87,10 @@ std::vector<Field> fields(Scene& s) {
        "run.dt for approach.settle and the whole sampling window; springs carry over (0: off, run.dt throughout)"},
       {"approach.settle", &s.approach.settle,
        "coarse-dt approach: time at run.dt between the switch and the first snapshot (sqrt(d/g))"},
+      {"approach.accelerating", &s.approach.accelerating,
+       "coarse-dt approach: wait | final. wait: an accelerating verdict at approach.dt does not end the approach, "
+       "which goes on to a steady verdict or the bound (a quasi-linear stretch of a slow approach was called "
+       "accelerating at 29 deg, S = 247); final: it ends it, as steady.on_unsteady says"},
       {"frames.interval", &s.frames.interval,
        "time between frames (sqrt(d/g)); 0: none. A frame holds every grain's position, velocity and spin, "
        "the base, the time: /frames of the run file and an XDMF sidecar (ParaView); never changes a trajectory"},
@@ -433,6 +437,8 @@ void validate(const Scene& s, const std::string& file) {
     require(s.steady.mode != "off", file, "approach.dt",
             "needs steady.mode = detect or fixed: with steady.mode = off nothing says when to switch to run.dt");
     require(s.approach.settle >= 0, file, "approach.settle", "must be >= 0");
+    require(one_of(s.approach.accelerating, {"wait", "final"}), file, "approach.accelerating",
+            "must be \"wait\" or \"final\", got \"" + s.approach.accelerating + "\"");
   }
   if (s.base.pour_dt > advice.stability_limit) {
     throw SceneError(file, "base.pour_dt", "exceeds the stability bound " + format_double(advice.stability_limit));

@@ -74,6 +74,9 @@ struct Scene {
     double dt = 0.0;                      // 0: off; else the transient runs at this dt until the
                                           // sampler's verdict, then run.dt from there to the end
     double settle = 50.0;                 // time at run.dt between the switch and the first snapshot
+    // wait: an accelerating verdict at the coarse dt does not end the approach (it goes on to a steady
+    // verdict or the bound); final: it does, as without an approach. Why: README, The coarse-dt approach.
+    std::string accelerating = "wait";
     bool on() const { return dt > 0.0; }
   } approach;
   struct FrameSpec {                      // io/frames.hpp: trajectories for ParaView, OVITO, movies

@@ -26,15 +26,16 @@ struct Outcome {
   std::size_t snapshots = 0;
 };
 
-Outcome run_at(double theta, const std::string& on_unsteady = "stop", double duration = 400) {
+Outcome run_at(double theta, const std::string& on_unsteady = "stop", double duration = 400,
+               const std::vector<std::string>& extra = {}) {
   const std::string out =
       (std::filesystem::temp_directory_path() / ("vibrochute_steady_" + std::to_string(int(theta)) + ".h5")).string();
-  const Scene s = load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml",
-                             {"box.length=5", "box.width=5", "grains.count=250", "base.bed_count=150", "run.dt=8e-5",
-                              "run.duration=" + std::to_string(duration), "sampling.snapshots=100",
-                              "sampling.interval_steps=100", "steady.on_unsteady=" + on_unsteady, "run.progress=off",
-                              "steady.drift_tolerance=0.05",
-                              "gravity.angle=" + std::to_string(theta)});
+  std::vector<std::string> sets{"box.length=5", "box.width=5", "grains.count=250", "base.bed_count=150", "run.dt=8e-5",
+                                "run.duration=" + std::to_string(duration), "sampling.snapshots=100",
+                                "sampling.interval_steps=100", "steady.on_unsteady=" + on_unsteady, "run.progress=off",
+                                "steady.drift_tolerance=0.05", "gravity.angle=" + std::to_string(theta)};
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  const Scene s = load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml", sets);
   const RunSummary sum = run_scene(s, RunOptions{out, "test"});
   auto f = H5File::open(out);
   Outcome o;
@@ -93,6 +94,23 @@ TEST(SteadyStateRuns, WaitKeepsWaitingThroughAnAcceleratingFlowUntilTheBound) {
   EXPECT_EQ(o.verdict, "bound");
   EXPECT_NEAR(o.verdict_time, 149.2, 0.1);
   EXPECT_EQ(o.snapshots, 100u);
+}
+
+TEST(SteadyStateRuns, CoarseApproachGoesOnThroughAnAcceleratingCallUntilTheBound) {
+  // approach.accelerating = wait (the default): the accelerating call at the coarse dt (t = 285,
+  // measured) does not end the approach; with no steady state above the flow range it runs to the
+  // bound, 450 - 0.8 (sampling) - 50 (approach.settle), then switches. final: the call ends it.
+  const std::vector<std::string> coarse{"approach.dt=2e-4", "approach.settle=50"};
+  const Outcome waited = run_at(32, "sample", 450, coarse);
+  EXPECT_EQ(waited.verdict, "bound");
+  EXPECT_NEAR(waited.verdict_time, 399.2, 0.1);
+  EXPECT_EQ(waited.snapshots, 100u);
+  auto final_call = coarse;
+  final_call.push_back("approach.accelerating=final");
+  const Outcome taken = run_at(32, "sample", 450, final_call);
+  EXPECT_EQ(taken.verdict, "accelerating");
+  EXPECT_LT(taken.verdict_time, 399.0);
+  EXPECT_EQ(taken.snapshots, 100u);
 }
 
 TEST(SteadyStateRuns, BoundIsReportedAndTheSnapshotsStillFit) {

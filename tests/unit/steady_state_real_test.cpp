@@ -111,7 +111,10 @@ TEST(SteadyStateReal, Cold29A05F5IsSteadyBy2400) {
 // at 0.034 g (decay rate -0.0004 +- 0.0003), a quasi-linear stretch of a multi-time-scale approach that
 // the 4-window fit also calls accelerating (and then calls the cold run accelerating too); requiring the
 // 3-window test twice, a window apart, passes this and the cold run but resolves a constant 0.03 g only
-// after t = 400 (SteadyState.AcceleratingFlowIsAccelerating wants 250). Enable it with the fix.
+// after t = 400 (SteadyState.AcceleratingFlowIsAccelerating wants 250). Enable it with a detector fix.
+// The run itself no longer pays for it: under the approach an accelerating call is not final
+// (approach.accelerating = wait, SteadyStateRuns.CoarseApproachGoesOnThroughAnAcceleratingCallUntilTheBound):
+// the coarse dt goes on until a steady verdict or the bound.
 TEST(SteadyStateReal, DISABLED_Coarse29A05F5IsNeverAccelerating) {
   const Series s = load("coarse_29_0.5_5");
   const SteadyVerdict v = replay(s, 5.0);
