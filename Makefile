@@ -25,7 +25,12 @@ CASE_JOBS ?= $(JOBS)
 # tier's and the manifest's `chain`.
 CHAIN ?=
 CHAIN_SPLIT ?=
-CHAIN_ARGS := $(if $(CHAIN),--chain $(CHAIN)) $(if $(CHAIN_SPLIT),--chain-split $(CHAIN_SPLIT))
+# A part of a figure too long for one sitting (README, Results): WHERE="gravity.angle=23" runs, reduces
+# and plots only the cases with those scene values; `make publish ... WHERE=...` merges the part's rows
+# into the published figure.
+WHERE ?=
+PLAN_ARGS := $(if $(CHAIN),--chain $(CHAIN)) $(if $(CHAIN_SPLIT),--chain-split $(CHAIN_SPLIT)) \
+  $(foreach w,$(WHERE),--where $(w))
 
 # The figures whose tables `make claims` reads, and the flow-range cases (campaigns/flow-range.toml).
 CLAIM_FIGS := fig-2 fig-4 fig-5 fig-6 fig-7 fig-8 fig-A1 fig-A2 flow-range
@@ -97,12 +102,12 @@ clean:
 # missing case ($(CASE_JOBS) at a time), reduces and plots. Runs shared by figures run once.
 define plan_figures
 	@mkdir -p build/plan
-	@$(foreach f,$(1),$(BIN) campaign plan $(call manifest,$(f)) --tier $(FIDELITY) $(CHAIN_ARGS) --makefile build/plan/$(f).$(FIDELITY).mk &&) true
+	@$(foreach f,$(1),$(BIN) campaign plan $(call manifest,$(f)) --tier $(FIDELITY) $(PLAN_ARGS) --makefile build/plan/$(f).$(FIDELITY).mk &&) true
 	@start=$$(date +%s); \
 	$(MAKE) --no-print-directory -j $(CASE_JOBS) -f campaigns/campaign.mk FIGS="$(1)" FIDELITY=$(FIDELITY) VIBROCHUTE=$(abspath $(BIN)) \
-	  CHAIN_ARGS="$(CHAIN_ARGS)" \
+	  PLAN_ARGS="$(PLAN_ARGS)" \
 	  && wall=$$(( $$(date +%s) - start )) && echo "[figures] $(1) at $(FIDELITY) fidelity: $$wall s" \
-	  && mkdir -p runs/$(FIDELITY) && echo "$$(date -u +%FT%TZ) $$wall s on $$(nproc) cores: $(1)" >> runs/$(FIDELITY)/campaign-times.log
+	  && mkdir -p runs/$(FIDELITY) && echo "$$(date -u +%FT%TZ) $$wall s on $$(nproc) cores: $(1)$(if $(WHERE), where $(WHERE))" >> runs/$(FIDELITY)/campaign-times.log
 endef
 
 figures: build
@@ -136,7 +141,7 @@ approach-validation: build
 RESULTS ?= results/paper
 PUBLISH ?= $(FIGS) flow-range
 publish: build
-	@/usr/bin/python3 figures/publish.py $(BIN) $(FIDELITY) $(PUBLISH)
+	@/usr/bin/python3 figures/publish.py $(BIN) $(FIDELITY) $(PUBLISH) $(if $(WHERE),--merge "$(WHERE)")
 
 results:
 	@figures/draw_results.sh $(RESULTS) figures/out
@@ -163,7 +168,7 @@ references: build
 	tests/regression/run_regression.sh $(abspath $(BIN)) $(CURDIR) $(CURDIR)/build/references store
 
 status: build
-	@$(BIN) campaign status $(foreach f,$(FIGS) $(STUDIES),$(call manifest,$(f))) --tier $(FIDELITY) $(CHAIN_ARGS)
+	@$(BIN) campaign status $(foreach f,$(FIGS) $(STUDIES),$(call manifest,$(f))) --tier $(FIDELITY) $(PLAN_ARGS)
 
 # LAMMPS validation (tests/lammps/README.md): the steady-flow comparison with a real `lmp` at the
 # paper's dt = 5e-5, fixed and vibrated base, and the strongly vibrated base (A = 0.3 d, f = 3 f_g) by

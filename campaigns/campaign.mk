@@ -1,6 +1,6 @@
 # Runs, reduces and plots figures. Called by the top Makefile (`make fig-N`, `make figures`) after
 # `vibrochute campaign plan` has written each figure's fragment: FIGS, FIDELITY and VIBROCHUTE are set,
-# and CHAIN_ARGS when the plan was made with --chain/--chain-split. A chain link's run file depends on
+# and PLAN_ARGS when the plan was made with --chain/--chain-split/--where. A chain link's run file depends on
 # its predecessor's (the fragment says so): a failed link stops only the links after it.
 # A case's result runs/<tier>/<id>/run.h5 appears only when the run is complete (written as .partial,
 # renamed), so an interrupted campaign reruns only what is missing.
@@ -24,8 +24,9 @@ runs/bases/%.h5: runs/bases/%.toml
 	@$(VIBROCHUTE) base $< --set run.progress=off --out $@
 
 .SECONDEXPANSION:
-$(DATA)/%/cases.dat: $$($$*_$(FIDELITY)_RUNS) $$($$*_MANIFEST)
-	@$(VIBROCHUTE) campaign data $($*_MANIFEST) --tier $(FIDELITY) $(CHAIN_ARGS) --to $(@D)
+# The plan fragment is a prerequisite too: it is rewritten only when the plan changes (e.g. another WHERE).
+$(DATA)/%/cases.dat: $$($$*_$(FIDELITY)_RUNS) $$($$*_MANIFEST) $(PLAN)/%.$(FIDELITY).mk
+	@$(VIBROCHUTE) campaign data $($*_MANIFEST) --tier $(FIDELITY) $(PLAN_ARGS) --to $(@D)
 
 $(OUT)/$(FIDELITY)/%.png: $(DATA)/%/cases.dat figures/%.gp figures/style.gp
 	@mkdir -p $(@D)

@@ -11,11 +11,12 @@ c_theta = 3; c_S = 6; c_Gamma = 7; c_Qn = 10; c_Qn_se = 11; c_steady = 22
 sel(s, th, st) = strcol(1) eq s && column(c_theta) == th && column(c_steady) == st
 is(s, k) = strcol(1) eq s && column(2) == k
 cases = data.'/cases.dat'
-# θ of the fixed-base cases (one per angle), from cases.dat.
+# θ of the fixed-base cases (one per angle), from cases.dat; NaN for an angle a part (WHERE) has not run yet.
 array TH[n_fixed]
 do for [k=1:n_fixed] {
+  undefine STATS_*
   stats cases u (is('fixed', k) ? column(c_theta) : NaN) nooutput
-  TH[k] = STATS_max
+  TH[k] = exists('STATS_max') ? STATS_max : NaN
 }
 # Point types: filled as the line styles of style.gp, open = filled - 1 (7 -> 6, 5 -> 4, 9 -> 8, ...).
 array PT[7] = [7, 5, 9, 11, 13, 4, 6]
@@ -49,7 +50,7 @@ plot_cmd = "set multiplot layout 1,2 margins 0.075,0.985,0.13,0.95 spacing 0.075
   set arrow 1 from graph 0, first 1 to graph 1, first 1 nohead dt 2 lc rgb '#888888' lw 1 back; \
   set xlabel 'S = A^2ω^2/(gd)'; set label 1 '(a)' at graph 0,1.03 left font ',12'; \
   plot for [t=1:n_fixed] cases u (sel('sweep', TH[t], 1) ? column(c_S) : NaN):(column(c_Qn)):(se_or_0(0)) \
-         w yerrorbars ls t+1 title sprintf('θ = %g°', TH[t]), \
+         w yerrorbars ls t+1 title (TH[t] == TH[t] ? sprintf('θ = %g°', TH[t]) : ''), \
        for [t=1:n_fixed] '' u (sel('sweep', TH[t], 0) ? column(c_S) : NaN):(column(c_Qn)):(se_or_0(0)) \
          w yerrorbars ls t+1 pt PT[t+1]-1 lw 1 notitle, \
        for [t=1:n_fixed] '' u (sel('extra', TH[t], 1) ? column(c_S) : NaN):(column(c_Qn)):(se_or_0(0)) \

@@ -9,6 +9,10 @@ publication and keeping the other figures already there: a campaign too long for
 published figure by figure. Then claims.md is evaluated afresh from everything published (claims of
 figures not yet there say so), and PROVENANCE.toml records, per figure, the git hash, engine and physics
 versions, date, machine, the runs' CPU time and the campaign's logged wall times.
+A part of a figure (`make fig-8 FIDELITY=paper WHERE=gravity.angle=23`, then `make publish ... WHERE=...`,
+which passes --merge): the part's rows replace the published rows of the same stem (<series>-<k>, the
+same in every part) in cases.dat, the others stay, the part's per-case tables are added, and the figure
+is redrawn from the merged table; PROVENANCE.toml lists the parts published.
 Refused (exit 2, naming the file): a figure whose tables or plots are missing, a run of another physics
 version than the engine's, a results folder published with another physics version (remove it and
 publish every figure anew) or of another tier.
@@ -75,12 +79,34 @@ def check_figure(data, out, fig, tier, physics):
     return rows, cpu, unsteady
 
 
+def merge_cases(old, new):
+    """cases.dat of a figure with a part merged in: the part's header; its rows replace the rows of the
+    same stem (<series>-<k>), the other published rows stay; rows in series order, then k."""
+    header = [line for line in new.splitlines() if line.startswith("#")]
+    names = header[-1][1:].split()
+    stem, series, k = names.index("stem"), names.index("series"), names.index("k")
+    rows = {}
+    order = []
+    for text in (old, new):
+        for line in text.splitlines():
+            cells = line.split()
+            if line.startswith("#") or len(cells) != len(names):
+                continue
+            rows[cells[stem]] = line
+            if cells[series] not in order:
+                order.append(cells[series])
+    body = sorted(rows.values(), key=lambda line: (order.index(line.split()[series]), int(line.split()[k])))
+    return "\n".join(header + body) + "\n"
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("vibrochute")
     ap.add_argument("tier")
     ap.add_argument("figures", nargs="+")
     ap.add_argument("--to", default=None)
+    ap.add_argument("--merge", metavar="PART", default=None,
+                    help="the figures' tables are a part (its --where, e.g. 'gravity.angle=23'): merge them in")
     a = ap.parse_args()
     to = Path(a.to or f"results/{a.tier}")
     version, git_hash, physics = engine_versions(a.vibrochute)
@@ -99,6 +125,10 @@ def main():
             fail(f"{prov_file}: key 'tier': holds tier {old.get('tier')}, not {a.tier}")
         published = old.get("figure", {})
     counts = {fig: check_figure(data, out, fig, a.tier, physics) for fig in a.figures}  # all checked before any copy
+    if a.merge is not None:
+        for fig in a.figures:
+            if (to / fig / "cases.dat").exists():
+                check_figure(to, to / "figures", fig, a.tier, physics)
 
     log = Path("runs") / a.tier / "campaign-times.log"
     walls = log.read_text().strip().splitlines() if log.exists() else []
@@ -109,21 +139,37 @@ def main():
     for fig in a.figures:
         # What the figure's script and claims.py read (the per-phase tables are large and read by neither).
         wanted = set(re.findall(r"\.([a-z]+)\.dat", Path(f"figures/{fig}.gp").read_text())) | {"profile", "bagnold"}
-        if (to / fig).exists():
+        merged = a.merge is not None and (to / fig / "cases.dat").exists()
+        old_table = (to / fig / "cases.dat").read_text() if merged else None
+        if (to / fig).exists() and not merged:
             shutil.rmtree(to / fig)
-        (to / fig).mkdir()
+        (to / fig).mkdir(exist_ok=True)
         for f in sorted((data / fig).iterdir()):
             m = re.match(r".*\.([a-z]+)\.dat$", f.name)
             if f.name in ("cases.dat", "figure.gp", "snapshot.dat") or (m and m.group(1) in wanted):
                 shutil.copy2(f, to / fig / f.name)
-        for ext in ("png", "pdf"):
-            shutil.copy2(out / f"{fig}.{ext}", to / "figures" / f"{fig}.{ext}")
-        rows, cpu, unsteady = counts[fig]
+        if merged:
+            (to / fig / "cases.dat").write_text(merge_cases(old_table, (data / fig / "cases.dat").read_text()))
+            # Quietly: the part's angles not yet run draw nothing, with a warning each.
+            drawn = subprocess.run(["gnuplot", "-e", f"data='{to / fig}'; out='{to / 'figures' / fig}'",
+                                    f"figures/{fig}.gp"], capture_output=True, text=True)
+            if drawn.returncode != 0:
+                fail(f"figures/{fig}.gp on the merged {to / fig / 'cases.dat'}: {drawn.stderr.strip()}")
+            rows, cpu, unsteady = check_figure(to, to / "figures", fig, a.tier, physics)
+        else:
+            for ext in ("png", "pdf"):
+                shutil.copy2(out / f"{fig}.{ext}", to / "figures" / f"{fig}.{ext}")
+            rows, cpu, unsteady = counts[fig]
+        before = published.get(fig, {}) if a.merge is not None else {}
+        parts = before.get("parts", []) + ([a.merge] if a.merge is not None and a.merge not in before.get("parts", []) else [])
+        times = before.get("campaign_wall_times", [])
         published[fig] = {
             "engine_version": version, "git_hash": git_hash, "git_dirty": dirty, "published_utc": now,
             "machine": f"{platform.node()}: {os.cpu_count()} cores, {cpu_model()}",
             "rows": rows, "cpu_hours": round(cpu / 3600, 3), "rows_without_steady_verdict": unsteady,
-            "campaign_wall_times": [w for w in walls if re.search(rf"(: |\s){re.escape(fig)}(\s|$)", w)],
+            "campaign_wall_times": times + [w for w in walls if re.search(rf"(: |\s){re.escape(fig)}(\s|$)", w)
+                                            and w not in times],
+            "parts": parts,
         }
 
     # The claims, evaluated from what is published now (claims.py says which figures are absent).
@@ -145,6 +191,8 @@ def main():
             v = p.get(k)
             prov.append(f"{k} = {('true' if v else 'false') if isinstance(v, bool) else (v if isinstance(v, (int, float)) else q(v))}")
         prov.append("campaign_wall_times = [" + ", ".join(q(w) for w in p.get("campaign_wall_times", [])) + "]")
+        if p.get("parts"):
+            prov.append("parts = [" + ", ".join(q(w) for w in p["parts"]) + "]  # published part by part (WHERE)")
     prov_file.write_text("\n".join(prov) + "\n")
     tomllib.loads(prov_file.read_text())  # what was written reads back
     print(f"[publish] {to}: {', '.join(a.figures)} published; {len(names)} figures there; claims.md, PROVENANCE.toml")

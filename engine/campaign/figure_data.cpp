@@ -158,7 +158,9 @@ void write_figure_data(const Plan& plan, const std::string& dir) {
   ro.quiet = true;
   const auto reduced = reduce_runs(paths, ro);
 
-  std::map<std::string, int> index_in_series;
+  // Per series, the manifest's count (a part selected by --where numbers its rows as the whole does).
+  std::map<std::string, int> series_size;
+  for (const auto& spec : plan.manifest.cases) series_size[spec.series] = std::max(series_size[spec.series], spec.index);
   auto cases = open_table(dir + "/cases.dat", plan.manifest.description, plan);
   cases << "# one row per case; file stems <series>-<k>.{ts,profile,phase,bagnold}.dat\n"
         << "# units: theta deg, A d, f f_g, Q and Q_se rho d^3 sqrt(g/d), v_s sqrt(gd), H d\n"
@@ -173,7 +175,7 @@ void write_figure_data(const Plan& plan, const std::string& dir) {
   for (std::size_t n = 0; n < plan.cases.size(); ++n) {
     const auto& c = plan.cases[n];
     const auto& r = reduced[n];
-    const int k = ++index_in_series[c.spec.series];
+    const int k = c.spec.index;
     const std::string stem = c.spec.series + "-" + std::to_string(k);
     stems.push_back(stem);
     const auto f = H5File::open(run_file(c.dir));
@@ -202,7 +204,7 @@ void write_figure_data(const Plan& plan, const std::string& dir) {
   gp << "# generated: variables for figures/" << plan.manifest.figure << ".gp\n";
   gp << "tier = '" << plan.tier.name << "'\n";
   gp << "version = '" << engine_version() << " " << std::string(git_hash()).substr(0, 8) << "'\n";
-  for (const auto& [series, n] : index_in_series) {
+  for (const auto& [series, n] : series_size) {
     std::string var = "n_" + series;  // a gnuplot name: letters, digits, '_'
     for (auto& ch : var)
       if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';

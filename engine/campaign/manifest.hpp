@@ -16,6 +16,7 @@ struct CaseSpec {
   std::string series;              // the [[series]] name
   std::vector<std::string> sets;   // "key=value" overrides, TOML literals
   std::string label;               // human-readable, e.g. "gravity.angle=23 vibration.frequency=3"
+  int index = 0;                   // 1-based place in its series (the plan numbers it), kept by a part's --where
   // Cases of a [study] only (campaign/cost_study.hpp): which scene, which knob, which value.
   std::string study_scene, study_knob, study_value;
 };

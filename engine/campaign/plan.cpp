@@ -198,6 +198,8 @@ Plan make_plan(const std::string& manifest_path, const std::string& tiers_path, 
   if (plan.manifest.has_study)
     plan.manifest.cases = cost_study_cases(load_cost_study(manifest_path), tier, manifest_path, tiers_path,
                                            plan.manifest.scene);
+  std::map<std::string, int> in_series;  // a case's table stem <series>-<k> is the same in every part
+  for (auto& spec : plan.manifest.cases) spec.index = ++in_series[spec.series];
   std::vector<Scene> identity;  // each case's scene as its id is computed
   for (const auto& spec : plan.manifest.cases) {
     std::vector<std::string> sets = plan.manifest.has_study ? std::vector<std::string>{} : plan.tier.sets;
@@ -229,6 +231,61 @@ Plan make_plan(const std::string& manifest_path, const std::string& tiers_path, 
   if (plan.manifest.has_study) plan.chain = ChainSpec{};  // a study compares cold runs
   if (plan.chain.on()) link_chains(plan, identity);
   return plan;
+}
+
+namespace {
+
+// Whether the scene already holds `assignment`: setting it (as --set does) changes nothing.
+bool holds(const Scene& scene, const std::string& assignment) {
+  try {
+    return to_toml(with_override(scene, assignment)) == to_toml(scene);
+  } catch (const SceneError& e) {  // an unknown key, or a value of the wrong type
+    throw SceneError("--where", e.key, e.reason);
+  }
+}
+
+}  // namespace
+
+void select_cases(Plan& plan, const std::vector<std::string>& where) {
+  if (where.empty()) return;
+  std::vector<ResolvedCase> kept;
+  for (const auto& c : plan.cases) {
+    bool all = true;
+    for (const auto& w : where) {
+      if (w.find('=') == std::string::npos) throw SceneError("--where", w, "expected key=value, e.g. gravity.angle=23");
+      all = all && holds(c.scene, w);
+    }
+    if (all) kept.push_back(c);
+  }
+  std::string joined;
+  for (const auto& w : where) joined += (joined.empty() ? "" : " ") + w;
+  if (kept.empty())
+    throw SceneError("--where", joined, "no case of " + plan.manifest.path + " at tier " + plan.tier.name + " has it");
+  std::set<std::string> dirs, needed_starts;
+  for (const auto& c : kept) dirs.insert(c.dir);
+  std::set<std::string> start_dirs;
+  for (const auto& s : plan.starts) start_dirs.insert(s.dir);
+  for (const auto& c : kept) {
+    if (c.predecessor.empty() || dirs.count(c.predecessor)) continue;
+    if (!start_dirs.count(c.predecessor))
+      throw SceneError("--where", joined, "case '" + c.spec.label + "' is a chain link whose predecessor " +
+                                              c.predecessor + " is not selected: select whole chains (e.g. by gravity.angle)");
+    needed_starts.insert(c.predecessor);
+  }
+  std::vector<ResolvedCase> starts;
+  for (auto& s : plan.starts)
+    if (needed_starts.count(s.dir)) starts.push_back(std::move(s));
+  std::vector<std::vector<std::string>> chains;
+  for (auto& chain : plan.chains)
+    if (std::any_of(chain.begin(), chain.end(), [&](const std::string& d) { return dirs.count(d) > 0; }))
+      chains.push_back(std::move(chain));
+  std::map<std::string, Scene> bases;
+  for (const auto* list : {&kept, &starts})
+    for (const auto& c : *list) bases.emplace(c.base_id, plan.bases.at(c.base_id));
+  plan.cases = std::move(kept);
+  plan.starts = std::move(starts);
+  plan.chains = std::move(chains);
+  plan.bases = std::move(bases);
 }
 
 void write_case_files(const Plan& plan) {

@@ -65,6 +65,13 @@ Scene base_scene(const Scene& scene);
 Plan make_plan(const std::string& manifest_path, const std::string& tiers_path, const std::string& tier,
                const std::string& root = "runs", const ChainOptions& chain = {});
 
+// Keeps the cases whose scene holds every `key=value` of `where` (scene keys, values read as --set
+// reads them): one part of a figure too long for one sitting, e.g. gravity.angle=23. The figure's
+// other cases are dropped from its runs and its tables; ids are unchanged, so a part's runs are the
+// whole figure's. Refused (SceneError on "--where"): a malformed or unknown key, a value no case has,
+// or a part that splits a chain (a kept link whose predecessor is dropped).
+void select_cases(Plan& plan, const std::vector<std::string>& where);
+
 // Writes each case's case.toml (and label.txt) and each base's base.toml, only when their text
 // changed, so Make does not see churn.
 void write_case_files(const Plan& plan);

@@ -30,6 +30,7 @@ struct Args {
   std::vector<std::string> manifests;
   std::string tier = "quick", tiers = "campaigns/tiers.toml", root = "runs", makefile, dir, label;
   std::string chain, chain_split;  // override the manifest's and tier's chains (campaign/plan.hpp)
+  std::vector<std::string> where;  // a part of the figure: its cases with these key=value (select_cases)
 };
 
 // --chain and --chain-split, checked like the tier's keys.
@@ -52,7 +53,9 @@ ChainOptions chain_options(const std::string& start, const std::string& split) {
 // The manifest is checked first, so that a missing or mistyped one is named (exit 2).
 Plan plan_of(const Args& a, const std::string& manifest) {
   require_file(manifest, "a campaign manifest");
-  return make_plan(manifest, a.tiers, a.tier, a.root, chain_options(a.chain, a.chain_split));
+  Plan p = make_plan(manifest, a.tiers, a.tier, a.root, chain_options(a.chain, a.chain_split));
+  select_cases(p, a.where);
+  return p;
 }
 
 // Runs a subcommand's work, turning its exceptions into exit codes (2: bad input, naming it).
@@ -168,6 +171,9 @@ void manifest_options(CLI::App* sub, Args& a, const char* what) {
                   "chains of vibrated cases, over the manifest's and tier's `chain`: off, fixed (the first link "
                   "starts from the fixed-base case) or loose (from the initial packing)");
   sub->add_option("--chain-split", a.chain_split, "sub-chains per chain (interleaved in S), over the manifest's and tier's");
+  sub->add_option("--where", a.where,
+                  "only the cases whose scene has KEY=VALUE (repeatable), e.g. gravity.angle=23: a part of a figure "
+                  "too long for one sitting; ids are the whole figure's");
 }
 
 // `campaign slurm`: numbers are read as text so that a bad one is refused like any bad input
@@ -177,7 +183,7 @@ struct SlurmArgs {
   std::string tier = "quick", tiers = "campaigns/tiers.toml", root = "runs";
   std::string max_running = "0", partition, account, time = "auto", stop_before = "120", requeue = "3";
   std::string name, out, binary, chain, chain_split;
-  std::vector<std::string> sbatch, setup;
+  std::vector<std::string> sbatch, setup, where;
   bool dry_run = false, submit = false;
 };
 
@@ -244,11 +250,15 @@ void slurm_command(const SlurmArgs& a) {
   opt("--chain-split", a.chain_split);
   for (const auto& x : a.sbatch) r += " " + shell_word("--sbatch=" + x);  // the value may start with --
   for (const auto& x : a.setup) r += " " + shell_word("--setup=" + x);
+  for (const auto& x : a.where) r += " " + shell_word("--where=" + x);
   o.resubmit = r + " --submit";
 
   std::vector<Plan> plans;
   const ChainOptions chain = chain_options(a.chain, a.chain_split);
-  for (const auto& m : a.manifests) plans.push_back(make_plan(m, a.tiers, a.tier, a.root, chain));
+  for (const auto& m : a.manifests) {
+    plans.push_back(make_plan(m, a.tiers, a.tier, a.root, chain));
+    select_cases(plans.back(), a.where);
+  }
   const SlurmArray arr = make_slurm_array(plans, o);
   const auto shown = [](const std::string& path) {
     const auto rel = fs::path(path).lexically_relative(fs::current_path());
@@ -384,6 +394,7 @@ void add_campaign_command(CLI::App& app) {
   slurm->add_option("--setup", sl->setup, "a shell line each task runs first, e.g. 'module load hdf5' (repeatable)")
       ->expected(1)
       ->take_all();
+  slurm->add_option("--where", sl->where, "only the cases whose scene has KEY=VALUE (repeatable; as campaign plan)");
   slurm->add_option("--name", sl->name, "job and folder name (default: the figures and the tier, e.g. fig-4.quick)");
   slurm->add_option("--out", sl->out, "folder of the script, case list, job ids and logs (default ROOT/slurm/NAME)");
   slurm->add_option("--binary", sl->binary, "the vibrochute the tasks run (default: this one)");

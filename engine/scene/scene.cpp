@@ -265,6 +265,15 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::v
   return parse_impl(text, file, overrides);
 }
 
+Scene with_override(const Scene& scene, const std::string& assignment) {
+  Scene copy = scene;
+  auto schema = fields(copy);
+  std::map<std::string, const Field*> by_key;
+  for (const auto& f : schema) by_key[f.key] = &f;
+  apply_override(assignment, by_key);
+  return copy;
+}
+
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw SceneError(path, "", "is a folder, not a scene file");

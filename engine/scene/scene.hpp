@@ -128,6 +128,9 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
 // Parses scene text (file is used in messages only).
 Scene parse_scene(const std::string& text, const std::string& file,
                   const std::vector<std::string>& overrides = {});
+// The scene with one `key.path=value` assignment applied as --set applies it, not validated: a query
+// (campaign/plan.hpp select_cases asks whether a case holds a value). Throws SceneError on an unknown key.
+Scene with_override(const Scene& scene, const std::string& assignment);
 // The fully resolved scene as TOML text: the run's provenance (and its checkpoint's match).
 std::string to_toml(const Scene& scene);
 // to_toml without the keys that never change a trajectory: the [guard] section (guards only stop a

@@ -98,7 +98,55 @@ def main():
         before = {p: p.read_bytes() for p in res.rglob("*") if p.is_file()}
         make_figure(root, "paper", "fig-6", physics, "current")
         refused("a results folder of another physics version", publish(root, binary, "paper", "fig-6"), "PROVENANCE.toml")
-    print(f"results.publish_by_figure: published by figure, republished one, 4 refusals (physics version {physics})")
+        check_parts(binary, src, physics)
+    print(f"results.publish_by_figure: published by figure, republished one, 4 refusals, fig-8 merged from two parts "
+          f"(physics version {physics})")
+
+
+def make_part(root, physics, rows, marker):
+    """fig-8's tables of one part (as `make fig-8 WHERE=...` writes them): the manifest's series sizes, its rows."""
+    d = root / "figures" / "data" / "paper" / "fig-8"
+    if d.exists():
+        shutil.rmtree(d)
+    d.mkdir(parents=True)
+    body = "".join(f"{series} {k} {theta} {A} {f} {S} 10 {Q} 1 {Qn} 0.1 0 0 10 0.1 1.4 0.01 steady {series}-{k} "
+                   f"id{series}{k} 300 1 {physics} 36.0\n" for series, k, theta, A, f, S, Q, Qn in rows)
+    (d / "cases.dat").write_text(f"# {marker}\n# figure fig-8, tier paper, vibrochute test\n" + HEADER + body)
+    (d / "figure.gp").write_text("tier = 'paper'\nversion = 'test'\nn_extra = 12\nn_fixed = 3\nn_sweep = 105\n")
+    out = root / "figures" / "out" / "paper"
+    out.mkdir(parents=True, exist_ok=True)
+    for ext in ("png", "pdf"):
+        (out / f"fig-8.{ext}").write_text(marker)
+
+
+def check_parts(binary, src, physics):
+    """A figure published part by part (--merge): rows merged by stem, the figure redrawn from the merge."""
+    with tempfile.TemporaryDirectory() as tmp:
+        root = Path(tmp)
+        shutil.copytree(src / "figures", root / "figures", ignore=shutil.ignore_patterns("data", "out", "reference"))
+        res = root / "results" / "paper"
+
+        def part(where, rows, marker):
+            make_part(root, physics, rows, marker)
+            return subprocess.run([sys.executable, "figures/publish.py", binary, "paper", "fig-8", "--merge", where],
+                                  cwd=root, capture_output=True, text=True)
+
+        r = part("gravity.angle=23", [("fixed", 1, 23, 0, 0, 0, 100, 1), ("sweep", 1, 23, 0.1, 1, 0.39, 120, 1.2)], "a")
+        check(r.returncode == 0, f"publishing the first part: {r.stderr}")
+        r = part("gravity.angle=26", [("fixed", 2, 26, 0, 0, 0, 400, 1), ("sweep", 36, 26, 0.1, 1, 0.39, 800, 2.0)], "b")
+        check(r.returncode == 0, f"publishing the second part: {r.stderr}")
+        r = part("gravity.angle=23", [("fixed", 1, 23, 0, 0, 0, 100, 1), ("sweep", 1, 23, 0.1, 1, 0.39, 150, 1.5)], "c")
+        check(r.returncode == 0, f"republishing the first part: {r.stderr}")
+        stems = [line.split()[18] for line in (res / "fig-8" / "cases.dat").read_text().splitlines()
+                 if not line.startswith("#")]
+        check(stems == ["fixed-1", "fixed-2", "sweep-1", "sweep-36"], f"merged rows, in series order: {stems}")
+        sweep1 = [line for line in (res / "fig-8" / "cases.dat").read_text().splitlines() if "sweep-1 " in line][0]
+        check(sweep1.split()[7] == "150", f"a part republished replaces its rows: {sweep1}")
+        png = (res / "figures" / "fig-8.png").read_bytes()
+        check(png[:8] == b"\x89PNG\r\n\x1a\n", "the figure is redrawn from the merged table, not copied from the part")
+        prov = tomllib.loads((res / "PROVENANCE.toml").read_text())["figure"]["fig-8"]
+        check(prov["rows"] == 4 and prov["parts"] == ["gravity.angle=23", "gravity.angle=26"],
+              f"provenance of a figure published in parts: {prov}")
 
 
 if __name__ == "__main__":
