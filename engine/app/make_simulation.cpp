@@ -4,7 +4,7 @@
 #include <utility>
 
 #include "app/progress.hpp"
-#include "build/initial_packing.hpp"
+#include "setup/initial_packing.hpp"
 #include "io/base_file.hpp"
 
 namespace vibrochute {

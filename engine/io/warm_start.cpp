@@ -4,7 +4,7 @@
 #include <cstring>
 #include <filesystem>
 
-#include "build/initial_packing.hpp"
+#include "setup/initial_packing.hpp"
 #include "campaign/plan.hpp"
 
 namespace vibrochute {

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "build/bumpy_base.hpp"
+#include "setup/bumpy_base.hpp"
 #include "io/hdf5_file.hpp"
 #include "scene/scene.hpp"
 #include "sim/simulation.hpp"

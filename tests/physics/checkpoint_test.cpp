@@ -4,8 +4,8 @@
 #include <cstring>
 #include <filesystem>
 
-#include "build/bumpy_base.hpp"
-#include "build/initial_packing.hpp"
+#include "setup/bumpy_base.hpp"
+#include "setup/initial_packing.hpp"
 #include "io/checkpoint.hpp"
 #include "scene/scene.hpp"
 

@@ -6,8 +6,8 @@
 #include <filesystem>
 
 #include "app/make_simulation.hpp"
-#include "build/bumpy_base.hpp"
-#include "build/initial_packing.hpp"
+#include "setup/bumpy_base.hpp"
+#include "setup/initial_packing.hpp"
 #include "io/checkpoint.hpp"
 #include "scene/scene.hpp"
 

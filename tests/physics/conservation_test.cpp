@@ -2,7 +2,7 @@
 // is conserved; linear momentum is conserved in a periodic box without gravity in any case.
 #include <gtest/gtest.h>
 
-#include "build/random_packing.hpp"
+#include "setup/random_packing.hpp"
 #include "core/rng.hpp"
 #include "two_grain.hpp"
 

@@ -9,7 +9,7 @@
 
 #include "app/make_simulation.hpp"
 #include "app/run.hpp"
-#include "build/initial_packing.hpp"
+#include "setup/initial_packing.hpp"
 #include "io/checkpoint.hpp"
 #include "io/frames.hpp"
 #include "io/hdf5_file.hpp"

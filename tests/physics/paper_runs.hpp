@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "app/make_simulation.hpp"
-#include "build/bumpy_base.hpp"
-#include "build/initial_packing.hpp"
+#include "setup/bumpy_base.hpp"
+#include "setup/initial_packing.hpp"
 #include "campaign/plan.hpp"
 #include "io/base_file.hpp"
 #include "observe/guards.hpp"

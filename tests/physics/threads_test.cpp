@@ -8,8 +8,8 @@
 #include <optional>
 
 #include "app/make_simulation.hpp"
-#include "build/bumpy_base.hpp"
-#include "build/initial_packing.hpp"
+#include "setup/bumpy_base.hpp"
+#include "setup/initial_packing.hpp"
 #include "scene/scene.hpp"
 #include "sim/simulation.hpp"
 

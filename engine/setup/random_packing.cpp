@@ -1,4 +1,4 @@
-#include "build/random_packing.hpp"
+#include "setup/random_packing.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -5,7 +5,7 @@
 // gravity on the fixed base until at rest, then released at t = 0 with zero velocity.
 #include <functional>
 
-#include "build/bumpy_base.hpp"
+#include "setup/bumpy_base.hpp"
 #include "core/grains.hpp"
 #include "scene/scene.hpp"
 

@@ -1,11 +1,11 @@
-#include "build/initial_packing.hpp"
+#include "setup/initial_packing.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
 
-#include "build/random_packing.hpp"
+#include "setup/random_packing.hpp"
 #include "core/rng.hpp"
 #include "sim/simulation.hpp"
 

@@ -1,11 +1,11 @@
-#include "build/bumpy_base.hpp"
+#include "setup/bumpy_base.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
-#include "build/random_packing.hpp"
+#include "setup/random_packing.hpp"
 #include "core/rng.hpp"
 #include "sim/simulation.hpp"
 
