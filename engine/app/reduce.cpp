@@ -292,6 +292,8 @@ std::vector<SummaryColumn> summary_columns() {
        [](const ReducedRun& r) { return std::string(r.flow.batches_long_enough && r.flow.tau_reliable ? "1" : "0"); }},
       {"verdict", "-", "steady-state verdict of the run", [](const ReducedRun& r) { return r.verdict; }},
       {"verdict_time", "sqrt(d/g)", "when sampling began", [](const ReducedRun& r) { return num(r.verdict_time); }},
+      {"above_top", "1", "mean fraction of the flowing grains above sampling.z_top: the profiles, H and Q_paper miss them, Q not",
+       [](const ReducedRun& r) { return num(r.flow.above_top); }},
   };
 }
 
@@ -299,7 +301,7 @@ void write_summary(const std::vector<ReducedRun>& runs, const std::string& path,
   std::ostringstream a;
   a << "vibrochute reduce (" << engine_version() << ", " << git_hash() << "): one row per run; rows from z = "
     << o.z_min << " d, display rule se <= " << o.se_rule << " |value|";
-  Table t(path, {a.str(), "Q convention: Q = sum_i V_i c_xi = sum over bins of A_b phi v_x dz (rho = 1, the paper's "
+  Table t(path, {a.str(), "Q convention: Q = sum_i V_i c_xi over every flowing grain (= sum over bins of A_b phi v_x dz when none lies above z_top; rho = 1, the paper's "
                           "scaling); see docs/hdf5-layout.md"});
   const auto cols = summary_columns();
   for (const auto& c : cols) t.column(c.name, c.unit, c.meaning);
@@ -513,6 +515,10 @@ std::vector<ReducedRun> reduce_runs(const std::vector<std::string>& paths, const
                    r.label.c_str(), r.verdict.c_str(), r.flow.Q, r.flow.Q_se, r.flow.H, r.flow.slip,
                    r.flow.snapshots, r.flow.batches, r.flow.batch_size,
                    r.flow.batches_long_enough ? "" : "; shorter than 10 tau_int: se may be low");
+    if (!o.quiet && r.flow.above_top > 1e-3)
+      std::fprintf(stderr, "%s: warning: %.1f %% of the flowing grains lie above sampling.z_top = %g d: the profiles, H and "
+                   "Q_paper miss them (Q counts them); raise sampling.z_top\n",
+                   r.label.c_str(), 100 * r.flow.above_top, r.scene.sampling.z_top);
   }
   write_summary(runs, o.to + "/summary.dat", o);
   return runs;

@@ -167,9 +167,10 @@ void write_figure_data(const Plan& plan, const std::string& dir) {
         << "# steady: 1 when sampled after a steady verdict; 0 marks a row sampled without one (bound, fixed, "
            "accelerating, stopping: its values are not the steady flow's)\n"
         << "# physics: the physics version of the engine that made the run (engine/sim/physics_version.hpp; 0: "
-           "made before versions); cpu_seconds: the run's CPU time, every thread, resumed attempts included\n"
+           "made before versions); cpu_seconds: the run's CPU time, every thread, resumed attempts included; above_top: "
+           "the mean fraction of the flowing grains above sampling.z_top (Q counts them, the profiles and H miss them)\n"
         << "# series k theta A f S Gamma Q Q_se Q_n Q_n_se v_s v_s_se H H_se mean_vx mean_vx_se verdict stem case_id "
-           "verdict_time steady physics cpu_seconds\n";
+           "verdict_time steady physics cpu_seconds above_top\n";
   bool first = true;
   std::vector<std::string> stems;
   for (std::size_t n = 0; n < plan.cases.size(); ++n) {
@@ -197,7 +198,8 @@ void write_figure_data(const Plan& plan, const std::string& dir) {
           << (r.verdict == "steady" ? 1 : 0) << " "
           << (f.has_attr("/", "physics_version") ? f.read_int_attr("/", "physics_version") : 0) << " "
           << Num{f.has_attr("/", "cpu_seconds") ? f.read_double_attr("/", "cpu_seconds")
-                                                : std::numeric_limits<double>::quiet_NaN()} << "\n";
+                                                : std::numeric_limits<double>::quiet_NaN()} << " "
+          << Num{q.above_top} << "\n";
   }
   if (plan.manifest.has_study) write_cost_tables(plan, reduced, stems, dir);
   std::ofstream gp(dir + "/figure.gp");

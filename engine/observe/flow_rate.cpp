@@ -63,9 +63,17 @@ FlowSummary summarise_flow(const ProfileSamples& s, const std::vector<std::size_
     out.H = out.H_se = out.slip = out.slip_se = out.phi_bulk = kNaN;
     return out;
   }
-  const auto q = binned_flux(s, subset);
-  std::vector<double> v(subset.size());
-  for (std::size_t k = 0; k < subset.size(); ++k) v[k] = s.mean_vx[subset[k]];
+  std::vector<double> q(subset.size()), v(subset.size());
+  for (std::size_t k = 0; k < subset.size(); ++k) {
+    const std::size_t j = subset[k];
+    q[k] = s.flux[j];
+    v[k] = s.mean_vx[j];
+    double in_bins = 0;
+    const double* count = s.row(BinField::count, j);
+    for (std::size_t b = 0; b < s.bins.count; ++b) in_bins += count[b];
+    const double n = in_bins + static_cast<double>(s.above[j] + s.below[j]);
+    out.above_top += n > 0 ? static_cast<double>(s.above[j]) / n / static_cast<double>(subset.size()) : 0.0;
+  }
   const auto tq = integrated_autocorrelation_time(q), tv = integrated_autocorrelation_time(v);
   out.tau_Q = tq.tau;
   out.tau_mean_vx = tv.tau;

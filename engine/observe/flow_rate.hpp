@@ -10,8 +10,10 @@
 // exactly the x-momentum of the flowing grains over rho: the mass flow rate through a cross-section
 // of the width W, times L (since L = W = 10 d, Q = 100 x the flux per unit width, in the paper's
 // numbers). With the engine's mass unit m_d (rho = 6/pi m_d / d^3), Q in m_d sqrt(g/d) d is
-// (6/pi) Q. Q sums every bin, i.e. the integral over the whole layer up to its free surface, where
-// Q_x vanishes. The paper's literal product with the number-mean v_x (its Eq. 1) is also given,
+// (6/pi) Q. Q sums every flowing grain (ProfileSamples::flux), not the bins: a strongly vibrated
+// layer can rise above the highest bin (29 deg, A = 0.5 d, f = 5 f_g: 12 % of the grains above
+// z = 40 d, a third of the momentum), where the bins' sum would miss it. The profiles, H and Q_paper
+// come from the bins; above_top says how much of the layer they miss. The paper's literal product with the number-mean v_x (its Eq. 1) is also given,
 // as Q_paper; for the +-10 % polydisperse grains the two agree to a fraction of a per cent.
 //
 // H: the free surface height above z = 0 (the bottom of the resting base), where the split-volume
@@ -46,6 +48,9 @@ struct FlowSummary {
   double slip = 0, slip_se = 0;       // v_x at z_slip, sqrt(g d)
   double z_slip = 1.75;
   double phi_bulk = 0;                // maximum of phi_split above z_slip
+  // Mean fraction of the flowing grains above the highest bin (sampling.z_top) over the snapshots:
+  // the profiles, H and Q_paper miss them (Q does not); more than 1e-3 is reported by reduce.
+  double above_top = 0;
 };
 
 // Summarises the snapshots `subset` of s. batch_size 0: chosen from tau_int (choose_batch_size).

@@ -150,6 +150,30 @@ TEST(DepthProfileFlowRate, QFromProfilesEqualsQFromGrainVelocities) {
   EXPECT_NEAR(f.Q_paper, mean_direct, 0.02 * std::abs(mean_direct));
 }
 
+TEST(DepthProfileFlowRate, QCountsGrainsAboveTheHighestBinAndSaysHowMany) {
+  // A layer rising above sampling.z_top (29 deg, A = 0.5 d, f = 5 f_g: a quarter of the grains above
+  // 40 d): Q is still every flowing grain's momentum; above_top is the fraction the bins miss.
+  Rng rng(11);
+  ProfileSamples s = samples_for(10.0);
+  const double rho = 6.0 / kPi;
+  Grains g;
+  double momentum = 0;
+  for (int i = 0; i < 400; ++i) {
+    const double r = 0.5 * rng.uniform(0.9, 1.1);
+    g.add(rng.uniform(0, 10), rng.uniform(0, 10), i % 4 == 0 ? rng.uniform(10.5, 20) : rng.uniform(1.5, 9.5), r,
+          rho * 4.0 / 3.0 * kPi * r * r * r, i);
+    g.vx.back() = rng.uniform(0, 6);
+    momentum += g.mass.back() * g.vx.back();
+  }
+  g.n_flowing = g.size();
+  s.record(g, 0, 0, 0, 0.0, 0.0);
+  s.record(g, 1, 1, 0, 0.0, 0.0);
+  const FlowSummary f = summarise_flow(s, all_snapshots(s), 1);
+  EXPECT_NEAR(f.Q, momentum / rho, 1e-12 * momentum / rho);
+  EXPECT_DOUBLE_EQ(f.above_top, 0.25);
+  EXPECT_LT(binned_flux(s, {0})[0], 0.9 * f.Q);  // what the bins alone would give
+}
+
 TEST(DepthProfileFlowRate, MonodisperseGrainsGiveThePapersProductExactly) {
   Rng rng(3);
   Grains g;
