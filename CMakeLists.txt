@@ -47,7 +47,14 @@ add_custom_target(vibrochute_version ALL
 file(GLOB_RECURSE ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/engine/*.cpp)
 list(FILTER ENGINE_SOURCES EXCLUDE REGEX ".*/engine/cli/.*")
 list(FILTER ENGINE_SOURCES EXCLUDE REGEX ".*/engine/bench/.*")
-add_library(vibrochute_engine STATIC ${ENGINE_SOURCES} ${VERSION_CPP})
+# The Slurm task script is a file of its own (shellcheck reads it: tests), embedded verbatim.
+set(SLURM_TASK_CPP ${CMAKE_BINARY_DIR}/generated/slurm_task.cpp)
+add_custom_command(OUTPUT ${SLURM_TASK_CPP}
+  COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_SOURCE_DIR}/engine/campaign/slurm_task.sh -DOUT=${SLURM_TASK_CPP}
+          -DNAME=kSlurmTaskBody -P ${CMAKE_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS ${CMAKE_SOURCE_DIR}/engine/campaign/slurm_task.sh ${CMAKE_SOURCE_DIR}/cmake/embed_text.cmake
+  COMMENT "Embedding engine/campaign/slurm_task.sh")
+add_library(vibrochute_engine STATIC ${ENGINE_SOURCES} ${VERSION_CPP} ${SLURM_TASK_CPP})
 add_dependencies(vibrochute_engine vibrochute_version)
 target_include_directories(vibrochute_engine PUBLIC ${CMAKE_SOURCE_DIR}/engine)
 target_include_directories(vibrochute_engine SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})

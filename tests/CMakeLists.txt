@@ -110,6 +110,11 @@ add_test(NAME campaign.concurrent_run_case
                  ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/concurrent)
 set_tests_properties(campaign.concurrent_run_case PROPERTIES LABELS campaign TIMEOUT 300)
 
+# The job-array script is shell: it and the task body it embeds pass shellcheck.
+add_test(NAME slurm.task_script_shellcheck
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/shellcheck_task_script.sh $<TARGET_FILE:vibrochute> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/shellcheck)
+set_tests_properties(slurm.task_script_shellcheck PROPERTIES LABELS cli)
 # A campaign on a real Slurm (tests/slurm/run_slurm_test.sh): a one-node cluster on localhost from
 # Debian's slurm-wlm and munge runs the smoke tier of tests/slurm/campaign.toml as a job array, with a
 # task stopped and resumed twice, and its products equal the local make's bit for bit. About a minute.
