@@ -11,7 +11,7 @@ BIN := build/$(PRESET)/vibrochute
 PARAVIEW_PACKAGES := paraview python3-paraview xvfb xauth
 DEB_PACKAGES := cmake g++ make git pkg-config libeigen3-dev libhdf5-dev hdf5-tools libtomlplusplus-dev \
   libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3-h5py python3-numpy lammps liggghts \
-  slurm-wlm munge ffmpeg python3-ase shellcheck $(if $(NO_PARAVIEW),,$(PARAVIEW_PACKAGES))
+  slurm-wlm munge ffmpeg python3-ase shellcheck clang-format $(if $(NO_PARAVIEW),,$(PARAVIEW_PACKAGES))
 export VIBROCHUTE_NO_PARAVIEW := $(NO_PARAVIEW)
 
 FIDELITY ?= quick
@@ -35,7 +35,7 @@ PLAN_ARGS := $(if $(CHAIN),--chain $(CHAIN)) $(if $(CHAIN_SPLIT),--chain-split $
 # The figures whose tables `make claims` reads, and the flow-range cases (campaigns/flow-range.toml).
 CLAIM_FIGS := fig-2 fig-4 fig-5 fig-6 fig-7 fig-8 fig-A1 fig-A2 flow-range
 
-.PHONY: help deps build test peer-count test-asan test-long clean figures status references bench claims movie approach-validation publish results $(FIGS) $(STUDIES)
+.PHONY: help deps build test peer-count test-asan test-long clean format figures status references bench claims movie approach-validation publish results $(FIGS) $(STUDIES)
 
 help:
 	@echo "make deps       install the Debian packages the project needs (when missing)"
@@ -44,13 +44,14 @@ help:
 	@echo "make test-asan  unit tests under AddressSanitizer + UBSan"
 	@echo "make test-long  the opt-in long tests (label long): 1e6-step energy drift, hard cases for 500 cycles"
 	@echo "make figures    every figure of the paper at FIDELITY=$(FIDELITY) (smoke | quick | paper)"
-	@echo "make fig-N      one figure: figures/out/fig-N.png (fig-1 ... fig-8, fig-A1, fig-A2)"
+	@echo "make fig-N      one figure: figures/out/fig-N.png (fig-1 ... fig-8, fig-A1, fig-A2); WHERE=\"gravity.angle=23\": one part"
 	@echo "make claims     the paper's claims against our numbers at FIDELITY: figures/out/claims.md (runs what is missing)"
 	@echo "make approach-validation FIDELITY=paper   coarse dt and warm starts against cold runs: figures/out/approach-validation.md"
 	@echo "make results    every figure and claims.md redrawn from the published results/paper/ (seconds, no simulation)"
 	@echo "make publish    copy FIDELITY's figures and tables into results/FIDELITY/ (PUBLISH=\"fig-4 fig-5\": those only), claims.md, PROVENANCE.toml"
 	@echo "make fig-cost   what accuracy costs in time: error against wall time per knob (campaigns/accuracy-cost.toml)"
 	@echo "make movie      CASE=vibrated|ballistic|fixed (campaigns/movie.toml): figures/out/movie-CASE.mp4 and its phase snapshots"
+	@echo "make format     clang-format every C++ source in place (make test checks it: house.clang_format)"
 	@echo "make bench      speed against LAMMPS (ratio, breakdown, roofline, memory), then the cost of each effect"
 	@echo "make validate   the long LAMMPS flow comparisons at the paper's dt (tests/lammps/README.md)"
 	@echo "make references regenerate the CI reference curves (figures/reference/)"
@@ -97,6 +98,11 @@ test-asan: deps build/asan/CMakeCache.txt
 
 clean:
 	rm -rf build
+
+# C++ layout (.clang-format, Debian's clang-format 14): `make format` rewrites the sources in place;
+# `make test` fails on a file it would change (house.clang_format).
+format:
+	@find engine tests \( -name '*.cpp' -o -name '*.hpp' \) -print0 | xargs -0 clang-format -i
 
 # Figures: plan each figure's cases (case files + a Makefile fragment), then one make runs every
 # missing case ($(CASE_JOBS) at a time), reduces and plots. Runs shared by figures run once.

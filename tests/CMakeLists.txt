@@ -110,6 +110,9 @@ add_test(NAME campaign.concurrent_run_case
                  ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/concurrent)
 set_tests_properties(campaign.concurrent_run_case PROPERTIES LABELS campaign TIMEOUT 300)
 
+# The house: every C++ source as clang-format writes it (`make format`).
+add_test(NAME house.clang_format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/house/check_format.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(house.clang_format PROPERTIES LABELS cli)
 # The job-array script is shell: it and the task body it embeds pass shellcheck.
 add_test(NAME slurm.task_script_shellcheck
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/shellcheck_task_script.sh $<TARGET_FILE:vibrochute> ${CMAKE_SOURCE_DIR}

@@ -7,11 +7,11 @@
 #include <stdexcept>
 
 #include "app/make_simulation.hpp"
-#include "setup/bumpy_base.hpp"
-#include "setup/initial_packing.hpp"
 #include "io/base_file.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/provenance.hpp"
+#include "setup/bumpy_base.hpp"
+#include "setup/initial_packing.hpp"
 
 namespace vibrochute {
 

@@ -17,12 +17,19 @@ constexpr double kBlockTime = 1.0;
 }  // namespace
 
 FlowSampler::FlowSampler(const Scene& s)
-    : mode_(s.steady.mode), on_unsteady_(s.steady.on_unsteady), dt_(s.run.dt), duration_(s.run.duration),
-      vibrated_(s.vibrated()), snapshots_(static_cast<std::size_t>(s.sampling.snapshots)),
+    : mode_(s.steady.mode),
+      on_unsteady_(s.steady.on_unsteady),
+      dt_(s.run.dt),
+      duration_(s.run.duration),
+      vibrated_(s.vibrated()),
+      snapshots_(static_cast<std::size_t>(s.sampling.snapshots)),
       phases_(s.vibrated() ? static_cast<std::size_t>(s.sampling.phases) : 1),
-      interval_steps_(s.sampling.interval_steps), approach_(s.approach.on()),
-      approach_waits_accelerating_(s.approach.on() && s.approach.accelerating == "wait"), approach_dt_(s.start_dt()),
-      settle_(s.approach.on() ? s.approach.settle : 0.0), clock_(s.start_dt()),
+      interval_steps_(s.sampling.interval_steps),
+      approach_(s.approach.on()),
+      approach_waits_accelerating_(s.approach.on() && s.approach.accelerating == "wait"),
+      approach_dt_(s.start_dt()),
+      settle_(s.approach.on() ? s.approach.settle : 0.0),
+      clock_(s.start_dt()),
       cycles_(s.vibrated() ? s.vibration.frequency : 0.0, kBlockTime, s.start_dt()) {
   criteria_.start_time = s.steady.start_time;
   criteria_.check_interval = s.steady.check_interval;
@@ -121,8 +128,8 @@ void FlowSampler::event(const Simulation& sim) {
 std::int64_t FlowSampler::sample_step(std::size_t k) const {
   if (!vibrated_) return first_step_ + static_cast<std::int64_t>(k) * interval_steps_;
   // Absolute targets, so phases never drift: t_k = (c0 + k / phases) / f.
-  const double t = (static_cast<double>(first_cycle_) + static_cast<double>(k) / static_cast<double>(phases_)) /
-                   frequency_;
+  const double t =
+      (static_cast<double>(first_cycle_) + static_cast<double>(k) / static_cast<double>(phases_)) / frequency_;
   return clock_.step_at(t);
 }
 
@@ -139,8 +146,7 @@ void FlowSampler::set_clock(const StepClock& clock) {
   clock_ = clock;
   cycles_.set_clock(clock);
   // Settling ends approach.settle after the switch (the same step whether or not the run resumed).
-  if (stage_ == Stage::settling && clock.switched())
-    next_event_ = clock.step_at(clock.switch_time + settle_);
+  if (stage_ == Stage::settling && clock.switched()) next_event_ = clock.step_at(clock.switch_time + settle_);
 }
 
 void FlowSampler::start_sampling(const Simulation& sim) {
@@ -174,8 +180,9 @@ std::vector<std::string> FlowSampler::report() const {
   if (mode_ == "off") return out;
   if (clock_.switched()) {
     std::ostringstream a;
-    a << "approach: dt = " << clock_.dt0 << " until the verdict, run.dt = " << clock_.dt1 << " from t = "
-      << clock_.switch_time << "; sampling from t = " << clock_.switch_time + settle_ << " (approach.settle)";
+    a << "approach: dt = " << clock_.dt0 << " until the verdict, run.dt = " << clock_.dt1
+      << " from t = " << clock_.switch_time << "; sampling from t = " << clock_.switch_time + settle_
+      << " (approach.settle)";
     out.push_back(a.str());
   }
   std::ostringstream s;
@@ -184,8 +191,7 @@ std::vector<std::string> FlowSampler::report() const {
   } else if (verdict_ == "bound") {
     s << "warning: steady state not reached by the bound t = " << bound_time_ << " (run.duration " << duration_
       << " minus the sampling time " << sampling_time_ << (approach_ ? " and approach.settle" : "")
-      << "); sampled from t = " << verdict_time_
-      << " anyway, flagged in /steady";
+      << "); sampled from t = " << verdict_time_ << " anyway, flagged in /steady";
     if (have_verdict_) s << "; last check: " << last_.reason;
   } else if (verdict_ == "fixed") {
     s << "steady state: sampling from the fixed time t = " << verdict_time_;
@@ -199,8 +205,10 @@ std::vector<std::string> FlowSampler::report() const {
     std::ostringstream m;
     const bool complete = samples_.size() >= snapshots_;
     m << (complete ? "" : "warning: ") << "sampling: " << samples_.size() << " of " << snapshots_ << " snapshots";
-    if (vibrated_) m << " at " << phases_ << " phases per cycle";
-    else m << " every " << interval_steps_ << " steps";
+    if (vibrated_)
+      m << " at " << phases_ << " phases per cycle";
+    else
+      m << " every " << interval_steps_ << " steps";
     if (!complete) m << " (cut short by run.duration)";
     out.push_back(m.str());
   }
@@ -253,8 +261,7 @@ void FlowSampler::write(H5File& f) const {
   }
   const std::size_t nc = check_t_.size();
   f.write("/steady/checks/t", check_t_, {nc}, "sqrt(d/g)");
-  f.write("/steady/checks/state", check_state_, {nc},
-          "0 transient, 1 steady, 2 stopping, 3 accelerating, 4 relaxing");
+  f.write("/steady/checks/state", check_state_, {nc}, "0 transient, 1 steady, 2 stopping, 3 accelerating, 4 relaxing");
   f.write("/steady/checks/record_start", check_record_start_, {nc}, "sqrt(d/g)");
   f.write("/steady/checks/mean_vx", check_mean_, {nc}, "sqrt(g d)");
   f.write("/steady/checks/drift", check_drift_, {nc}, "sqrt(g d)");
@@ -289,9 +296,9 @@ void FlowSampler::save(H5File& f, const std::string& g) const {
   f.attr(g, "first_cycle", first_cycle_);
   f.attr(g, "last_state", static_cast<std::int64_t>(last_.state));
   f.attr(g, "last_reason", last_.reason);
-  const std::vector<double> last{last_.time,  last_.record_start, last_.mean,        last_.se,
-                                 last_.tau,   last_.drift,        last_.drift_se,    last_.drift_bound,
-                                 last_.tolerance, last_.slope,    last_.slope_se};
+  const std::vector<double> last{last_.time,      last_.record_start, last_.mean,     last_.se,
+                                 last_.tau,       last_.drift,        last_.drift_se, last_.drift_bound,
+                                 last_.tolerance, last_.slope,        last_.slope_se};
   f.write(g + "/last", last, {last.size()});
   const std::size_t nc = check_t_.size();
   f.write(g + "/checks/t", check_t_, {nc});
@@ -317,8 +324,8 @@ void FlowSampler::load(const H5File& f, const std::string& g) {
   last_.state = static_cast<FlowState>(f.read_int_attr(g, "last_state"));
   last_.reason = f.read_string_attr(g, "last_reason");
   const auto last = f.read_doubles(g + "/last");
-  double* fields[] = {&last_.time,      &last_.record_start, &last_.mean,        &last_.se,
-                      &last_.tau,       &last_.drift,        &last_.drift_se,    &last_.drift_bound,
+  double* fields[] = {&last_.time,      &last_.record_start, &last_.mean,     &last_.se,
+                      &last_.tau,       &last_.drift,        &last_.drift_se, &last_.drift_bound,
                       &last_.tolerance, &last_.slope,        &last_.slope_se};
   if (last.size() != std::size(fields)) throw std::runtime_error("checkpoint: " + g + "/last has the wrong size");
   for (std::size_t i = 0; i < last.size(); ++i) *fields[i] = last[i];

@@ -93,8 +93,8 @@ class FlowSampler {
   std::int64_t first_step_ = 0, first_cycle_ = 0;
   ProfileSamples samples_;
   // The detector's checks, for the run file.
-  std::vector<double> check_t_, check_record_start_, check_mean_, check_drift_, check_drift_bound_,
-      check_tolerance_, check_slope_;
+  std::vector<double> check_t_, check_record_start_, check_mean_, check_drift_, check_drift_bound_, check_tolerance_,
+      check_slope_;
   std::vector<std::int64_t> check_state_;
 };
 

@@ -4,8 +4,8 @@
 #include <utility>
 
 #include "app/progress.hpp"
-#include "setup/initial_packing.hpp"
 #include "io/base_file.hpp"
+#include "setup/initial_packing.hpp"
 
 namespace vibrochute {
 

@@ -2,9 +2,9 @@
 // One way from a scene to a Simulation: the base (base.file, or poured), the flowing grains (the
 // scene's packing, or given), the physics (physics_from_scene) and how it is run. `run`,
 // `export-lammps`, the benches and the tests assemble theirs here, not by hand.
-#include "setup/bumpy_base.hpp"
 #include "core/grains.hpp"
 #include "scene/scene.hpp"
+#include "setup/bumpy_base.hpp"
 #include "sim/simulation.hpp"
 
 namespace vibrochute {

@@ -11,14 +11,20 @@ std::string format_duration(double s) {
   if (!std::isfinite(s) || s < 0) return "--:--";
   const long total = std::lround(s);
   char buf[32];
-  if (total >= 3600) std::snprintf(buf, sizeof buf, "%ldh%02ldm", total / 3600, (total / 60) % 60);
-  else std::snprintf(buf, sizeof buf, "%ldm%02lds", total / 60, total % 60);
+  if (total >= 3600)
+    std::snprintf(buf, sizeof buf, "%ldh%02ldm", total / 3600, (total / 60) % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%ldm%02lds", total / 60, total % 60);
   return buf;
 }
 
 ProgressLine::ProgressLine(const std::string& label, double total, const std::string& mode)
-    : label_(label), total_(total), enabled_(mode == "on" || (mode == "auto" && isatty(STDERR_FILENO))),
-      lines_(mode == "lines"), start_(std::chrono::steady_clock::now()), last_(start_) {
+    : label_(label),
+      total_(total),
+      enabled_(mode == "on" || (mode == "auto" && isatty(STDERR_FILENO))),
+      lines_(mode == "lines"),
+      start_(std::chrono::steady_clock::now()),
+      last_(start_) {
   if (lines_) enabled_ = true;
 }
 

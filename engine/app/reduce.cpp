@@ -85,8 +85,8 @@ std::vector<std::string> run_preamble(const ReducedRun& r, const std::string& wh
   std::ostringstream a, b, c;
   a << "vibrochute reduce (" << engine_version() << ", " << git_hash() << "): " << what << " of " << r.path;
   b << "theta = " << r.scene.gravity.angle << " deg, A = " << r.scene.vibration.amplitude
-    << " d, f = " << r.scene.vibration.frequency << " f_g, N = " << r.scene.grains.count << ", L x W = "
-    << r.scene.box.length << " x " << r.scene.box.width << " d^2; steady state: " << r.verdict;
+    << " d, f = " << r.scene.vibration.frequency << " f_g, N = " << r.scene.grains.count
+    << ", L x W = " << r.scene.box.length << " x " << r.scene.box.width << " d^2; steady state: " << r.verdict;
   c << "snapshots " << r.flow.snapshots << (r.complete ? "" : " (INCOMPLETE)") << ", batch means: " << r.flow.batches
     << " batches of " << r.flow.batch_size << " snapshots; tau_int(Q) = " << num(r.flow.tau_Q)
     << ", tau_int(mean v_x) = " << num(r.flow.tau_mean_vx) << " snapshots"
@@ -97,7 +97,8 @@ std::vector<std::string> run_preamble(const ReducedRun& r, const std::string& wh
   d << "display rule: <q>_ok = 1 where se(q) <= " << o.se_rule << " |q| (paper Sec. III); rows from z = " << o.z_min
     << " d";
   out.push_back(d.str());
-  out.push_back("units: lengths d, velocity sqrt(g d), temperature g d, Q rho d^3 sqrt(g/d) (rho = 1: the paper's scaling)");
+  out.push_back(
+      "units: lengths d, velocity sqrt(g d), temperature g d, Q rho d^3 sqrt(g/d) (rho = 1: the paper's scaling)");
   return out;
 }
 
@@ -171,8 +172,8 @@ void write_phase_table(const ReducedRun& r, const std::string& path, const Reduc
   for (std::size_t j = 0; j < r.phases.phases; ++j) {
     const DepthProfile& p = r.phases.profile[j];
     if (j) t.stream() << "\n\n";
-    t.stream() << "# phase " << j << " of " << r.phases.phases << ": " << p.snapshots << " snapshots, "
-               << p.batches << " batches of " << p.batch_size << " cycles\n";
+    t.stream() << "# phase " << j << " of " << r.phases.phases << ": " << p.snapshots << " snapshots, " << p.batches
+               << " batches of " << p.batch_size << " cycles\n";
     const auto [lo, hi] = row_range(r.profile, o.z_min);
     for (std::size_t b = lo; b < hi; ++b) {
       std::vector<std::string> cells{num(r.phases.phase[j]), num(r.phases.base_offset[j]), num(p.z[b])};
@@ -187,8 +188,8 @@ std::string fit_line(const char* name, const BagnoldFit& f) {
   std::ostringstream s;
   s << name << ": " << (f.ok ? "" : "FAILED ") << "v_x0 = " << num(f.v0) << " +- " << num(f.v0_se)
     << ", A_b = " << num(f.Ab) << " +- " << num(f.Ab_se) << ", H = " << num(f.H) << " +- " << num(f.H_se)
-    << (f.height_at_bound ? " (at the search bound)" : "") << ", rms residual " << num(f.rms) << " over "
-    << f.points << " points";
+    << (f.height_at_bound ? " (at the search bound)" : "") << ", rms residual " << num(f.rms) << " over " << f.points
+    << " points";
   return s.str();
 }
 
@@ -253,56 +254,74 @@ std::vector<SummaryColumn> summary_columns() {
   return {
       {"label", "-", "run label (file stem or case folder)", [](const ReducedRun& r) { return r.label; }},
       {"theta", "deg", "inclination", [](const ReducedRun& r) { return num(r.scene.gravity.angle); }},
-      {"A", "d", "vibration amplitude", [](const ReducedRun& r) { return num(r.scene.vibrated() ? r.scene.vibration.amplitude : 0.0); }},
-      {"f", "f_g", "vibration frequency", [](const ReducedRun& r) { return num(r.scene.vibrated() ? r.scene.vibration.frequency : 0.0); }},
+      {"A", "d", "vibration amplitude",
+       [](const ReducedRun& r) { return num(r.scene.vibrated() ? r.scene.vibration.amplitude : 0.0); }},
+      {"f", "f_g", "vibration frequency",
+       [](const ReducedRun& r) { return num(r.scene.vibrated() ? r.scene.vibration.frequency : 0.0); }},
       {"S", "1", "A^2 omega^2 / (g d)", [](const ReducedRun& r) { return num(r.scene.S()); }},
       {"Gamma", "1", "A omega^2 / g", [](const ReducedRun& r) { return num(r.scene.Gamma()); }},
-      {"Q", "rho d^3 sqrt(g/d)", "depth-integrated mass flow rate sum_i V_i c_xi", [](const ReducedRun& r) { return num(r.flow.Q); }},
+      {"Q", "rho d^3 sqrt(g/d)", "depth-integrated mass flow rate sum_i V_i c_xi",
+       [](const ReducedRun& r) { return num(r.flow.Q); }},
       {"Q_se", "rho d^3 sqrt(g/d)", "its standard error", [](const ReducedRun& r) { return num(r.flow.Q_se); }},
       {"Q_n", "1", "Q / Q of the fixed base at the same theta", [](const ReducedRun& r) { return num(r.Q_n); }},
       {"Q_n_se", "1", "its standard error (independent runs)", [](const ReducedRun& r) { return num(r.Q_n_se); }},
-      {"Q_paper", "rho d^3 sqrt(g/d)", "sum A_b phi <c_x> dz with the number-mean v_x (paper Eq. 3)", [](const ReducedRun& r) { return num(r.flow.Q_paper); }},
-      {"Q_paper_se", "rho d^3 sqrt(g/d)", "its standard error", [](const ReducedRun& r) { return num(r.flow.Q_paper_se); }},
-      {"H", "d", "free surface: phi_split falls to half its maximum", [](const ReducedRun& r) { return num(r.flow.H); }},
+      {"Q_paper", "rho d^3 sqrt(g/d)", "sum A_b phi <c_x> dz with the number-mean v_x (paper Eq. 3)",
+       [](const ReducedRun& r) { return num(r.flow.Q_paper); }},
+      {"Q_paper_se", "rho d^3 sqrt(g/d)", "its standard error",
+       [](const ReducedRun& r) { return num(r.flow.Q_paper_se); }},
+      {"H", "d", "free surface: phi_split falls to half its maximum",
+       [](const ReducedRun& r) { return num(r.flow.H); }},
       {"H_se", "d", "its standard error", [](const ReducedRun& r) { return num(r.flow.H_se); }},
       {"v_s", "sqrt(g d)", "slip velocity v_x at z = z_min", [](const ReducedRun& r) { return num(r.flow.slip); }},
       {"v_s_se", "sqrt(g d)", "its standard error", [](const ReducedRun& r) { return num(r.flow.slip_se); }},
-      {"mean_vx", "sqrt(g d)", "mean c_x of all flowing grains over the snapshots", [](const ReducedRun& r) { return num(r.flow.mean_vx); }},
+      {"mean_vx", "sqrt(g d)", "mean c_x of all flowing grains over the snapshots",
+       [](const ReducedRun& r) { return num(r.flow.mean_vx); }},
       {"mean_vx_se", "sqrt(g d)", "its standard error", [](const ReducedRun& r) { return num(r.flow.mean_vx_se); }},
-      {"drift", "sqrt(g d)", "mean c_x: second half of the snapshots minus first", [](const ReducedRun& r) { return num(r.sampled_drift); }},
+      {"drift", "sqrt(g d)", "mean c_x: second half of the snapshots minus first",
+       [](const ReducedRun& r) { return num(r.sampled_drift); }},
       {"drift_se", "sqrt(g d)", "its standard error", [](const ReducedRun& r) { return num(r.sampled_drift_se); }},
       {"phi_max", "1", "maximum of phi_split above z_min", [](const ReducedRun& r) { return num(r.flow.phi_bulk); }},
       {"snapshots", "1", "snapshots averaged", [](const ReducedRun& r) { return std::to_string(r.flow.snapshots); }},
-      {"batch_size", "snapshots", "batch length of the batch means", [](const ReducedRun& r) { return std::to_string(r.flow.batch_size); }},
+      {"batch_size", "snapshots", "batch length of the batch means",
+       [](const ReducedRun& r) { return std::to_string(r.flow.batch_size); }},
       {"batches", "1", "number of batches", [](const ReducedRun& r) { return std::to_string(r.flow.batches); }},
-      {"tau_Q", "snapshots", "integrated autocorrelation time of Q", [](const ReducedRun& r) { return num(r.flow.tau_Q); }},
-      {"tau_vx", "snapshots", "integrated autocorrelation time of mean c_x", [](const ReducedRun& r) { return num(r.flow.tau_mean_vx); }},
+      {"tau_Q", "snapshots", "integrated autocorrelation time of Q",
+       [](const ReducedRun& r) { return num(r.flow.tau_Q); }},
+      {"tau_vx", "snapshots", "integrated autocorrelation time of mean c_x",
+       [](const ReducedRun& r) { return num(r.flow.tau_mean_vx); }},
       {"Ab", "sqrt(g d)/d^1.5", "plain Bagnold A_b, H measured", [](const ReducedRun& r) { return num(r.plain.Ab); }},
       {"Ab_se", "sqrt(g d)/d^1.5", "its standard error", [](const ReducedRun& r) { return num(r.plain.Ab_se); }},
       {"Ab_rms", "sqrt(g d)", "rms residual of the plain fit", [](const ReducedRun& r) { return num(r.plain.rms); }},
-      {"gen_v0", "sqrt(g d)", "generalised Bagnold v_x0, H measured", [](const ReducedRun& r) { return num(r.general.v0); }},
+      {"gen_v0", "sqrt(g d)", "generalised Bagnold v_x0, H measured",
+       [](const ReducedRun& r) { return num(r.general.v0); }},
       {"gen_v0_se", "sqrt(g d)", "its standard error", [](const ReducedRun& r) { return num(r.general.v0_se); }},
-      {"gen_Ab", "sqrt(g d)/d^1.5", "generalised Bagnold A_b, H measured", [](const ReducedRun& r) { return num(r.general.Ab); }},
+      {"gen_Ab", "sqrt(g d)/d^1.5", "generalised Bagnold A_b, H measured",
+       [](const ReducedRun& r) { return num(r.general.Ab); }},
       {"gen_Ab_se", "sqrt(g d)/d^1.5", "its standard error", [](const ReducedRun& r) { return num(r.general.Ab_se); }},
-      {"gen_rms", "sqrt(g d)", "rms residual of the generalised fit", [](const ReducedRun& r) { return num(r.general.rms); }},
+      {"gen_rms", "sqrt(g d)", "rms residual of the generalised fit",
+       [](const ReducedRun& r) { return num(r.general.rms); }},
       {"fit_H", "d", "H - z_min used by the H-measured fits", [](const ReducedRun& r) { return num(r.plain.H); }},
-      {"free_H", "d", "H (above z_min) of the generalised fit with H fitted", [](const ReducedRun& r) { return num(r.general_free.H); }},
+      {"free_H", "d", "H (above z_min) of the generalised fit with H fitted",
+       [](const ReducedRun& r) { return num(r.general_free.H); }},
       {"free_rms", "sqrt(g d)", "its rms residual", [](const ReducedRun& r) { return num(r.general_free.rms); }},
       {"se_ok", "1", "1 when batches span >= 10 tau_int and tau_int was estimated reliably",
        [](const ReducedRun& r) { return std::string(r.flow.batches_long_enough && r.flow.tau_reliable ? "1" : "0"); }},
       {"verdict", "-", "steady-state verdict of the run", [](const ReducedRun& r) { return r.verdict; }},
       {"verdict_time", "sqrt(d/g)", "when sampling began", [](const ReducedRun& r) { return num(r.verdict_time); }},
-      {"above_top", "1", "mean fraction of the flowing grains above sampling.z_top: the profiles, H and Q_paper miss them, Q not",
+      {"above_top", "1",
+       "mean fraction of the flowing grains above sampling.z_top: the profiles, H and Q_paper miss them, Q not",
        [](const ReducedRun& r) { return num(r.flow.above_top); }},
   };
 }
 
 void write_summary(const std::vector<ReducedRun>& runs, const std::string& path, const ReduceOptions& o) {
   std::ostringstream a;
-  a << "vibrochute reduce (" << engine_version() << ", " << git_hash() << "): one row per run; rows from z = "
-    << o.z_min << " d, display rule se <= " << o.se_rule << " |value|";
-  Table t(path, {a.str(), "Q convention: Q = sum_i V_i c_xi over every flowing grain (= sum over bins of A_b phi v_x dz when none lies above z_top; rho = 1, the paper's "
-                          "scaling); see docs/hdf5-layout.md"});
+  a << "vibrochute reduce (" << engine_version() << ", " << git_hash()
+    << "): one row per run; rows from z = " << o.z_min << " d, display rule se <= " << o.se_rule << " |value|";
+  Table t(path, {a.str(),
+                 "Q convention: Q = sum_i V_i c_xi over every flowing grain (= sum over bins of A_b phi v_x dz when "
+                 "none lies above z_top; rho = 1, the paper's "
+                 "scaling); see docs/hdf5-layout.md"});
   const auto cols = summary_columns();
   for (const auto& c : cols) t.column(c.name, c.unit, c.meaning);
   t.begin_rows();
@@ -369,8 +388,10 @@ void write_reduced(const ReducedRun& r, const ReduceOptions& o) {
     const std::string v = c.get(r);
     char* end = nullptr;
     const double x = std::strtod(v.c_str(), &end);
-    if (end && *end == '\0' && !v.empty()) f.attr(s, c.name, x);
-    else f.attr(s, c.name, v);
+    if (end && *end == '\0' && !v.empty())
+      f.attr(s, c.name, x);
+    else
+      f.attr(s, c.name, v);
   }
   f.attr(s, "fixed_base_partner", r.fixed_label);
   write_profile_group(f, "/reduced/profile", r.profile, o.se_rule);
@@ -512,11 +533,12 @@ std::vector<ReducedRun> reduce_runs(const std::vector<std::string>& paths, const
     write_bagnold_table(r, stem + ".bagnold.dat", o);
     if (!o.quiet)
       std::fprintf(stderr, "%s: %s, Q = %.5g +- %.2g, H = %.3g d, v_s = %.4g, %zu snapshots (%zu batches of %zu%s)\n",
-                   r.label.c_str(), r.verdict.c_str(), r.flow.Q, r.flow.Q_se, r.flow.H, r.flow.slip,
-                   r.flow.snapshots, r.flow.batches, r.flow.batch_size,
+                   r.label.c_str(), r.verdict.c_str(), r.flow.Q, r.flow.Q_se, r.flow.H, r.flow.slip, r.flow.snapshots,
+                   r.flow.batches, r.flow.batch_size,
                    r.flow.batches_long_enough ? "" : "; shorter than 10 tau_int: se may be low");
     if (!o.quiet && r.flow.above_top > 1e-3)
-      std::fprintf(stderr, "%s: warning: %.1f %% of the flowing grains lie above sampling.z_top = %g d: the profiles, H and "
+      std::fprintf(stderr,
+                   "%s: warning: %.1f %% of the flowing grains lie above sampling.z_top = %g d: the profiles, H and "
                    "Q_paper miss them (Q counts them); raise sampling.z_top\n",
                    r.label.c_str(), 100 * r.flow.above_top, r.scene.sampling.z_top);
   }

@@ -32,16 +32,16 @@ struct ReduceOptions {
 
 struct ReducedRun {
   std::string path, label, verdict;
-  double verdict_time = 0;     // when sampling began (the verdict's time), sqrt(d/g); NaN without one
+  double verdict_time = 0;  // when sampling began (the verdict's time), sqrt(d/g); NaN without one
   Scene scene;
   bool has_samples = false;
   bool complete = false;
   FlowSummary flow;
   DepthProfile profile;
-  PhaseProfiles phases;        // vibrated runs only
-  BagnoldFit plain, general;   // H = measured thickness (H - z_min); A_b (and v_x0) fitted
-  BagnoldFit plain_free, general_free;  // H fitted too
-  std::vector<double> fit_z;   // heights used by the fits (d, lab frame)
+  PhaseProfiles phases;                            // vibrated runs only
+  BagnoldFit plain, general;                       // H = measured thickness (H - z_min); A_b (and v_x0) fitted
+  BagnoldFit plain_free, general_free;             // H fitted too
+  std::vector<double> fit_z;                       // heights used by the fits (d, lab frame)
   double sampled_drift = 0, sampled_drift_se = 0;  // v̄_x: second half of the snapshots minus first
   double Q_n = 0, Q_n_se = 0;  // Q / Q of the fixed-base run at the same theta (NaN when none given)
   std::string fixed_label;     // that run

@@ -1,10 +1,10 @@
 #include "app/run.hpp"
 
 #include <chrono>
-#include <csignal>
-#include <ctime>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <optional>
 #include <sstream>
@@ -12,18 +12,18 @@
 #include "app/flow_sampler.hpp"
 #include "app/make_simulation.hpp"
 #include "app/progress.hpp"
-#include "setup/bumpy_base.hpp"
-#include "setup/initial_packing.hpp"
 #include "io/base_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/frames.hpp"
 #include "io/hdf5_file.hpp"
-#include "observe/guards.hpp"
 #include "io/provenance.hpp"
-#include "io/xdmf.hpp"
 #include "io/warm_start.hpp"
+#include "io/xdmf.hpp"
+#include "observe/guards.hpp"
 #include "observe/time_series.hpp"
 #include "scene/time_step.hpp"
+#include "setup/bumpy_base.hpp"
+#include "setup/initial_packing.hpp"
 #include "sim/simulation.hpp"
 
 namespace vibrochute {
@@ -62,7 +62,8 @@ bool stop_requested() { return g_stop != 0; }
 
 // SIGTERM (Slurm's time limit, `scancel`), SIGINT and SIGUSR1 ask the run to checkpoint and stop.
 struct ScopedStopSignals {
-  struct sigaction old_term {}, old_int{}, old_usr1{};
+  struct sigaction old_term {
+  }, old_int{}, old_usr1{};
   ScopedStopSignals() {
     g_stop = 0;
     struct sigaction sa {};
@@ -80,16 +81,17 @@ struct ScopedStopSignals {
 };
 
 void save_series(H5File& f, const std::string& g, const TimeSeries& series) {
-  TimeSeries::for_each_column(series, [&](const char* name, const auto& v, const char* unit) {
-    f.write(g + "/" + name, v, {v.size()}, unit);
-  });
+  TimeSeries::for_each_column(
+      series, [&](const char* name, const auto& v, const char* unit) { f.write(g + "/" + name, v, {v.size()}, unit); });
 }
 
 void load_series(const H5File& f, const std::string& g, TimeSeries& series) {
   TimeSeries::for_each_column(series, [&](const char* name, auto& v, const char*) {
     using T = typename std::decay_t<decltype(v)>::value_type;
-    if constexpr (std::is_same_v<T, double>) v = f.read_doubles(g + "/" + name);
-    else v = f.read_ints(g + "/" + name);
+    if constexpr (std::is_same_v<T, double>)
+      v = f.read_doubles(g + "/" + name);
+    else
+      v = f.read_ints(g + "/" + name);
   });
 }
 
@@ -144,9 +146,7 @@ void write_breach(const std::string& path, const Scene& scene, const RunOptions&
   columns("/at", sim.grains(), sim.steps());
 }
 
-std::int64_t steps_for(double interval, double dt) {
-  return std::max<std::int64_t>(1, std::llround(interval / dt));
-}
+std::int64_t steps_for(double interval, double dt) { return std::max<std::int64_t>(1, std::llround(interval / dt)); }
 
 }  // namespace
 
@@ -164,8 +164,8 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   if (!scene.run.from.empty()) warm = load_warm_start(scene, base);
   // The energy ledger: columns of /timeseries. The coarse-dt approach: the transient at approach.dt,
   // run.dt from the sampler's verdict on.
-  const SimulationOptions how{.ledger = options.ledger, .dt = scene.start_dt(), .threads = options.threads,
-                              .progress = true};
+  const SimulationOptions how{
+      .ledger = options.ledger, .dt = scene.start_dt(), .threads = options.threads, .progress = true};
   Simulation sim = warm ? make_simulation(scene, std::move(warm->grains), how)  // start_warm needs the rest of it
                         : make_simulation(scene, base, how);
 
@@ -181,7 +181,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   TimeSeries series;
   series.ledger = sim.ledger_enabled();
   Snapshots snaps;
-  FlowSampler sampler(scene);  // steady state, then the paper's snapshots of depth profiles
+  FlowSampler sampler(scene);                // steady state, then the paper's snapshots of depth profiles
   FrameRecorder frames(scene, options.out);  // io/frames.hpp: off unless frames.interval > 0
   const auto& motion = sim.physics().motion;
   // The switch keeps every grain's state and spring; the sampler and the frames retime by it.
@@ -237,8 +237,10 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   }
   if (!resumed) {
     frames.start();
-    if (warm) start_warm(sim, *warm);
-    else sim.setup();
+    if (warm)
+      start_warm(sim, *warm);
+    else
+      sim.setup();
     observe();
   }
 
@@ -276,13 +278,13 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     // Checkpoints (io/checkpoint.hpp; any step resumes bit for bit): on schedule, or at once when a
     // stop signal (SIGTERM from Slurm, SIGINT, SIGUSR1) asks for one.
     const bool stop = stop_requested();
-    if (options.checkpoint_seconds > 0 &&
-        (stop || elapsed() - last_checkpoint >= options.checkpoint_seconds)) {
-      write_checkpoint(checkpoint, scene_text, wall_before + elapsed(), cpu_before + cpu_elapsed(), sim, series, sampler,
-                       snaps, frames);
+    if (options.checkpoint_seconds > 0 && (stop || elapsed() - last_checkpoint >= options.checkpoint_seconds)) {
+      write_checkpoint(checkpoint, scene_text, wall_before + elapsed(), cpu_before + cpu_elapsed(), sim, series,
+                       sampler, snaps, frames);
       last_checkpoint = elapsed();
-      if (stop) throw RunInterrupted("stopped by a signal at t = " + std::to_string(sim.time()) +
-                                     "; the checkpoint " + checkpoint + " resumes it");
+      if (stop)
+        throw RunInterrupted("stopped by a signal at t = " + std::to_string(sim.time()) + "; the checkpoint " +
+                             checkpoint + " resumes it");
     }
     if (stop && options.checkpoint_seconds <= 0) throw RunInterrupted("stopped by a signal (no checkpoint)");
     if (sim.steps() % 2000 == 0) {
@@ -313,7 +315,8 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   try {
     auto f = H5File::create(partial);
     write_provenance(f, scene, Provenance{options.command_line, "run"});
-    f.attr("/", "identity", options.identity.empty() ? run_identity(scene, warm ? warm->identity : "") : options.identity);
+    f.attr("/", "identity",
+           options.identity.empty() ? run_identity(scene, warm ? warm->identity : "") : options.identity);
     if (warm) write_warm_provenance(f, *warm);
     f.attr("/", "kernel", sum.kernel);
     f.attr("/", "wall_seconds", wall_before + sum.wall_seconds);

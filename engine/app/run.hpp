@@ -10,7 +10,7 @@ namespace vibrochute {
 struct RunOptions {
   std::string out = "run.h5";
   std::string command_line;
-  std::string label = "run";  // prefix of the progress line
+  std::string label = "run";        // prefix of the progress line
   double checkpoint_seconds = 300;  // wall time between checkpoints (OUT.checkpoint); 0: none
   bool ledger = true;               // keep the energy ledger (sim/energy_ledger.hpp): /timeseries columns
   int threads = 1;                  // cores for this case (Simulation::set_threads): the same bits for any count
@@ -33,8 +33,8 @@ struct RunSummary {
   double particle_steps_per_second = 0;
   std::size_t n_flowing = 0, n_base = 0;
   std::string kernel;
-  std::string steady;          // the sampler's verdict (app/flow_sampler.hpp)
-  std::size_t snapshots = 0;   // depth-profile snapshots taken
+  std::string steady;         // the sampler's verdict (app/flow_sampler.hpp)
+  std::size_t snapshots = 0;  // depth-profile snapshots taken
 };
 
 // Runs the scene and writes OUT (via OUT.partial, renamed when complete). Throws on error; a failed

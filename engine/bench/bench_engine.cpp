@@ -7,7 +7,6 @@
 #include "io/frames.hpp"
 #include "scene/scene.hpp"
 
-
 using namespace vibrochute;
 
 namespace {
@@ -100,8 +99,10 @@ void forces(benchmark::State& state, const std::vector<std::string>& sets) {
     g.zero_forces();
     ContactStats st;
     // Springs advanced, as in a step.
-    if constexpr (Reference) st = add_pair_forces_reference<Normal, Tangential>(g, sim->neighbors().pairs(), c, 5e-5, true);
-    else st = add_pair_forces<Normal, Tangential>(g, sim->neighbors().pairs(), c, 5e-5, true, ws);
+    if constexpr (Reference)
+      st = add_pair_forces_reference<Normal, Tangential>(g, sim->neighbors().pairs(), c, 5e-5, true);
+    else
+      st = add_pair_forces<Normal, Tangential>(g, sim->neighbors().pairs(), c, 5e-5, true, ws);
     benchmark::DoNotOptimize(st);
   }
   report(state, *sim);
@@ -117,7 +118,9 @@ void BM_SelectContacts(benchmark::State& state) {
 void BM_ForcesProduction(benchmark::State& s) { forces<HookeNormal, HistoryTangential, false>(s, kFixed); }
 void BM_ForcesReference(benchmark::State& s) { forces<HookeNormal, HistoryTangential, true>(s, kFixed); }
 void BM_ForcesFrictionlessComposed(benchmark::State& s) { forces<HookeNormal, NoTangential, false>(s, kFrictionless); }
-void BM_ForcesFrictionlessGeneric(benchmark::State& s) { forces<HookeNormal, HistoryTangential, false>(s, kFrictionless); }
+void BM_ForcesFrictionlessGeneric(benchmark::State& s) {
+  forces<HookeNormal, HistoryTangential, false>(s, kFrictionless);
+}
 
 }  // namespace
 

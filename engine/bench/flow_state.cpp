@@ -4,12 +4,12 @@
 #include <filesystem>
 
 #include "app/make_simulation.hpp"
-#include "setup/bumpy_base.hpp"
-#include "setup/initial_packing.hpp"
 #include "campaign/plan.hpp"
 #include "io/base_file.hpp"
 #include "io/checkpoint.hpp"
 #include "scene/scene.hpp"
+#include "setup/bumpy_base.hpp"
+#include "setup/initial_packing.hpp"
 
 namespace vibrochute::bench {
 

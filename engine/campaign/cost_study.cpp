@@ -94,13 +94,14 @@ std::vector<CaseSpec> cost_study_cases(const CostStudy& study, const std::string
   }
   if (!scale) throw SceneError(manifest_path, "study", "no scale serves fidelity '" + fidelity + "' (" + served + ")");
   const std::string where = "study." + scale->name;
-  const auto reference = scale->reference_tier.empty() ? scale->reference : load_tier(tiers_path, scale->reference_tier).sets;
+  const auto reference =
+      scale->reference_tier.empty() ? scale->reference : load_tier(tiers_path, scale->reference_tier).sets;
 
   std::vector<CaseSpec> cases;
   for (const auto& [scene, scene_sets] : study.scenes) {
     auto add = [&, &scene = scene, &scene_sets = scene_sets](const std::string& knob, const std::string& value,
-                                                            std::vector<std::string> base,
-                                                            const std::vector<std::string>& extra) {
+                                                             std::vector<std::string> base,
+                                                             const std::vector<std::string>& extra) {
       CaseSpec c;
       c.series = scene + "-" + knob;
       c.sets = std::move(base);
@@ -131,7 +132,8 @@ std::vector<CaseSpec> cost_study_cases(const CostStudy& study, const std::string
       if (!(dt > 0) || std::abs(steps - std::round(steps)) > 1e-6 * steps || std::round(steps) < 1)
         throw SceneError(manifest_path, where + ".dt",
                          "dt = " + v + " does not divide the reference's time between snapshots (" +
-                             std::to_string(ref.sampling.interval_steps) + " steps of " + std::to_string(ref.run.dt) + ")");
+                             std::to_string(ref.sampling.interval_steps) + " steps of " + std::to_string(ref.run.dt) +
+                             ")");
       knob("dt", v, {"run.dt=" + v, "sampling.interval_steps=" + std::to_string(std::lround(steps))});
     }
     for (const auto& v : scale->snapshots) knob("snapshots", v, {"sampling.snapshots=" + v});
@@ -178,8 +180,10 @@ CostRow compare_with_reference(const ReducedRun& run, const ReducedRun& ref, dou
   row.v_s = scalar(run.flow.slip, run.flow.slip_se, ref.flow.slip, ref.flow.slip_se);
   const bool same_bins = run.profile.z == ref.profile.z;
   const double top = ref.flow.H;
-  row.vx = same_bins ? profile(ref.profile.z, run.profile.vx, ref.profile.vx, z_min, top) : CostComparison{kNaN, kNaN, kNaN};
-  row.phi = same_bins ? profile(ref.profile.z, run.profile.phi, ref.profile.phi, z_min, top) : CostComparison{kNaN, kNaN, kNaN};
+  row.vx =
+      same_bins ? profile(ref.profile.z, run.profile.vx, ref.profile.vx, z_min, top) : CostComparison{kNaN, kNaN, kNaN};
+  row.phi = same_bins ? profile(ref.profile.z, run.profile.phi, ref.profile.phi, z_min, top)
+                      : CostComparison{kNaN, kNaN, kNaN};
   return row;
 }
 

@@ -16,11 +16,11 @@ namespace vibrochute {
 // One [study.<name>] table: the study at the fidelities it lists.
 struct CostStudyScale {
   std::string name;
-  std::vector<std::string> fidelities;   // FIDELITY values that select this scale
-  std::string reference_tier;            // the reference takes that tier's settings ...
-  std::vector<std::string> reference;    // ... or these overrides (exactly one of the two)
+  std::vector<std::string> fidelities;                       // FIDELITY values that select this scale
+  std::string reference_tier;                                // the reference takes that tier's settings ...
+  std::vector<std::string> reference;                        // ... or these overrides (exactly one of the two)
   std::vector<std::string> dt, snapshots, start_time, skin;  // knob values (TOML literals)
-  std::vector<std::string> tier_points;  // tiers whose own settings become points of the figure
+  std::vector<std::string> tier_points;                      // tiers whose own settings become points of the figure
 };
 
 struct CostStudy {

@@ -55,7 +55,8 @@ void write_verdict(const H5File& f, const std::string& path, const Plan& plan, c
                    const ReducedRun& r) {
   auto out = open_table(path, "steady-state verdict of " + c.spec.label, plan);
   out << "# verdict: " << r.verdict << "; sampled from t = " << Num{r.verdict_time} << "\n";
-  if (f.exists("/steady") && f.has_attr("/steady", "reason")) out << "# last check: " << f.read_string_attr("/steady", "reason") << "\n";
+  if (f.exists("/steady") && f.has_attr("/steady", "reason"))
+    out << "# last check: " << f.read_string_attr("/steady", "reason") << "\n";
   // The value of v̄_x at the verdict time, from the cycle-averaged blocks (the last block before it).
   double v = std::numeric_limits<double>::quiet_NaN();
   if (f.exists("/steady/blocks/t")) {
@@ -107,7 +108,8 @@ void write_cost_tables(const Plan& plan, const std::vector<ReducedRun>& reduced,
   for (std::size_t n = 0; n < plan.cases.size(); ++n) {
     const auto& spec = plan.cases[n].spec;
     const auto it = reference.find(spec.study_scene);
-    if (it == reference.end()) throw std::runtime_error(plan.manifest.path + ": scene '" + spec.study_scene + "' has no reference case");
+    if (it == reference.end())
+      throw std::runtime_error(plan.manifest.path + ": scene '" + spec.study_scene + "' has no reference case");
     CostRow row = compare_with_reference(reduced[n], reduced[it->second]);
     row.scene = spec.study_scene;
     row.knob = spec.study_knob;
@@ -135,7 +137,8 @@ void write_cost_tables(const Plan& plan, const std::vector<ReducedRun>& reduced,
          "phi_noise phi_floor stem cpu\n";
   for (const auto& r : rows) {
     out << r.scene << " " << r.knob << " " << r.value << " " << Num{r.wall_seconds};
-    for (const auto* c : {&r.Q, &r.v_s, &r.vx, &r.phi}) out << " " << Num{c->err} << " " << Num{c->noise} << " " << Num{c->floor};
+    for (const auto* c : {&r.Q, &r.v_s, &r.vx, &r.phi})
+      out << " " << Num{c->err} << " " << Num{c->noise} << " " << Num{c->floor};
     out << " " << r.stem << " " << Num{r.cpu_seconds} << "\n";
   }
 }
@@ -160,17 +163,19 @@ void write_figure_data(const Plan& plan, const std::string& dir) {
 
   // Per series, the manifest's count (a part selected by --where numbers its rows as the whole does).
   std::map<std::string, int> series_size;
-  for (const auto& spec : plan.manifest.cases) series_size[spec.series] = std::max(series_size[spec.series], spec.index);
+  for (const auto& spec : plan.manifest.cases)
+    series_size[spec.series] = std::max(series_size[spec.series], spec.index);
   auto cases = open_table(dir + "/cases.dat", plan.manifest.description, plan);
-  cases << "# one row per case; file stems <series>-<k>.{ts,profile,phase,bagnold}.dat\n"
-        << "# units: theta deg, A d, f f_g, Q and Q_se rho d^3 sqrt(g/d), v_s sqrt(gd), H d\n"
-        << "# steady: 1 when sampled after a steady verdict; 0 marks a row sampled without one (bound, fixed, "
-           "accelerating, stopping: its values are not the steady flow's)\n"
-        << "# physics: the physics version of the engine that made the run (engine/sim/physics_version.hpp; 0: "
-           "made before versions); cpu_seconds: the run's CPU time, every thread, resumed attempts included; above_top: "
-           "the mean fraction of the flowing grains above sampling.z_top (Q counts them, the profiles and H miss them)\n"
-        << "# series k theta A f S Gamma Q Q_se Q_n Q_n_se v_s v_s_se H H_se mean_vx mean_vx_se verdict stem case_id "
-           "verdict_time steady physics cpu_seconds above_top\n";
+  cases
+      << "# one row per case; file stems <series>-<k>.{ts,profile,phase,bagnold}.dat\n"
+      << "# units: theta deg, A d, f f_g, Q and Q_se rho d^3 sqrt(g/d), v_s sqrt(gd), H d\n"
+      << "# steady: 1 when sampled after a steady verdict; 0 marks a row sampled without one (bound, fixed, "
+         "accelerating, stopping: its values are not the steady flow's)\n"
+      << "# physics: the physics version of the engine that made the run (engine/sim/physics_version.hpp; 0: "
+         "made before versions); cpu_seconds: the run's CPU time, every thread, resumed attempts included; above_top: "
+         "the mean fraction of the flowing grains above sampling.z_top (Q counts them, the profiles and H miss them)\n"
+      << "# series k theta A f S Gamma Q Q_se Q_n Q_n_se v_s v_s_se H H_se mean_vx mean_vx_se verdict stem case_id "
+         "verdict_time steady physics cpu_seconds above_top\n";
   bool first = true;
   std::vector<std::string> stems;
   for (std::size_t n = 0; n < plan.cases.size(); ++n) {
@@ -186,20 +191,21 @@ void write_figure_data(const Plan& plan, const std::string& dir) {
     first = false;
     for (const char* ext : {"profile", "phase", "bagnold"}) {
       const std::string from = ro.to + "/" + r.label + "." + ext + ".dat";
-      if (fs::exists(from)) fs::copy_file(from, dir + "/" + stem + "." + ext + ".dat", fs::copy_options::overwrite_existing);
+      if (fs::exists(from))
+        fs::copy_file(from, dir + "/" + stem + "." + ext + ".dat", fs::copy_options::overwrite_existing);
     }
     const double S = c.scene.S(), Gamma = c.scene.Gamma();
     const auto& q = r.flow;
     cases << c.spec.series << " " << k << " " << c.scene.gravity.angle << " " << c.scene.vibration.amplitude << " "
           << c.scene.vibration.frequency << " " << Num{S} << " " << Num{Gamma} << " " << Num{q.Q} << " " << Num{q.Q_se}
-          << " " << Num{r.Q_n} << " " << Num{r.Q_n_se} << " " << Num{q.slip} << " " << Num{q.slip_se} << " "
-          << Num{q.H} << " " << Num{q.H_se} << " " << Num{q.mean_vx} << " " << Num{q.mean_vx_se} << " "
+          << " " << Num{r.Q_n} << " " << Num{r.Q_n_se} << " " << Num{q.slip} << " " << Num{q.slip_se} << " " << Num{q.H}
+          << " " << Num{q.H_se} << " " << Num{q.mean_vx} << " " << Num{q.mean_vx_se} << " "
           << (r.verdict.empty() ? "none" : r.verdict) << " " << stem << " " << c.id << " " << Num{r.verdict_time} << " "
           << (r.verdict == "steady" ? 1 : 0) << " "
           << (f.has_attr("/", "physics_version") ? f.read_int_attr("/", "physics_version") : 0) << " "
           << Num{f.has_attr("/", "cpu_seconds") ? f.read_double_attr("/", "cpu_seconds")
-                                                : std::numeric_limits<double>::quiet_NaN()} << " "
-          << Num{q.above_top} << "\n";
+                                                : std::numeric_limits<double>::quiet_NaN()}
+          << " " << Num{q.above_top} << "\n";
   }
   if (plan.manifest.has_study) write_cost_tables(plan, reduced, stems, dir);
   std::ofstream gp(dir + "/figure.gp");

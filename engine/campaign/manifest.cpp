@@ -12,8 +12,9 @@ toml::table parse_toml_file(const std::string& path) {
   try {
     return toml::parse_file(path);
   } catch (const toml::parse_error& e) {
-    throw SceneError(path, "", "malformed TOML at line " + std::to_string(e.source().begin.line) + ": " +
-                                   std::string(e.description()));
+    throw SceneError(
+        path, "",
+        "malformed TOML at line " + std::to_string(e.source().begin.line) + ": " + std::string(e.description()));
   }
 }
 
@@ -75,7 +76,8 @@ Manifest load_manifest(const std::string& path) {
         if (k.str() != "set") throw SceneError(path, where + "." + std::string(k.str()), "unknown tier key (set)");
         const auto* set = v.as_table();
         if (!set) throw SceneError(path, where + ".set", "must be a table of key = value overrides");
-        for (auto&& [sk, sv] : *set) sets.push_back(std::string(sk.str()) + "=" + toml_literal(sv, path, where + ".set"));
+        for (auto&& [sk, sv] : *set)
+          sets.push_back(std::string(sk.str()) + "=" + toml_literal(sv, path, where + ".set"));
       }
     }
   }
@@ -104,7 +106,8 @@ Manifest load_manifest(const std::string& path) {
     const std::string name = (*st)["name"].value_or(where);
     std::vector<std::string> constant;
     if (const auto* set = (*st)["set"].as_table())
-      for (auto&& [k, node] : *set) constant.push_back(std::string(k.str()) + "=" + toml_literal(node, path, where + ".set"));
+      for (auto&& [k, node] : *set)
+        constant.push_back(std::string(k.str()) + "=" + toml_literal(node, path, where + ".set"));
     // Rows of the zip (parallel lists of equal length) ...
     std::vector<std::vector<std::string>> rows{{}};
     if (const auto* zip = (*st)["zip"].as_table()) {
@@ -154,8 +157,9 @@ ChainOptions load_chain_options(const toml::node& node, const std::string& file,
     if (name == "start") {
       const auto s = v.value<std::string>();
       if (!s || (*s != "off" && *s != "fixed" && *s != "loose"))
-        throw SceneError(file, key + ".start", "must be \"fixed\" (the first link starts from the fixed-base case), "
-                                               "\"loose\" (from the initial packing) or \"off\" (no chains)");
+        throw SceneError(file, key + ".start",
+                         "must be \"fixed\" (the first link starts from the fixed-base case), "
+                         "\"loose\" (from the initial packing) or \"off\" (no chains)");
       c.start = *s;
     } else if (name == "split") {
       const auto n = v.value<std::int64_t>();
@@ -184,7 +188,8 @@ Tier load_tier(const std::string& tiers_path, const std::string& name) {
   out.name = name;
   out.description = (*tier)["description"].value_or(std::string());
   if (const auto* set = (*tier)["set"].as_table())
-    for (auto&& [k, node] : *set) out.sets.push_back(std::string(k.str()) + "=" + toml_literal(node, tiers_path, name + ".set"));
+    for (auto&& [k, node] : *set)
+      out.sets.push_back(std::string(k.str()) + "=" + toml_literal(node, tiers_path, name + ".set"));
   if (const auto* chain = tier->get("chain")) out.chain = load_chain_options(*chain, tiers_path, name + ".chain");
   return out;
 }

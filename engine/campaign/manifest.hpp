@@ -2,21 +2,21 @@
 // A figure's campaign manifest (campaigns/<fig>.toml): the cases it needs, as overrides of a scene,
 // written as grids (cartesian products), zips (parallel lists) and constant sets; and the fidelity
 // tiers (campaigns/tiers.toml), each a set of overrides applied under every case's own.
+#include <toml++/toml.h>
+
 #include <map>
 #include <string>
 #include <vector>
-
-#include <toml++/toml.h>
 
 #include "scene/scene.hpp"
 
 namespace vibrochute {
 
 struct CaseSpec {
-  std::string series;              // the [[series]] name
-  std::vector<std::string> sets;   // "key=value" overrides, TOML literals
-  std::string label;               // human-readable, e.g. "gravity.angle=23 vibration.frequency=3"
-  int index = 0;                   // 1-based place in its series (the plan numbers it), kept by a part's --where
+  std::string series;             // the [[series]] name
+  std::vector<std::string> sets;  // "key=value" overrides, TOML literals
+  std::string label;              // human-readable, e.g. "gravity.angle=23 vibration.frequency=3"
+  int index = 0;                  // 1-based place in its series (the plan numbers it), kept by a part's --where
   // Cases of a [study] only (campaign/cost_study.hpp): which scene, which knob, which value.
   std::string study_scene, study_knob, study_value;
 };
@@ -30,13 +30,13 @@ struct ChainOptions {
 };
 
 struct Manifest {
-  std::string path;         // the manifest file
-  std::string figure;       // e.g. "fig-4"
+  std::string path;    // the manifest file
+  std::string figure;  // e.g. "fig-4"
   std::string description;
-  std::string scene;        // scene file, resolved against the manifest's folder
+  std::string scene;  // scene file, resolved against the manifest's folder
   std::vector<CaseSpec> cases;
-  bool has_study = false;   // a [study] table: its cases depend on the tier (campaign/cost_study.hpp)
-  ChainOptions chain;       // `chain = { start = ..., split = ... }`
+  bool has_study = false;  // a [study] table: its cases depend on the tier (campaign/cost_study.hpp)
+  ChainOptions chain;      // `chain = { start = ..., split = ... }`
   // `[tier.<name>] set = { ... }`: overrides for this figure's cases at that tier only, applied over
   // the tier's and under each case's own (e.g. fig-8's coarse-dt approach at the paper tier).
   std::map<std::string, std::vector<std::string>> tier_sets;

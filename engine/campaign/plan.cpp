@@ -141,7 +141,8 @@ void link_chains(Plan& plan, const std::vector<Scene>& identity) {
       std::vector<std::string> dirs;
       if (!start_dir.empty()) dirs.push_back(start_dir);
       std::string pred_id = start_id, pred_dir = start_dir;
-      for (std::size_t k = static_cast<std::size_t>(lane); k < ids.size(); k += static_cast<std::size_t>(plan.chain.split)) {
+      for (std::size_t k = static_cast<std::size_t>(lane); k < ids.size();
+           k += static_cast<std::size_t>(plan.chain.split)) {
         const auto& entries = by_id[ids[k]];
         Scene id_scene = identity[entries.front()];
         Scene scene = plan.cases[entries.front()].scene;
@@ -196,8 +197,8 @@ Plan make_plan(const std::string& manifest_path, const std::string& tiers_path, 
       own == plan.manifest.tier_sets.end() ? std::vector<std::string>{} : own->second;
   // A study's cases carry their whole setting (the tier chose the study's scale instead).
   if (plan.manifest.has_study)
-    plan.manifest.cases = cost_study_cases(load_cost_study(manifest_path), tier, manifest_path, tiers_path,
-                                           plan.manifest.scene);
+    plan.manifest.cases =
+        cost_study_cases(load_cost_study(manifest_path), tier, manifest_path, tiers_path, plan.manifest.scene);
   std::map<std::string, int> in_series;  // a case's table stem <series>-<k> is the same in every part
   for (auto& spec : plan.manifest.cases) spec.index = ++in_series[spec.series];
   std::vector<Scene> identity;  // each case's scene as its id is computed
@@ -209,8 +210,8 @@ Plan make_plan(const std::string& manifest_path, const std::string& tiers_path, 
     try {
       scene = load_scene(plan.manifest.scene, sets);
     } catch (const SceneError& e) {
-      throw SceneError(manifest_path, e.key, "case '" + spec.label + "' of series '" + spec.series + "' (tier " +
-                                                 tier + "): " + e.reason);
+      throw SceneError(manifest_path, e.key,
+                       "case '" + spec.label + "' of series '" + spec.series + "' (tier " + tier + "): " + e.reason);
     }
     ResolvedCase rc;
     rc.spec = spec;
@@ -268,8 +269,9 @@ void select_cases(Plan& plan, const std::vector<std::string>& where) {
   for (const auto& c : kept) {
     if (c.predecessor.empty() || dirs.count(c.predecessor)) continue;
     if (!start_dirs.count(c.predecessor))
-      throw SceneError("--where", joined, "case '" + c.spec.label + "' is a chain link whose predecessor " +
-                                              c.predecessor + " is not selected: select whole chains (e.g. by gravity.angle)");
+      throw SceneError("--where", joined,
+                       "case '" + c.spec.label + "' is a chain link whose predecessor " + c.predecessor +
+                           " is not selected: select whole chains (e.g. by gravity.angle)");
     needed_starts.insert(c.predecessor);
   }
   std::vector<ResolvedCase> starts;
@@ -293,7 +295,8 @@ void write_case_files(const Plan& plan) {
     const ResolvedCase& c = *cp;
     // case.toml is the case's identity (a prerequisite of its run); the label is only for people.
     write_if_changed(c.dir + "/case.toml", "# case " + c.id + "\n" + to_toml(c.scene));
-    if (!fs::exists(c.dir + "/label.txt")) std::ofstream(c.dir + "/label.txt") << plan.manifest.figure << " " << c.spec.label << "\n";
+    if (!fs::exists(c.dir + "/label.txt"))
+      std::ofstream(c.dir + "/label.txt") << plan.manifest.figure << " " << c.spec.label << "\n";
   }
   for (const auto& [id, scene] : plan.bases)
     write_if_changed(plan.root + "/bases/" + id + ".toml", "# bumpy base\n" + to_toml(scene));

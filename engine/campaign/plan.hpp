@@ -18,9 +18,9 @@ std::string physics_tag();
 struct ResolvedCase {
   CaseSpec spec;
   Scene scene;
-  std::string id;       // 16 hex digits
-  std::string dir;      // runs/<tier>/<id>
-  std::string base_id;  // the base it stands on: runs/bases/<base_id>.h5
+  std::string id;           // 16 hex digits
+  std::string dir;          // runs/<tier>/<id>
+  std::string base_id;      // the base it stands on: runs/bases/<base_id>.h5
   std::string predecessor;  // chains: the folder of the case whose final state it starts from; empty: none
 };
 

@@ -57,11 +57,11 @@ struct SlurmArray {
   std::string name, job_name;
   std::string out_dir, script_path, cases_path, jobs_path, log_dir;  // absolute
   std::vector<SlurmStage> stages;  // chains: the arrays in order (stage 0's script is script_path)
-  std::vector<SlurmTask> tasks;  // the unfinished cases, in manifest order, each case once
-  int cases = 0, done = 0;       // distinct cases of the manifests; of those, finished
-  long time_seconds = 0;         // the time limit of a task
-  std::string time_note;         // where the time limit comes from
-  std::string script;            // the job script
+  std::vector<SlurmTask> tasks;    // the unfinished cases, in manifest order, each case once
+  int cases = 0, done = 0;         // distinct cases of the manifests; of those, finished
+  long time_seconds = 0;           // the time limit of a task
+  std::string time_note;           // where the time limit comes from
+  std::string script;              // the job script
 };
 
 // A Slurm time limit ("M", "M:S", "H:M:S", "D-H", "D-H:M", "D-H:M:S", as sbatch --time reads it) in

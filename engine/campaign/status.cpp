@@ -45,12 +45,18 @@ CaseState case_state(const ResolvedCase& c) {
 
 const char* state_name(CaseState s) {
   switch (s) {
-    case CaseState::done: return "done";
-    case CaseState::running: return "running";
-    case CaseState::failed: return "failed";
-    case CaseState::stale: return "stale";
-    case CaseState::waiting: return "waiting";
-    default: return "missing";
+    case CaseState::done:
+      return "done";
+    case CaseState::running:
+      return "running";
+    case CaseState::failed:
+      return "failed";
+    case CaseState::stale:
+      return "stale";
+    case CaseState::waiting:
+      return "waiting";
+    default:
+      return "missing";
   }
 }
 
@@ -105,11 +111,21 @@ CampaignStatus campaign_status(const Plan& plan) {
         finished.push_back(run_file(c.dir));
         break;
       }
-      case CaseState::running: ++st.running; break;
-      case CaseState::failed: ++st.failed; break;
-      case CaseState::missing: ++st.missing; break;
-      case CaseState::stale: ++st.stale; break;
-      case CaseState::waiting: ++st.waiting; break;
+      case CaseState::running:
+        ++st.running;
+        break;
+      case CaseState::failed:
+        ++st.failed;
+        break;
+      case CaseState::missing:
+        ++st.missing;
+        break;
+      case CaseState::stale:
+        ++st.stale;
+        break;
+      case CaseState::waiting:
+        ++st.waiting;
+        break;
     }
     if (s != CaseState::done) open.push_back(&c), open_state.push_back(s);
   }

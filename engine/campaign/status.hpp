@@ -26,11 +26,11 @@ bool is_stale(const std::string& dir, const std::string& predecessor_dir);
 struct CampaignStatus {
   std::string figure, tier;
   int done = 0, running = 0, failed = 0, missing = 0, stale = 0, waiting = 0;
-  int steady = 0;                   // done cases sampled after a steady verdict (the rest: bound, fixed, ...)
-  double wall_seconds_done = 0;     // summed cost of the finished cases
-  double seconds_left = -1;         // estimated from the measured particle-steps/s; -1 if unknown
-  int chains = 0;                   // chains (sub-chains) of the plan
-  double chain_seconds_left = -1;   // the longest chain's work left at that speed (a lower bound of the time)
+  int steady = 0;                  // done cases sampled after a steady verdict (the rest: bound, fixed, ...)
+  double wall_seconds_done = 0;    // summed cost of the finished cases
+  double seconds_left = -1;        // estimated from the measured particle-steps/s; -1 if unknown
+  int chains = 0;                  // chains (sub-chains) of the plan
+  double chain_seconds_left = -1;  // the longest chain's work left at that speed (a lower bound of the time)
 };
 
 CampaignStatus campaign_status(const Plan& plan);

@@ -1,8 +1,9 @@
 #pragma once
 // TOML helpers shared by the manifest readers: a file parsed with errors that name it, and a
 // scalar written back as the literal a `--set key=value` override takes.
-#include <string>
 #include <toml++/toml.h>
+
+#include <string>
 
 namespace vibrochute {
 

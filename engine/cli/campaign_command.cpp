@@ -116,8 +116,7 @@ void run_case(const Args& a) {
   const CaseLock lock(dir, a.label);
   // A chain link (run.from) runs after its predecessor, and again when the predecessor's final
   // state is no longer the one it started from.
-  const std::string predecessor =
-      scene.run.from.empty() ? "" : fs::path(scene.run.from).parent_path().string();
+  const std::string predecessor = scene.run.from.empty() ? "" : fs::path(scene.run.from).parent_path().string();
   if (fs::exists(run_file(dir))) {
     if (!is_stale(dir, predecessor)) {
       // Newer than its predecessor again, so that make does not ask twice.
@@ -127,8 +126,10 @@ void run_case(const Args& a) {
     }
     const std::string old = dir + "/run.stale.h5";
     fs::rename(run_file(dir), old);
-    std::fprintf(stderr, "[stale] %s: its predecessor %s was rerun with another final state: running it again (the "
-                 "old result is %s)\n", a.label.c_str(), scene.run.from.c_str(), old.c_str());
+    std::fprintf(stderr,
+                 "[stale] %s: its predecessor %s was rerun with another final state: running it again (the "
+                 "old result is %s)\n",
+                 a.label.c_str(), scene.run.from.c_str(), old.c_str());
   }
   if (!scene.run.from.empty() && !fs::exists(scene.run.from))
     throw std::runtime_error(a.label + ": waits for its predecessor " + scene.run.from + ", which has not finished");
@@ -170,7 +171,8 @@ void manifest_options(CLI::App* sub, Args& a, const char* what) {
   sub->add_option("--chain", a.chain,
                   "chains of vibrated cases, over the manifest's and tier's `chain`: off, fixed (the first link "
                   "starts from the fixed-base case) or loose (from the initial packing)");
-  sub->add_option("--chain-split", a.chain_split, "sub-chains per chain (interleaved in S), over the manifest's and tier's");
+  sub->add_option("--chain-split", a.chain_split,
+                  "sub-chains per chain (interleaved in S), over the manifest's and tier's");
   sub->add_option("--where", a.where,
                   "only the cases whose scene has KEY=VALUE (repeatable), e.g. gravity.angle=23: a part of a figure "
                   "too long for one sitting; ids are the whole figure's");
@@ -207,9 +209,9 @@ int count_option(const std::string& text, const char* option, int lo) {
 }
 
 void slurm_command(const SlurmArgs& a) {
-  if (a.dry_run && a.submit) throw SceneError("--dry-run", "", "and --submit exclude each other: print the script, or submit it");
-  for (const auto& m : a.manifests)
-    require_file(m, "a campaign manifest");
+  if (a.dry_run && a.submit)
+    throw SceneError("--dry-run", "", "and --submit exclude each other: print the script, or submit it");
+  for (const auto& m : a.manifests) require_file(m, "a campaign manifest");
   SlurmOptions o;
   o.name = a.name;
   o.out_dir = a.out;
@@ -276,8 +278,10 @@ void slurm_command(const SlurmArgs& a) {
     std::fprintf(stderr, "[slurm] warning: %zu tasks: Slurm's default MaxArraySize (1001) refuses more than 1000\n",
                  arr.tasks.size());
   if (!arr.stages.empty())
-    std::fprintf(stderr, "[slurm] chains: %zu arrays, one per link position, each task after the same task of the "
-                 "array before (aftercorr)\n", arr.stages.size());
+    std::fprintf(stderr,
+                 "[slurm] chains: %zu arrays, one per link position, each task after the same task of the "
+                 "array before (aftercorr)\n",
+                 arr.stages.size());
   if (a.dry_run) {
     if (arr.stages.empty()) std::fputs(arr.script.c_str(), stdout);
     for (std::size_t k = 0; k < arr.stages.size(); ++k)
@@ -289,13 +293,13 @@ void slurm_command(const SlurmArgs& a) {
   std::fprintf(stderr, "[slurm] wrote %s and %s; logs go to %s/\n", shown(arr.script_path).c_str(),
                shown(arr.cases_path).c_str(), shown(arr.log_dir).c_str());
   if (!a.submit) {
-    std::fprintf(stderr, "[slurm] submit it with: sbatch %s (or rerun with --submit)\n", shown(arr.script_path).c_str());
+    std::fprintf(stderr, "[slurm] submit it with: sbatch %s (or rerun with --submit)\n",
+                 shown(arr.script_path).c_str());
     return;
   }
   const std::string id = submit_slurm_array(arr);
   std::fprintf(stderr, "[slurm] submitted job array%s %s: %zu task%s%s; recorded in %s\n",
-               arr.stages.size() > 1 ? "s" : "", id.c_str(), arr.tasks.size(),
-               arr.tasks.size() == 1 ? "" : "s",
+               arr.stages.size() > 1 ? "s" : "", id.c_str(), arr.tasks.size(), arr.tasks.size() == 1 ? "" : "s",
                o.max_running > 0 ? (", at most " + std::to_string(o.max_running) + " running").c_str() : "",
                shown(arr.jobs_path).c_str());
   std::printf("%s\n", id.c_str());
@@ -308,14 +312,11 @@ void add_campaign_command(CLI::App& app) {
   auto* camp = app.add_subcommand("campaign", "Campaigns: plan a figure's cases, run one, report status");
   camp->require_subcommand(1);
 
-  auto* plan = camp->add_subcommand("plan", "Resolve a manifest's cases at a tier; write case files and a Makefile fragment");
+  auto* plan =
+      camp->add_subcommand("plan", "Resolve a manifest's cases at a tier; write case files and a Makefile fragment");
   manifest_options(plan, *args, "campaign manifest (campaigns/<fig>.toml)");
   plan->add_option("--makefile", args->makefile, "Makefile fragment to write")->required();
-  plan->callback([args] {
-    guarded([&] {
-      write_plan(plan_of(*args, args->manifests.at(0)), args->makefile);
-    });
-  });
+  plan->callback([args] { guarded([&] { write_plan(plan_of(*args, args->manifests.at(0)), args->makefile); }); });
 
   auto* list = camp->add_subcommand("list", "Print each case of a manifest at a tier: id, state, folder, label");
   manifest_options(list, *args, "campaign manifest");
@@ -323,7 +324,8 @@ void add_campaign_command(CLI::App& app) {
     guarded([&] {
       const Plan p = plan_of(*args, args->manifests.at(0));
       for (const ResolvedCase* c : cases_to_run(p))
-        std::printf("%s  %-8s %s  %s\n", c->id.c_str(), state_name(case_state(*c)), c->dir.c_str(), c->spec.label.c_str());
+        std::printf("%s  %-8s %s  %s\n", c->id.c_str(), state_name(case_state(*c)), c->dir.c_str(),
+                    c->spec.label.c_str());
       // Each chain on one line: its links' folders in order (the fixed-base start first).
       for (std::size_t k = 0; k < p.chains.size(); ++k) {
         std::printf("chain %zu:", k + 1);
@@ -337,8 +339,8 @@ void add_campaign_command(CLI::App& app) {
   manifest_options(status, *args, "campaign manifests");
   status->callback([args] {
     guarded([&] {
-      std::printf("%-10s %-6s %5s %6s %7s %6s %7s %5s %7s %10s %10s %s\n", "figure", "tier", "done", "steady", "running",
-                  "failed", "missing", "stale", "waiting", "cost", "left", "chains");
+      std::printf("%-10s %-6s %5s %6s %7s %6s %7s %5s %7s %10s %10s %s\n", "figure", "tier", "done", "steady",
+                  "running", "failed", "missing", "stale", "waiting", "cost", "left", "chains");
       for (const auto& m : args->manifests) {
         const auto st = campaign_status(plan_of(*args, m));
         // With chains, the longest one's work left: no number of cores finishes sooner.
@@ -346,24 +348,24 @@ void add_campaign_command(CLI::App& app) {
             st.chains == 0 ? "-"
                            : std::to_string(st.chains) + ", longest left " +
                                  (st.chain_seconds_left < 0 ? "unknown" : format_duration(st.chain_seconds_left));
-        std::printf("%-10s %-6s %5d %6d %7d %6d %7d %5d %7d %10s %10s %s\n", st.figure.c_str(), st.tier.c_str(), st.done,
-                    st.steady, st.running, st.failed, st.missing, st.stale, st.waiting,
+        std::printf("%-10s %-6s %5d %6d %7d %6d %7d %5d %7d %10s %10s %s\n", st.figure.c_str(), st.tier.c_str(),
+                    st.done, st.steady, st.running, st.failed, st.missing, st.stale, st.waiting,
                     format_duration(st.wall_seconds_done).c_str(),
                     st.seconds_left < 0 ? "unknown" : format_duration(st.seconds_left).c_str(), chains.c_str());
       }
-      std::printf("steady: done cases sampled after a steady verdict (the others: cases.dat's steady = 0); left: "
-                  "each open case as long as the finished cases of its kind ran\n");
-      std::printf("stale: chain links whose predecessor changed since they ran; waiting: links whose predecessor has not "
-                  "finished; chains: how many, and the longest one's work left\n");
+      std::printf(
+          "steady: done cases sampled after a steady verdict (the others: cases.dat's steady = 0); left: "
+          "each open case as long as the finished cases of its kind ran\n");
+      std::printf(
+          "stale: chain links whose predecessor changed since they ran; waiting: links whose predecessor has not "
+          "finished; chains: how many, and the longest one's work left\n");
     });
   });
 
   auto* data = camp->add_subcommand("data", "Write a figure's gnuplot tables from its finished runs");
   manifest_options(data, *args, "campaign manifest");
   data->add_option("--to", args->dir, "output folder")->required();
-  data->callback([args] {
-    guarded([&] { write_figure_data(plan_of(*args, args->manifests.at(0)), args->dir); });
-  });
+  data->callback([args] { guarded([&] { write_figure_data(plan_of(*args, args->manifests.at(0)), args->dir); }); });
 
   auto sl = std::make_shared<SlurmArgs>();
   auto* slurm = camp->add_subcommand(
@@ -371,21 +373,25 @@ void add_campaign_command(CLI::App& app) {
   slurm->add_option("manifest", sl->manifests, "campaign manifests (campaigns/<fig>.toml)")->required();
   slurm->add_option("--tier", sl->tier, "fidelity tier in the tiers file")->capture_default_str();
   slurm->add_option("--tiers", sl->tiers, "tiers file")->capture_default_str();
-  slurm->add_option("--root", sl->root, "folder of the run results (on a filesystem the nodes share)")->capture_default_str();
+  slurm->add_option("--root", sl->root, "folder of the run results (on a filesystem the nodes share)")
+      ->capture_default_str();
   slurm->add_option("--max-running", sl->max_running, "at most K tasks at once (--array=1-N%K; 0: no limit)")
       ->capture_default_str();
   slurm->add_option("--partition", sl->partition, "sbatch --partition (default: the site's)");
   slurm->add_option("--account", sl->account, "sbatch --account (default: the site's)");
-  slurm->add_option("--time", sl->time,
-                    "time limit per task, HH:MM:SS or D-HH:MM:SS, or auto: from the measured speed of finished "
-                    "runs of the tier, x2 + 5 min + --stop-before")
+  slurm
+      ->add_option("--time", sl->time,
+                   "time limit per task, HH:MM:SS or D-HH:MM:SS, or auto: from the measured speed of finished "
+                   "runs of the tier, x2 + 5 min + --stop-before")
       ->capture_default_str();
-  slurm->add_option("--stop-before", sl->stop_before,
-                    "seconds before the time limit at which the run checkpoints and stops (--signal=B:USR1@S)")
+  slurm
+      ->add_option("--stop-before", sl->stop_before,
+                   "seconds before the time limit at which the run checkpoints and stops (--signal=B:USR1@S)")
       ->capture_default_str();
-  slurm->add_option("--requeue", sl->requeue,
-                    "requeue a task stopped by its time limit up to N times; it resumes from its checkpoint "
-                    "(0: never, resubmit)")
+  slurm
+      ->add_option("--requeue", sl->requeue,
+                   "requeue a task stopped by its time limit up to N times; it resumes from its checkpoint "
+                   "(0: never, resubmit)")
       ->capture_default_str();
   // One value per occurrence, so that a manifest after them is not taken for one.
   slurm->add_option("--sbatch", sl->sbatch, "one more #SBATCH option, e.g. --sbatch=--mem=2G (repeatable)")

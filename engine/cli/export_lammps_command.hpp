@@ -56,11 +56,14 @@ class ExportLammpsCommand {
     request_.command_line = command_line;
     if (!request_.from.empty()) require_file(request_.from, "the run file of --from");
     if (!request_.from.empty() && request_.time != 0.0)
-      throw SceneError("--from", "", "and --time exclude each other: export a run file's state, or run the scene first");
+      throw SceneError("--from", "",
+                       "and --time exclude each other: export a run file's state, or run the scene first");
     const auto files = export_lammps(scene, request_);
     std::fprintf(stderr, "wrote %s, %s, %s\n", files.data.c_str(), files.mass.c_str(), files.input.c_str());
-    if (!files.liggghts_input.empty()) std::fprintf(stderr, "wrote %s (LIGGGHTS 3.8)\n", files.liggghts_input.c_str());
-    else std::fprintf(stderr, "no LIGGGHTS script: %s\n", files.liggghts_skipped.c_str());
+    if (!files.liggghts_input.empty())
+      std::fprintf(stderr, "wrote %s (LIGGGHTS 3.8)\n", files.liggghts_input.c_str());
+    else
+      std::fprintf(stderr, "no LIGGGHTS script: %s\n", files.liggghts_skipped.c_str());
   }
 
  private:

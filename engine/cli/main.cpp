@@ -11,9 +11,9 @@
 #include "cli/export_lammps_command.hpp"
 #include "cli/usage_error.hpp"
 #include "io/version.hpp"
-#include "sim/physics_version.hpp"
 #include "scene/scene.hpp"
 #include "scene/time_step.hpp"
+#include "sim/physics_version.hpp"
 
 using namespace vibrochute;
 
@@ -53,17 +53,20 @@ void print_check(const Scene& s) {
   const double v_impact = 2 * A * w + fall;
   const double m_small = 2 * a.m_eff_min;
   const double overlap = v_impact / std::sqrt(s.contact.kn / m_small);
-  std::printf("  expected largest impact speed ~ 2 A omega + sqrt(2 g 10 d) = %.4g sqrt(gd): overlap ~ %.3g d"
-              " (guard.max_overlap = %g d)\n", v_impact, overlap, s.guard.max_overlap);
+  std::printf(
+      "  expected largest impact speed ~ 2 A omega + sqrt(2 g 10 d) = %.4g sqrt(gd): overlap ~ %.3g d"
+      " (guard.max_overlap = %g d)\n",
+      v_impact, overlap, s.guard.max_overlap);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"vibrochute: DEM of granular flows over normally vibrated inclined bases\n"
-               "Units: lengths in d, time in sqrt(d/g), frequency in f_g = sqrt(g/d), mass in m_d."};
-  app.set_version_flag("--version", std::string(engine_version()) + " (" + git_hash() + "), physics " +
-                                        std::to_string(kPhysicsVersion));
+  CLI::App app{
+      "vibrochute: DEM of granular flows over normally vibrated inclined bases\n"
+      "Units: lengths in d, time in sqrt(d/g), frequency in f_g = sqrt(g/d), mass in m_d."};
+  app.set_version_flag(
+      "--version", std::string(engine_version()) + " (" + git_hash() + "), physics " + std::to_string(kPhysicsVersion));
   app.require_subcommand(1);
 
   std::string scene_path, out;
@@ -92,8 +95,9 @@ int main(int argc, char** argv) {
                   "run one case per core, which is faster on a 2-core machine (README, Speed)")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
-  run->footer("Exit codes: 0 done, 1 runtime error, 2 bad input (file, key, reason), 3 a guard tripped "
-              "(OUT.breach.h5 holds the states), 75 stopped by a signal after writing the checkpoint.");
+  run->footer(
+      "Exit codes: 0 done, 1 runtime error, 2 bad input (file, key, reason), 3 a guard tripped "
+      "(OUT.breach.h5 holds the states), 75 stopped by a signal after writing the checkpoint.");
 
   auto* base = app.add_subcommand("base", "Build the bumpy base of a scene (pour, settle, slice) into HDF5");
   base->add_option("scene", scene_path, "scene file (TOML)")->required();
@@ -109,8 +113,7 @@ int main(int argc, char** argv) {
   show->add_option("scene", scene_path, "scene file (TOML)")->required();
   show->add_option("--set", sets, "override a scene key: --set key.path=value (repeatable)");
   ExportLammpsCommand export_lammps_command(app, scene_path, sets);  // tests/lammps/README.md
-  ExportFramesCommand export_frames_command(app);                     // io/frame_export.hpp
-
+  ExportFramesCommand export_frames_command(app);                    // io/frame_export.hpp
 
   add_campaign_command(app);
 
@@ -124,7 +127,8 @@ int main(int argc, char** argv) {
   reduce->add_option("--z-min", reduce_options.z_min, "lowest profile bin centre, d (paper: 1.75)")->default_val(1.75);
   reduce->add_option("--se-rule", reduce_options.se_rule, "show a point when se <= rule |value| (paper: 0.02)")
       ->default_val(0.02);
-  reduce->add_option("--batch-size", reduce_options.batch_size, "snapshots per batch (0: from tau_int)")->default_val(0);
+  reduce->add_option("--batch-size", reduce_options.batch_size, "snapshots per batch (0: from tau_int)")
+      ->default_val(0);
   reduce->add_flag("--no-h5", reduce_no_h5, "leave the run files unchanged (no /reduced)");
 
   try {

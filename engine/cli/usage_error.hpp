@@ -25,7 +25,8 @@ inline void require_file(const std::string& path, const std::string& what) {
 inline void require_folder(const std::string& path, const std::string& what) {
   std::error_code ec;
   if (!std::filesystem::is_directory(path, ec))
-    throw SceneError(path, "", (std::filesystem::exists(path, ec) ? "not a folder (" : "no such folder (") + what + ")");
+    throw SceneError(path, "",
+                     (std::filesystem::exists(path, ec) ? "not a folder (" : "no such folder (") + what + ")");
 }
 
 // The deepest subcommand the command line reached, and its name: "vibrochute campaign plan".

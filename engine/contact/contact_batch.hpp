@@ -18,7 +18,7 @@ namespace vibrochute {
 // Grows v to at least n elements, with headroom: sizes that creep up (contacts, pairs) then reach a
 // capacity that lasts, and the step loop stops allocating.
 template <class T>
-void grow_to(std::vector<T>& v, std::size_t n) {
+void grow_to(std::vector<T> &v, std::size_t n) {
   if (v.size() < n) v.resize(n + n / 4 + 16);
 }
 
@@ -35,16 +35,14 @@ struct ContactBatch {
   std::vector<double> damp;             // out, ledger only: normal damping force on i = damp (dx, dy, dz)
   std::vector<double> ftx, fty, ftz;    // out, ledger only: tangential force on i
   std::vector<double> power_damping, power_tangential;  // contact_power's scratch
-  std::vector<std::uint32_t> gi, gj;    // ledger only: the contact's grains (contact_power reads them)
-  void reserve_power(std::size_t n) {
-    grow_to(power_damping, n), grow_to(power_tangential, n);
-  }
+  std::vector<std::uint32_t> gi, gj;                    // ledger only: the contact's grains (contact_power reads them)
+  void reserve_power(std::size_t n) { grow_to(power_damping, n), grow_to(power_tangential, n); }
   void reserve(std::size_t n) {
     if (dx.size() >= n) return;
     n += n / 4 + 16;  // headroom, as grow_to
     gi.resize(n), gj.resize(n);
-    for (auto* v : {&dx, &dy, &dz, &rsq, &ri, &rj, &vrx, &vry, &vrz, &wsx, &wsy, &wsz, &pimi, &pimj, &hx, &hy, &hz,
-                    &fx, &fy, &fz, &lx, &ly, &lz, &overlap, &damp, &ftx, &fty, &ftz})
+    for (auto *v : {&dx, &dy, &dz, &rsq, &ri, &rj, &vrx, &vry, &vrz, &wsx,     &wsy,  &wsz, &pimi, &pimj,
+                    &hx, &hy, &hz, &fx,  &fy, &fz, &lx,  &ly,  &lz,  &overlap, &damp, &ftx, &fty,  &ftz})
       v->resize(n);
   }
 };
@@ -60,26 +58,50 @@ struct BatchView {
   double *__restrict fx, *__restrict fy, *__restrict fz, *__restrict lx, *__restrict ly, *__restrict lz;
   double *__restrict overlap, *__restrict damp, *__restrict ftx, *__restrict fty, *__restrict ftz;
   std::uint32_t *__restrict gi, *__restrict gj;
-  explicit BatchView(ContactBatch& b)
-      : dx(b.dx.data()), dy(b.dy.data()), dz(b.dz.data()), rsq(b.rsq.data()), ri(b.ri.data()), rj(b.rj.data()),
-        vrx(b.vrx.data()), vry(b.vry.data()), vrz(b.vrz.data()), wsx(b.wsx.data()), wsy(b.wsy.data()),
-        wsz(b.wsz.data()), pimi(b.pimi.data()), pimj(b.pimj.data()), hx(b.hx.data()), hy(b.hy.data()),
-        hz(b.hz.data()), fx(b.fx.data()), fy(b.fy.data()), fz(b.fz.data()), lx(b.lx.data()), ly(b.ly.data()),
-        lz(b.lz.data()), overlap(b.overlap.data()), damp(b.damp.data()), ftx(b.ftx.data()), fty(b.fty.data()),
-        ftz(b.ftz.data()), gi(b.gi.data()), gj(b.gj.data()) {}
+  explicit BatchView(ContactBatch &b)
+      : dx(b.dx.data()),
+        dy(b.dy.data()),
+        dz(b.dz.data()),
+        rsq(b.rsq.data()),
+        ri(b.ri.data()),
+        rj(b.rj.data()),
+        vrx(b.vrx.data()),
+        vry(b.vry.data()),
+        vrz(b.vrz.data()),
+        wsx(b.wsx.data()),
+        wsy(b.wsy.data()),
+        wsz(b.wsz.data()),
+        pimi(b.pimi.data()),
+        pimj(b.pimj.data()),
+        hx(b.hx.data()),
+        hy(b.hy.data()),
+        hz(b.hz.data()),
+        fx(b.fx.data()),
+        fy(b.fy.data()),
+        fz(b.fz.data()),
+        lx(b.lx.data()),
+        ly(b.ly.data()),
+        lz(b.lz.data()),
+        overlap(b.overlap.data()),
+        damp(b.damp.data()),
+        ftx(b.ftx.data()),
+        fty(b.fty.data()),
+        ftz(b.ftz.data()),
+        gi(b.gi.data()),
+        gj(b.gj.data()) {}
 
   [[gnu::always_inline]] ContactInput input(std::size_t k) const {
     return ContactInput{dx[k],  dy[k],  dz[k],  rsq[k], ri[k],  rj[k],   vrx[k],
                         vry[k], vrz[k], wsx[k], wsy[k], wsz[k], pimi[k], pimj[k]};
   }
-  [[gnu::always_inline]] void set_input(std::size_t k, const ContactInput& in) const {
+  [[gnu::always_inline]] void set_input(std::size_t k, const ContactInput &in) const {
     dx[k] = in.dx, dy[k] = in.dy, dz[k] = in.dz, rsq[k] = in.rsq, ri[k] = in.ri, rj[k] = in.rj;
     vrx[k] = in.vrx, vry[k] = in.vry, vrz[k] = in.vrz;
     wsx[k] = in.wsx, wsy[k] = in.wsy, wsz[k] = in.wsz, pimi[k] = in.pimi, pimj[k] = in.pimj;
   }
   // What accumulation reads (forces, levers) and the overlap; with Ledger the ledger's parts too.
   template <class Tangential, bool Ledger>
-  [[gnu::always_inline]] void set_output(std::size_t k, const ContactOutput& o) const {
+  [[gnu::always_inline]] void set_output(std::size_t k, const ContactOutput &o) const {
     fx[k] = o.fx, fy[k] = o.fy, fz[k] = o.fz, lx[k] = o.lx, ly[k] = o.ly, lz[k] = o.lz, overlap[k] = o.overlap;
     if constexpr (Ledger) {
       damp[k] = o.damp;
@@ -90,8 +112,8 @@ struct BatchView {
 
 // Gathers contacts' state into the batch at [out, out + count): contact k is pair selected[k].
 template <class Tangential, bool Ledger>
-VIBROCHUTE_SCALAR void gather_batch(const Grains& g, const PairList& pl, const std::uint32_t* selected,
-                                    std::size_t count, std::uint32_t* touching, ContactBatch& b, std::size_t out) {
+VIBROCHUTE_SCALAR void gather_batch(const Grains &g, const PairList &pl, const std::uint32_t *selected,
+                                    std::size_t count, std::uint32_t *touching, ContactBatch &b, std::size_t out) {
   const PairView pairs(g, pl);
   const BatchView v(b);
   for (std::size_t c = 0; c < count; ++c) {
@@ -107,7 +129,7 @@ VIBROCHUTE_SCALAR void gather_batch(const Grains& g, const PairList& pl, const s
 // The law over the batch's contacts [begin, end): unit-stride arrays in, arrays out, independent
 // iterations.
 template <class Normal, class Tangential, bool UpdateHistory, bool Ledger>
-void batch_law(ContactBatch& b, std::size_t begin, std::size_t end, const ContactParams& c, double dt,
+void batch_law(ContactBatch &b, std::size_t begin, std::size_t end, const ContactParams &c, double dt,
                bool tangential_damping) {
   const BatchView v(b);
 #pragma GCC ivdep

@@ -97,8 +97,8 @@ struct NoTangential {
 // history"): s += v_t dt, s projected onto the tangent plane, F_t = -(kt s + m_eff gamma_t v_t),
 // and when |F_t| > mu |F_n| the spring is shortened so that |F_t| = mu |F_n|.
 struct HistoryTangential {
-  static constexpr LawNames names{"history", "Coulomb-capped spring", "history", "history", "history",
-                                  " tangential_damping off"};
+  static constexpr LawNames names{"history", "Coulomb-capped spring",  "history", "history",
+                                  "history", " tangential_damping off"};
   static constexpr bool has_force = true, needs_history = true, needs_rotation = true;
   // With mu = 0 (or kt = 0) the Coulomb cap makes every tangential force zero: NoTangential runs.
   static bool vanishes(const ContactParams& c) { return !(c.mu > 0 && c.kt > 0); }
@@ -153,8 +153,8 @@ struct HistoryTangential {
     fsy = slide ? (has_spring ? fsy * scale : 0.0) : fsy;
     fsz = slide ? (has_spring ? fsz * scale : 0.0) : fsz;
     // Torque on each grain k of the pair: -R_k (n x F_t).
-    return TangentialForce{fsx, fsy, fsz, rinv * (dy * fsz - dz * fsy), rinv * (dz * fsx - dx * fsz),
-                           rinv * (dx * fsy - dy * fsx)};
+    return TangentialForce{
+        fsx, fsy, fsz, rinv * (dy * fsz - dz * fsy), rinv * (dz * fsx - dx * fsz), rinv * (dx * fsy - dy * fsx)};
   }
   // U_t = kt p(delta) |s|^2 / 2.
   static double elastic_energy(const ContactParams& c, double poly, double hx, double hy, double hz) {

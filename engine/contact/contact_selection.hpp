@@ -19,11 +19,11 @@ namespace vibrochute {
 // skin keeps builds rare, this one keeps the per-step test short). Remade when the pair list changes
 // (generation) or a grain has moved too far; the result is the same bits.
 struct NearList {
-  double skin = 0.02;                  // d; 0 turns the near list off
+  double skin = 0.02;  // d; 0 turns the near list off
   std::vector<std::uint32_t> pairs;
-  std::vector<double> x0, y0, z0;      // the positions it was made at
-  std::vector<std::uint8_t> touch;     // per near pair: 1 when in contact
-  std::uint64_t generation = 0;        // the pair list's it was made from
+  std::vector<double> x0, y0, z0;   // the positions it was made at
+  std::vector<std::uint8_t> touch;  // per near pair: 1 when in contact
+  std::uint64_t generation = 0;     // the pair list's it was made from
   std::size_t builds = 0;
 };
 

@@ -19,19 +19,45 @@ struct ContactInput {
 [[gnu::always_inline]] inline ContactInput gather_contact(const Grains& g, std::uint32_t i, std::uint32_t j,
                                                           const Separation& s) {
   const double ri = g.radius[i], rj = g.radius[j];
-  return ContactInput{s.dx, s.dy, s.dz, s.rsq, ri, rj,
-                      g.vx[i] - g.vx[j], g.vy[i] - g.vy[j], g.vz[i] - g.vz[j],
-                      ri * g.wx[i] + rj * g.wx[j], ri * g.wy[i] + rj * g.wy[j], ri * g.wz[i] + rj * g.wz[j],
-                      g.pair_inv_mass[i], g.pair_inv_mass[j]};
+  return ContactInput{s.dx,
+                      s.dy,
+                      s.dz,
+                      s.rsq,
+                      ri,
+                      rj,
+                      g.vx[i] - g.vx[j],
+                      g.vy[i] - g.vy[j],
+                      g.vz[i] - g.vz[j],
+                      ri * g.wx[i] + rj * g.wx[j],
+                      ri * g.wy[i] + rj * g.wy[j],
+                      ri * g.wz[i] + rj * g.wz[j],
+                      g.pair_inv_mass[i],
+                      g.pair_inv_mass[j]};
 }
 
 // What the laws read, derived from the inputs.
 [[gnu::always_inline]] inline Contact contact_of(const ContactInput& in) {
   const double r = std::sqrt(in.rsq);
   const double radsum = in.ri + in.rj;
-  return Contact{in.dx, in.dy, in.dz, in.rsq, r, 1.0 / r, 1.0 / in.rsq, in.ri, in.rj, radsum, radsum - r,
-                 in.vrx, in.vry, in.vrz, in.vrx * in.dx + in.vry * in.dy + in.vrz * in.dz,
-                 in.wsx, in.wsy, in.wsz, 1.0 / (in.pimi + in.pimj)};
+  return Contact{in.dx,
+                 in.dy,
+                 in.dz,
+                 in.rsq,
+                 r,
+                 1.0 / r,
+                 1.0 / in.rsq,
+                 in.ri,
+                 in.rj,
+                 radsum,
+                 radsum - r,
+                 in.vrx,
+                 in.vry,
+                 in.vrz,
+                 in.vrx * in.dx + in.vry * in.dy + in.vrz * in.dz,
+                 in.wsx,
+                 in.wsy,
+                 in.wsz,
+                 1.0 / (in.pimi + in.pimj)};
 }
 
 struct ContactOutput {
@@ -65,8 +91,10 @@ template <class Normal, class Tangential>
 template <class Tangential, bool OnI>
 [[gnu::always_inline]] inline void accumulate_side(Grains& g, std::uint32_t k, double fx, double fy, double fz,
                                                    double lx, double ly, double lz) {
-  if constexpr (OnI) g.fx[k] += fx, g.fy[k] += fy, g.fz[k] += fz;
-  else g.fx[k] -= fx, g.fy[k] -= fy, g.fz[k] -= fz;
+  if constexpr (OnI)
+    g.fx[k] += fx, g.fy[k] += fy, g.fz[k] += fz;
+  else
+    g.fx[k] -= fx, g.fy[k] -= fy, g.fz[k] -= fz;
   if constexpr (Tangential::needs_rotation) {
     const double r = g.radius[k];
     g.tx[k] -= r * lx;

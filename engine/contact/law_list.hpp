@@ -69,8 +69,10 @@ struct LawList {
   template <class F, class First, class... Rest>
   static auto visit_from(std::string_view scene, F& f) {
     if (scene == First::names.scene) return f(First{});
-    if constexpr (sizeof...(Rest) > 0) return visit_from<F, Rest...>(scene, f);
-    else throw_unknown(scene);
+    if constexpr (sizeof...(Rest) > 0)
+      return visit_from<F, Rest...>(scene, f);
+    else
+      throw_unknown(scene);
   }
   [[noreturn]] static void throw_unknown(std::string_view scene) {
     std::string what = "unknown contact law \"";

@@ -26,8 +26,8 @@
 namespace vibrochute {
 
 struct ContactStats {
-  double max_overlap = 0;     // largest overlap, units of d
-  std::size_t contacts = 0;   // pairs in contact
+  double max_overlap = 0;    // largest overlap, units of d
+  std::size_t contacts = 0;  // pairs in contact
 };
 
 namespace detail {
@@ -72,8 +72,8 @@ struct NoGrainHook {
 // `record` receives what the production loop keeps in its workspace (the contacts in order, their
 // separation, damping and tangential forces, torque levers), so contact_power reads either alike.
 template <class Normal, class Tangential, bool Ledger = false>
-ContactStats add_pair_forces_reference(Grains& g, PairList& pl, const ContactParams& c, double dt,
-                                       bool update_history, ContactWorkspace* record = nullptr) {
+ContactStats add_pair_forces_reference(Grains& g, PairList& pl, const ContactParams& c, double dt, bool update_history,
+                                       ContactWorkspace* record = nullptr) {
   ContactStats stats;
   const bool tangential_damping = c.gamma_t != 0.0;
   const std::size_t n = pl.size();
@@ -137,8 +137,10 @@ ContactStats add_pair_forces(Grains& g, PairList& pl, const ContactParams& c, do
     std::size_t out = 0;
     for (std::size_t u = 0; u < member; ++u) out += ws.member_contacts[u];
     detail::gather_batch<Tangential, Ledger>(g, pl, ws.selected.data() + sel.begin, mine, ws.touching.data(), b, out);
-    if (update_history) detail::batch_law<Normal, Tangential, true, Ledger>(b, out, out + mine, c, dt, tangential_damping);
-    else detail::batch_law<Normal, Tangential, false, Ledger>(b, out, out + mine, c, dt, tangential_damping);
+    if (update_history)
+      detail::batch_law<Normal, Tangential, true, Ledger>(b, out, out + mine, c, dt, tangential_damping);
+    else
+      detail::batch_law<Normal, Tangential, false, Ledger>(b, out, out + mine, c, dt, tangential_damping);
     double max_overlap = 0.0;
     for (std::size_t k = out; k < out + mine; ++k) {
       const std::uint32_t p = ws.touching[k];
@@ -150,7 +152,8 @@ ContactStats add_pair_forces(Grains& g, PairList& pl, const ContactParams& c, do
     std::size_t m = 0;
     for (std::size_t u = 0; u < static_cast<std::size_t>(members); ++u) m += ws.member_contacts[u];
     if constexpr (Tangential::needs_history) {
-      if (same_list) detail::reset_springs_share(pl, ws, m, t, members);
+      if (same_list)
+        detail::reset_springs_share(pl, ws, m, t, members);
       else {
         const Range r = share(pl.size(), t, members);
         const std::uint8_t* touch = ws.touch.data();

@@ -17,8 +17,14 @@ struct PairView {
   const double *x, *y, *z, *rad, *sx, *sy;
   const std::uint32_t *pi, *pj;
   PairView(const Grains& g, const PairList& pl)
-      : x(g.x.data()), y(g.y.data()), z(g.z.data()), rad(g.radius.data()), sx(pl.sx.data()), sy(pl.sy.data()),
-        pi(pl.i.data()), pj(pl.j.data()) {}
+      : x(g.x.data()),
+        y(g.y.data()),
+        z(g.z.data()),
+        rad(g.radius.data()),
+        sx(pl.sx.data()),
+        sy(pl.sy.data()),
+        pi(pl.i.data()),
+        pj(pl.j.data()) {}
   [[gnu::always_inline]] Separation separation(std::size_t p) const {
     const std::uint32_t i = pi[p], j = pj[p];
     const double dx = x[i] - x[j] + sx[p];

@@ -1,9 +1,8 @@
-#include "contact/contact_selection.hpp"
-
 #include <algorithm>
 #include <bit>
 #include <cstring>
 
+#include "contact/contact_selection.hpp"
 #include "contact/pair_view.hpp"
 #include "core/scalar_loops.hpp"
 #include "neighbor/displacement.hpp"
@@ -99,7 +98,8 @@ Range select_share(const Grains& g, const PairList& pl, ContactWorkspace& ws, bo
     std::uint8_t* flags = ws.touch.data();
     flag_all(g, pl, std::max(ws.near.skin, 0.0), r.begin, r.end, flags);
     const std::size_t end = (r.end + 7) / 8 * 8;
-    if (ws.near.skin > 0.0) ws.member_near[member] = compact(flags, r.begin, end, kNear, ws.near_selected.data() + r.begin);
+    if (ws.near.skin > 0.0)
+      ws.member_near[member] = compact(flags, r.begin, end, kNear, ws.near_selected.data() + r.begin);
     ws.member_contacts[member] = compact(flags, r.begin, end, kTouch, ws.selected.data() + r.begin);
     return {r.begin, r.begin + ws.member_contacts[member]};
   }

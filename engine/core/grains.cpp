@@ -5,8 +5,27 @@
 namespace vibrochute {
 
 void Grains::resize(std::size_t n) {
-  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius, &mass,
-                  &inv_mass, &pair_inv_mass, &inv_inertia, &z_rest})
+  for (auto* v : {&x,
+                  &y,
+                  &z,
+                  &vx,
+                  &vy,
+                  &vz,
+                  &wx,
+                  &wy,
+                  &wz,
+                  &fx,
+                  &fy,
+                  &fz,
+                  &tx,
+                  &ty,
+                  &tz,
+                  &radius,
+                  &mass,
+                  &inv_mass,
+                  &pair_inv_mass,
+                  &inv_inertia,
+                  &z_rest})
     v->resize(n, 0.0);
   id.resize(n, 0);
 }

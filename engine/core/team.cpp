@@ -39,7 +39,8 @@ T await_change(const std::atomic<T>& a, T old) {
 }  // namespace
 
 Team::Team(int size) : size_(size) {
-  if (size < 1 || size > 1024) throw std::invalid_argument("team: threads must be 1 ... 1024, got " + std::to_string(size));
+  if (size < 1 || size > 1024)
+    throw std::invalid_argument("team: threads must be 1 ... 1024, got " + std::to_string(size));
   errors_.resize(static_cast<std::size_t>(size));
   threads_.reserve(static_cast<std::size_t>(size - 1));
   for (int m = 1; m < size; ++m) threads_.emplace_back([this, m] { work(m); });

@@ -93,8 +93,10 @@ class TeamHandle {
 // The team's run and barrier, or the member 0 alone when there is no team.
 template <class F>
 void run_members(Team* team, F&& fn) {
-  if (team) team->run(fn);
-  else fn(0);
+  if (team)
+    team->run(fn);
+  else
+    fn(0);
 }
 inline void sync_members(Team* team) {
   if (team) team->sync();

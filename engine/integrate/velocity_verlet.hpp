@@ -2,11 +2,11 @@
 // Velocity Verlet for the flowing grains, in the order of LAMMPS fix nve/sphere:
 //   initial: v += dt/2 F/m, x += dt v, w += dt/2 T/I;   (forces)   final: v += dt/2 F/m, w += dt/2 T/I.
 // I = 0.4 m r^2 (solid sphere). Base grains (slots >= n_flowing) are never integrated.
-#include "core/grains.hpp"
-
 #include <algorithm>
 #include <cstdint>
 #include <vector>
+
+#include "core/grains.hpp"
 
 namespace vibrochute {
 
@@ -42,8 +42,8 @@ void half_kick(Grains& g, const IntegrationFactors& k, std::size_t b = 0, std::s
   if (b >= e) return;
   const std::size_t n = e - b;
   const double* hm = k.half_dt_over_mass.data() + b;
-  detail::kick3(g.vx.data() + b, g.vy.data() + b, g.vz.data() + b, g.fx.data() + b, g.fy.data() + b, g.fz.data() + b, hm,
-                n);
+  detail::kick3(g.vx.data() + b, g.vy.data() + b, g.vz.data() + b, g.fx.data() + b, g.fy.data() + b, g.fz.data() + b,
+                hm, n);
   if constexpr (Rotation) {
     const double* hi = k.half_dt_over_inertia.data() + b;
     detail::kick3(g.wx.data() + b, g.wy.data() + b, g.wz.data() + b, g.tx.data() + b, g.ty.data() + b, g.tz.data() + b,

@@ -6,19 +6,27 @@ namespace vibrochute {
 namespace {
 using Column = std::vector<double> Grains::*;
 const std::pair<const char*, Column> kColumns[] = {
-    {"x", &Grains::x},   {"y", &Grains::y},   {"z", &Grains::z},   {"vx", &Grains::vx}, {"vy", &Grains::vy},
-    {"vz", &Grains::vz}, {"wx", &Grains::wx}, {"wy", &Grains::wy}, {"wz", &Grains::wz}, {"fx", &Grains::fx},
-    {"fy", &Grains::fy}, {"fz", &Grains::fz}, {"tx", &Grains::tx}, {"ty", &Grains::ty}, {"tz", &Grains::tz},
-    {"radius", &Grains::radius}, {"mass", &Grains::mass}, {"z_rest", &Grains::z_rest}};
+    {"x", &Grains::x},       {"y", &Grains::y},          {"z", &Grains::z},   {"vx", &Grains::vx},
+    {"vy", &Grains::vy},     {"vz", &Grains::vz},        {"wx", &Grains::wx}, {"wy", &Grains::wy},
+    {"wz", &Grains::wz},     {"fx", &Grains::fx},        {"fy", &Grains::fy}, {"fz", &Grains::fz},
+    {"tx", &Grains::tx},     {"ty", &Grains::ty},        {"tz", &Grains::tz}, {"radius", &Grains::radius},
+    {"mass", &Grains::mass}, {"z_rest", &Grains::z_rest}};
 // The energy ledger's running sums (sim/energy_ledger.hpp), as attributes of <group>/ledger.
 const std::pair<const char*, double EnergyLedger::*> kLedgerFields[] = {
-    {"mass_x0", &EnergyLedger::mass_x0}, {"mass_z0", &EnergyLedger::mass_z0}, {"work_base", &EnergyLedger::work_base},
-    {"work_normal_damping", &EnergyLedger::work_normal_damping}, {"work_tangential", &EnergyLedger::work_tangential},
-    {"power_base", &EnergyLedger::power_base}, {"power_normal_damping", &EnergyLedger::power_normal_damping},
-    {"power_tangential", &EnergyLedger::power_tangential}, {"layer_weight", &EnergyLedger::layer_weight}};
+    {"mass_x0", &EnergyLedger::mass_x0},
+    {"mass_z0", &EnergyLedger::mass_z0},
+    {"work_base", &EnergyLedger::work_base},
+    {"work_normal_damping", &EnergyLedger::work_normal_damping},
+    {"work_tangential", &EnergyLedger::work_tangential},
+    {"power_base", &EnergyLedger::power_base},
+    {"power_normal_damping", &EnergyLedger::power_normal_damping},
+    {"power_tangential", &EnergyLedger::power_tangential},
+    {"layer_weight", &EnergyLedger::layer_weight}};
 const std::pair<const char*, double MechanicalEnergy::*> kEnergyFields[] = {
-    {"translational", &MechanicalEnergy::translational}, {"rotational", &MechanicalEnergy::rotational},
-    {"normal_elastic", &MechanicalEnergy::normal_elastic}, {"tangential_elastic", &MechanicalEnergy::tangential_elastic}};
+    {"translational", &MechanicalEnergy::translational},
+    {"rotational", &MechanicalEnergy::rotational},
+    {"normal_elastic", &MechanicalEnergy::normal_elastic},
+    {"tangential_elastic", &MechanicalEnergy::tangential_elastic}};
 }  // namespace
 
 void write_simulation_state(H5File& f, const std::string& group, const Simulation& sim) {
@@ -52,7 +60,8 @@ void write_simulation_state(H5File& f, const std::string& group, const Simulatio
     const std::string lg = group + "/ledger";
     f.group(lg);
     for (const auto& [name, field] : kLedgerFields) f.attr(lg, name, sim.ledger().*field);
-    for (const auto& [name, field] : kEnergyFields) f.attr(lg, std::string("initial_") + name, sim.ledger().initial.*field);
+    for (const auto& [name, field] : kEnergyFields)
+      f.attr(lg, std::string("initial_") + name, sim.ledger().initial.*field);
   }
 }
 
@@ -63,7 +72,8 @@ void read_simulation_state(const H5File& f, const std::string& group, Simulation
     throw std::runtime_error(f.path() + ": checkpoint grains do not match the scene's");
   for (const auto& [name, col] : kColumns) {
     auto v = f.read_doubles(group + "/grains/" + name);
-    if (v.size() != g.size()) throw std::runtime_error(f.path() + ": checkpoint column " + name + " has the wrong size");
+    if (v.size() != g.size())
+      throw std::runtime_error(f.path() + ": checkpoint column " + name + " has the wrong size");
     g.*col = std::move(v);
   }
   sim.set_steps(f.read_int_attr(group, "step"));
@@ -85,7 +95,8 @@ void read_simulation_state(const H5File& f, const std::string& group, Simulation
   // right after a build, so building from the positions themselves gives the same list.
   if (f.exists(group + "/neighbor/x0"))
     sim.neighbors().rebuild_from_reference(g, f.read_doubles(group + "/neighbor/x0"),
-                                           f.read_doubles(group + "/neighbor/y0"), f.read_doubles(group + "/neighbor/z0"));
+                                           f.read_doubles(group + "/neighbor/y0"),
+                                           f.read_doubles(group + "/neighbor/z0"));
   else
     sim.neighbors().build(g);
   sim.neighbors().restore_contacts(g, open);
@@ -95,7 +106,8 @@ void read_simulation_state(const H5File& f, const std::string& group, Simulation
     if (!f.exists(lg)) throw std::runtime_error(f.path() + ": the checkpoint holds no energy ledger");
     EnergyLedger l;
     for (const auto& [name, field] : kLedgerFields) l.*field = f.read_double_attr(lg, name);
-    for (const auto& [name, field] : kEnergyFields) l.initial.*field = f.read_double_attr(lg, std::string("initial_") + name);
+    for (const auto& [name, field] : kEnergyFields)
+      l.initial.*field = f.read_double_attr(lg, std::string("initial_") + name);
     sim.set_ledger(l);
   }
   sim.refresh_integration_factors();

@@ -10,10 +10,15 @@ namespace vibrochute {
 namespace fs = std::filesystem;
 
 FrameRecorder::FrameRecorder(const Scene& s, const std::string& run_file, std::size_t segment_bytes)
-    : interval_(s.frames.interval), start_time_(s.frames.start), clock_(s.start_dt()), box_(s.box),
-      amplitude_(s.vibrated() ? s.vibration.amplitude : 0.0), frequency_(s.vibrated() ? s.vibration.frequency : 0.0),
+    : interval_(s.frames.interval),
+      start_time_(s.frames.start),
+      clock_(s.start_dt()),
+      box_(s.box),
+      amplitude_(s.vibrated() ? s.vibration.amplitude : 0.0),
+      frequency_(s.vibrated() ? s.vibration.frequency : 0.0),
       gravity_angle_(s.gravity.angle),
-      dir_(run_file + ".frames"), segment_bytes_(segment_bytes) {
+      dir_(run_file + ".frames"),
+      segment_bytes_(segment_bytes) {
   if (on()) next_step_ = step_of(0);
 }
 
@@ -102,8 +107,8 @@ void FrameRecorder::commit() {
   }
   fs::rename(partial, path);
   committed_ += n;
-  for (auto* v : {&t_, &offset_, &flowing_position_, &flowing_velocity_, &flowing_spin_, &base_position_,
-                  &base_velocity_})
+  for (auto* v :
+       {&t_, &offset_, &flowing_position_, &flowing_velocity_, &flowing_spin_, &base_position_, &base_velocity_})
     v->clear();
   step_.clear();
 }
@@ -199,8 +204,9 @@ void FrameRecorder::write(H5File& f, const Grains& g) {
     step.insert(step.end(), ss.begin(), ss.end());
     at += st.size();
   }
-  if (at != committed_) throw std::runtime_error(dir_ + ": frame segments hold " + std::to_string(at) + " of " +
-                                                 std::to_string(committed_) + " frames");
+  if (at != committed_)
+    throw std::runtime_error(dir_ + ": frame segments hold " + std::to_string(at) + " of " +
+                             std::to_string(committed_) + " frames");
   for (const auto& a : arrays)
     if (a.grains > 0) f.write_rows(G + a.name, committed_, *a.buffer);
   t.insert(t.end(), t_.begin(), t_.end());

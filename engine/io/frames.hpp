@@ -79,7 +79,7 @@ struct Frame {
   double t = 0, base_offset = 0;
   std::int64_t step = 0;
   std::vector<double> flowing_position, flowing_velocity, flowing_spin;  // n_flowing x 3
-  std::vector<double> base_position, base_velocity;                     // n_base x 3
+  std::vector<double> base_position, base_velocity;                      // n_base x 3
 };
 
 class FrameReader {

@@ -67,8 +67,7 @@ H5Object open_object(const H5File& f, const std::string& object) {
   return H5Object(o, H5Oclose);
 }
 
-void write_attr(const H5File& f, const std::string& object, const std::string& name, hid_t type,
-                const void* value) {
+void write_attr(const H5File& f, const std::string& object, const std::string& name, hid_t type, const void* value) {
   auto o = open_object(f, object);
   if (H5Aexists(o.id(), name.c_str()) > 0) H5Adelete(o.id(), name.c_str());
   H5Object space(H5Screate(H5S_SCALAR), H5Sclose);
@@ -153,7 +152,8 @@ void H5File::create_chunked(const std::string& dataset, const std::vector<std::s
                             const std::vector<std::size_t>& chunk, const std::string& unit) {
   if (dims.empty() || chunk.size() != dims.size()) fail(path_, dataset + ": chunk rank differs from the shape");
   std::vector<hsize_t> hd(dims.begin(), dims.end()), hc(chunk.begin(), chunk.end());
-  for (std::size_t k = 0; k < hc.size(); ++k) hc[k] = std::max<hsize_t>(1, std::min(hc[k], std::max<hsize_t>(1, hd[k])));
+  for (std::size_t k = 0; k < hc.size(); ++k)
+    hc[k] = std::max<hsize_t>(1, std::min(hc[k], std::max<hsize_t>(1, hd[k])));
   H5Object space(H5Screate_simple(static_cast<int>(hd.size()), hd.data(), nullptr), H5Sclose);
   auto lp = link_props();
   H5Object dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);

@@ -27,17 +27,17 @@ class H5Object {
 
 class H5File {
  public:
-  static H5File create(const std::string& path);  // truncates
-  static H5File open(const std::string& path);    // read-only
-  static H5File open_rw(const std::string& path); // read-write, the file must exist
+  static H5File create(const std::string& path);   // truncates
+  static H5File open(const std::string& path);     // read-only
+  static H5File open_rw(const std::string& path);  // read-write, the file must exist
   const std::string& path() const { return path_; }
   hid_t id() const { return file_.id(); }
 
   bool exists(const std::string& object) const;
   void write(const std::string& dataset, const std::vector<double>& data, const std::vector<std::size_t>& dims,
              const std::string& unit = "");
-  void write(const std::string& dataset, const std::vector<std::int64_t>& data,
-             const std::vector<std::size_t>& dims, const std::string& unit = "");
+  void write(const std::string& dataset, const std::vector<std::int64_t>& data, const std::vector<std::size_t>& dims,
+             const std::string& unit = "");
   // A dataset of doubles written in slabs along its first dimension (frames): chunked by `chunk`,
   // shuffled and deflated. write_rows writes rows [first, first + data.size() / row size).
   void create_chunked(const std::string& dataset, const std::vector<std::size_t>& dims,

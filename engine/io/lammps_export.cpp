@@ -73,7 +73,8 @@ void write_script(Dialect dialect, const ScriptContext& x, const std::string& pa
   const std::string script = lig ? o.stem + "_liggghts.in" : o.stem + ".in";
   auto out = open_for_writing(path);
   out << "# " << x.header << (lig ? " (LIGGGHTS 3.8 dialect)" : "") << "\n"
-      << "# " << g.n_flowing << " flowing (type 1) + " << g.n_base() << " base (type 2) grains; LAMMPS ID = engine id + 1.\n"
+      << "# " << g.n_flowing << " flowing (type 1) + " << g.n_base()
+      << " base (type 2) grains; LAMMPS ID = engine id + 1.\n"
       << "# Units: `units lj` read as lengths in d, time in sqrt(d/g), mass in m_d (grain of diameter d), g = 1.\n"
       << "# " << (lig ? "LIGGGHTS" : "LAMMPS") << " step k is engine step " << step << " + k (t = (" << step
       << " + k) dt).\n"
@@ -92,12 +93,15 @@ void write_script(Dialect dialect, const ScriptContext& x, const std::string& pa
       << "boundary p p m\n";
   // Granular pair styles need ghost velocities (pair_gran doc); LIGGGHTS's with shear history also
   // need `newton off`, set before the box exists.
-  if (lig) out << "newton off\ncommunicate single vel yes\n";
-  else out << "comm_modify vel yes\n";
+  if (lig)
+    out << "newton off\ncommunicate single vel yes\n";
+  else
+    out << "comm_modify vel yes\n";
   out << "read_data " << o.stem << ".data\n"
       << "include " << o.stem << ".mass\n"
       << "group flowing type 1\ngroup base type 2\n"
-      << "timestep " << num(p.dt) << "\n"
+      << "timestep " << num(p.dt)
+      << "\n"
       // The engine's rule: rebuild when a grain has moved more than skin/2; base-base pairs never exist.
       << "neighbor " << num(p.skin) << " bin\n"
       << "neigh_modify delay 0 every 1 check yes exclude group base base\n";
@@ -116,7 +120,8 @@ void write_script(Dialect dialect, const ScriptContext& x, const std::string& pa
   }
   out << "pair_coeff * *\n"
       << "fix integrate flowing nve/sphere\n"
-      << "fix gravity flowing gravity " << num(p.gravity) << " chute " << num(theta) << "\n"
+      << "fix gravity flowing gravity " << num(p.gravity) << " chute " << num(theta)
+      << "\n"
       // store/force runs before freeze (fixes act in the order defined), so it keeps the contact
       // forces on the base grains that fix freeze then zeroes.
       << "fix base_force base store/force\n";
@@ -156,9 +161,11 @@ void write_script(Dialect dialect, const ScriptContext& x, const std::string& pa
       << "compute erot flowing reduce ave c_erot_atom\n"
       << "compute zmean flowing reduce ave z\n"
       << "fix series flowing ave/time ${series_every} 1 ${series_every} c_vx c_ke c_erot c_zmean file ${out}.series"
-      << (lig ? "" : " format \" %.17g\"") << "\n"
+      << (lig ? "" : " format \" %.17g\"")
+      << "\n"
       // dump_every 0: every ${steps} steps (the first and the last), or every step for a zero-step run.
-      << "variable dump_n equal \"(v_dump_every>0)*v_dump_every + (v_dump_every<=0)*((v_steps>0)*v_steps + (v_steps<=0))\"\n"
+      << "variable dump_n equal \"(v_dump_every>0)*v_dump_every + (v_dump_every<=0)*((v_steps>0)*v_steps + "
+         "(v_steps<=0))\"\n"
       << "dump state all custom " << (lig ? "${dump_n}" : "$(v_dump_n)") << " ${out}.dump id type x y z vx vy vz "
       << "omegax omegay omegaz fx fy fz tqx tqy tqz f_base_force[1] f_base_force[2] f_base_force[3]\n";
   if (lig) {
@@ -203,7 +210,8 @@ LammpsFiles write_lammps_export(const Grains& g, const Physics& p, std::int64_t 
   // when the state sits at phase zero (a whole number of periods); elsewhere the script states
   // z_b(t) = A sin(omega t) itself through fix move's variable style, which the fix_move doc gives
   // as identical to wiggle.
-  const bool phase_zero = !moving || (std::abs(std::sin(motion.omega * t0)) <= 1e-12 && std::cos(motion.omega * t0) > 0);
+  const bool phase_zero =
+      !moving || (std::abs(std::sin(motion.omega * t0)) <= 1e-12 && std::cos(motion.omega * t0) > 0);
 
   // z extent: LAMMPS needs a box enclosing every grain; `boundary p p m` lets it grow from there.
   double zlo = INFINITY, zhi = -INFINITY;
@@ -250,7 +258,8 @@ LammpsFiles write_lammps_export(const Grains& g, const Physics& p, std::int64_t 
   {
     auto out = open_for_writing(files.mass);
     out << "# per-grain masses (m_d), exactly the engine's\n";
-    for (std::size_t k = 0; k < g.size(); ++k) out << "set atom " << lammps_id(g, k) << " mass " << num(g.mass[k]) << "\n";
+    for (std::size_t k = 0; k < g.size(); ++k)
+      out << "set atom " << lammps_id(g, k) << " mass " << num(g.mass[k]) << "\n";
     check_written(out, files.mass);
   }
 

@@ -4,8 +4,8 @@
 #include <cstring>
 #include <filesystem>
 
-#include "setup/initial_packing.hpp"
 #include "campaign/plan.hpp"
+#include "setup/initial_packing.hpp"
 
 namespace vibrochute {
 namespace {
@@ -95,8 +95,9 @@ std::string write_final_state(H5File& f, const Simulation& sim) {
   f.attr("/final", "step", sim.steps());
   f.attr("/final", "base_offset", sim.physics().motion.offset(sim.time()));
   Digest d;
-  for (const std::vector<double>* v : std::initializer_list<const std::vector<double>*>{&position, &velocity, &spin, &force, &torque, &springs, &nl.reference_x(), &nl.reference_y(),
-                        &nl.reference_z()})
+  for (const std::vector<double>* v :
+       std::initializer_list<const std::vector<double>*>{&position, &velocity, &spin, &force, &torque, &springs,
+                                                         &nl.reference_x(), &nl.reference_y(), &nl.reference_z()})
     d.add(*v);
   d.add(ids);
   const std::string digest = d.hex();
@@ -141,8 +142,8 @@ WarmStart load_warm_start(const Scene& scene, const BumpyBase& base) {
       if (id[k] != static_cast<std::int64_t>(k))
         refuse("another grain set: slot " + std::to_string(k) + " holds grain " + std::to_string(id[k]));
       if (radius[k] != radii[k])
-        refuse("another grain set: grain " + std::to_string(k) + " has radius " + number(radius[k]) +
-               " d there and " + number(radii[k]) + " d in this scene (seed, grains.diameter, grains.polydispersity)");
+        refuse("another grain set: grain " + std::to_string(k) + " has radius " + number(radius[k]) + " d there and " +
+               number(radii[k]) + " d in this scene (seed, grains.diameter, grains.polydispersity)");
     }
     const auto base_position = f.read_doubles("/base/position");
     const auto base_radius = f.read_doubles("/base/radius");
@@ -179,8 +180,10 @@ WarmStart load_warm_start(const Scene& scene, const BumpyBase& base) {
         refuse("a contact names grain " + std::to_string(w.contacts[k].b) + ", beyond the grains");
     }
 
-    if (before.vibrated()) w.exact_reason = "the predecessor's base was vibrated";
-    else if (scene.vibrated()) w.exact_reason = "this run's base is vibrated";
+    if (before.vibrated())
+      w.exact_reason = "the predecessor's base was vibrated";
+    else if (scene.vibrated())
+      w.exact_reason = "this run's base is vibrated";
     else if (force_text(before) != force_text(scene))
       w.exact_reason = "another contact law, gravity, density or skin";
     w.exact = w.exact_reason.empty();
@@ -206,8 +209,10 @@ WarmStart load_warm_start(const Scene& scene, const BumpyBase& base) {
 
 void start_warm(Simulation& sim, const WarmStart& w) {
   Grains& g = sim.grains();
-  if (w.exact) sim.neighbors().rebuild_from_reference(g, w.x0, w.y0, w.z0);
-  else sim.neighbors().build(g);
+  if (w.exact)
+    sim.neighbors().rebuild_from_reference(g, w.x0, w.y0, w.z0);
+  else
+    sim.neighbors().build(g);
   sim.neighbors().restore_contacts(g, w.contacts);
   // The forces (and the ledger's starting powers) of this state, springs read, not advanced ...
   sim.setup_keeping_list();

@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
-#include "setup/bumpy_base.hpp"
 #include "io/hdf5_file.hpp"
 #include "scene/scene.hpp"
+#include "setup/bumpy_base.hpp"
 #include "sim/simulation.hpp"
 
 namespace vibrochute {
@@ -28,16 +28,16 @@ namespace vibrochute {
 std::string write_final_state(H5File& f, const Simulation& sim);
 
 struct WarmStart {
-  std::string path;      // the predecessor's run file (run.from)
-  std::string identity;  // its identity (root attribute `identity`)
-  std::string digest;    // its /final digest: a successor whose predecessor changed is stale
-  double time = 0;       // its final time
-  double base_offset = 0;  // z_b at its end: the flowing grains are shifted down by it
-  bool exact = false;      // list and forces restored (see above); otherwise rebuilt and evaluated
+  std::string path;          // the predecessor's run file (run.from)
+  std::string identity;      // its identity (root attribute `identity`)
+  std::string digest;        // its /final digest: a successor whose predecessor changed is stale
+  double time = 0;           // its final time
+  double base_offset = 0;    // z_b at its end: the flowing grains are shifted down by it
+  bool exact = false;        // list and forces restored (see above); otherwise rebuilt and evaluated
   std::string exact_reason;  // why not exact (empty when exact)
   Grains grains;             // flowing grains from the file, then the scene's base at rest
   std::vector<NeighborList::OpenContact> contacts;
-  std::vector<double> x0, y0, z0;           // neighbour reference, every grain (exact only)
+  std::vector<double> x0, y0, z0;              // neighbour reference, every grain (exact only)
   std::vector<double> fx, fy, fz, tx, ty, tz;  // forces and torques of the flowing grains
 };
 

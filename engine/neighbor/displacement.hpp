@@ -7,8 +7,8 @@
 namespace vibrochute {
 
 inline double max_displacement_sq(const double* __restrict x, const double* __restrict y, const double* __restrict z,
-                                  const double* __restrict x0, const double* __restrict y0,
-                                  const double* __restrict z0, std::size_t n) {
+                                  const double* __restrict x0, const double* __restrict y0, const double* __restrict z0,
+                                  std::size_t n) {
   double m = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
     const double dx = x[k] - x0[k], dy = y[k] - y0[k], dz = z[k] - z0[k];

@@ -13,8 +13,7 @@ NeighborList::NeighborList(const Box& box, double reach, double skin) : box_(box
   const double cell = reach + skin;
   nx_ = static_cast<int>(std::floor(box.length / cell));
   ny_ = static_cast<int>(std::floor(box.width / cell));
-  if (nx_ < 3 || ny_ < 3)
-    throw std::invalid_argument("neighbour list: the box must hold at least 3 x 3 cell columns");
+  if (nx_ < 3 || ny_ < 3) throw std::invalid_argument("neighbour list: the box must hold at least 3 x 3 cell columns");
 }
 
 bool NeighborList::needs_rebuild(const Grains& g) const {
@@ -99,10 +98,22 @@ void NeighborList::build(Grains& g) {
       for (int ox = -1; ox <= 1; ++ox) {
         int bx = cx + ox, by = cy + oy;
         double shift_x = 0, shift_y = 0;  // shift added to x_a - x_b
-        if (bx < 0) { bx += nx_; shift_x = box_.length; }   // b's image lies at x_b - L
-        if (bx >= nx_) { bx -= nx_; shift_x = -box_.length; }
-        if (by < 0) { by += ny_; shift_y = box_.width; }
-        if (by >= ny_) { by -= ny_; shift_y = -box_.width; }
+        if (bx < 0) {
+          bx += nx_;
+          shift_x = box_.length;
+        }  // b's image lies at x_b - L
+        if (bx >= nx_) {
+          bx -= nx_;
+          shift_x = -box_.length;
+        }
+        if (by < 0) {
+          by += ny_;
+          shift_y = box_.width;
+        }
+        if (by >= ny_) {
+          by -= ny_;
+          shift_y = -box_.width;
+        }
         const int cb = bx + nx_ * by;
         const std::size_t last = start_[cb + 1];
         std::size_t k = window_[9 * a + static_cast<std::size_t>((oy + 1) * 3 + ox + 1)];
@@ -154,7 +165,7 @@ void NeighborList::rebuild_from_reference(Grains& g, const std::vector<double>& 
   std::swap(g.y, y);
   std::swap(g.z, z);
   pairs_.clear();  // nothing to carry: the springs come from the checkpoint
-  build(g);         // the reference was wrapped when it was taken: the build leaves it as it is
+  build(g);        // the reference was wrapped when it was taken: the build leaves it as it is
   std::swap(g.x, x);
   std::swap(g.y, y);
   std::swap(g.z, z);
@@ -168,9 +179,8 @@ std::vector<NeighborList::OpenContact> NeighborList::open_contacts(const Grains&
     const double s = a < b ? 1.0 : -1.0;
     out.push_back({std::min(a, b), std::max(a, b), s * pairs_.hx[p], s * pairs_.hy[p], s * pairs_.hz[p]});
   }
-  std::sort(out.begin(), out.end(), [](const OpenContact& u, const OpenContact& v) {
-    return u.a != v.a ? u.a < v.a : u.b < v.b;
-  });
+  std::sort(out.begin(), out.end(),
+            [](const OpenContact& u, const OpenContact& v) { return u.a != v.a ? u.a < v.a : u.b < v.b; });
   return out;
 }
 
@@ -190,7 +200,8 @@ void NeighborList::restore_contacts(const Grains& g, const std::vector<OpenConta
     ++restored;
   }
   pairs_.edit_history();
-  if (restored != contacts.size()) throw std::runtime_error("checkpoint: an open contact is not among the neighbour pairs");
+  if (restored != contacts.size())
+    throw std::runtime_error("checkpoint: an open contact is not among the neighbour pairs");
 }
 
 PairList brute_force_pairs(const Grains& g, const Box& box, double skin) {

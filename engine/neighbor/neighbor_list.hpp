@@ -52,8 +52,8 @@ class NeighborList {
   int nx_, ny_;
   PairList pairs_, old_;
   std::vector<double> x0_, y0_, z0_;
-  std::vector<std::uint32_t> order_;   // grains sorted by (column, z)
-  std::vector<std::uint32_t> start_;   // column c holds order_[start_[c] .. start_[c+1])
+  std::vector<std::uint32_t> order_;  // grains sorted by (column, z)
+  std::vector<std::uint32_t> start_;  // column c holds order_[start_[c] .. start_[c+1])
   std::vector<double> zsorted_;
   std::vector<double> sorted_xyr_;     // x, y, radius in (column, z) order
   std::vector<std::uint32_t> window_;  // per grain and stencil column: first index of its z window
@@ -63,7 +63,7 @@ class NeighborList {
     std::uint32_t j;
     double sx, sy;
   };
-  std::vector<Partner> partners_;      // one grain's partners while its pairs are generated
+  std::vector<Partner> partners_;  // one grain's partners while its pairs are generated
   std::size_t builds_ = 0;
 };
 

@@ -14,11 +14,11 @@
 namespace vibrochute {
 
 struct BagnoldOptions {
-  bool slip = false;        // generalised profile: fit v_x0 too
-  bool fit_height = true;   // fit H; otherwise H = height
-  double height = 0;        // H when not fitted (d)
-  double height_min = 0;    // search range for H (d); 0: the largest z of the data
-  double height_max = 0;    // 0: 4 x the largest z
+  bool slip = false;       // generalised profile: fit v_x0 too
+  bool fit_height = true;  // fit H; otherwise H = height
+  double height = 0;       // H when not fitted (d)
+  double height_min = 0;   // search range for H (d); 0: the largest z of the data
+  double height_max = 0;   // 0: 4 x the largest z
 };
 
 struct BagnoldFit {
@@ -28,8 +28,8 @@ struct BagnoldFit {
   double H = 0, H_se = 0;    // d (H_se = 0 when H was given)
   bool height_at_bound = false;
   std::size_t points = 0, parameters = 0;
-  double rss = 0, rms = 0;         // residual sum of squares, sqrt(RSS / n)
-  std::vector<double> residual;    // v_data - v_fit at each point
+  double rss = 0, rms = 0;       // residual sum of squares, sqrt(RSS / n)
+  std::vector<double> residual;  // v_data - v_fit at each point
 };
 
 // The profile itself; for z > H the bracket is taken as 1 (the flat top of the curve).

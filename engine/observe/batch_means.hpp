@@ -21,10 +21,10 @@ struct AutocorrelationTime {
 AutocorrelationTime integrated_autocorrelation_time(const std::vector<double>& x, double c = 5.0);
 
 struct BatchMeans {
-  double mean = 0;               // mean of the whole series
-  double se = 0;                 // standard error from the batch means (NaN with < 2 batches)
-  std::size_t batch_size = 0;    // snapshots per batch
-  std::size_t batches = 0;       // number of full batches used for se
+  double mean = 0;             // mean of the whole series
+  double se = 0;               // standard error from the batch means (NaN with < 2 batches)
+  std::size_t batch_size = 0;  // snapshots per batch
+  std::size_t batches = 0;     // number of full batches used for se
 };
 
 // Standard error of the mean from non-overlapping batches of batch_size consecutive values. The

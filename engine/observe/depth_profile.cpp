@@ -171,12 +171,12 @@ BinValues evaluate(const std::array<double, kBinFields>& p, double m, double are
 
 constexpr std::size_t kQuantities = 14;
 double& member(BinValues& v, std::size_t q) {
-  double* all[kQuantities] = {&v.n,  &v.phi, &v.phi_split, &v.vx, &v.vy,  &v.vz,       &v.vx_volume,
+  double* all[kQuantities] = {&v.n,  &v.phi, &v.phi_split, &v.vx, &v.vy, &v.vz,       &v.vx_volume,
                               &v.Tx, &v.Ty,  &v.Tz,        &v.T,  &v.Qx, &v.Qx_split, &v.Qx_paper};
   return *all[q];
 }
 Estimate& member(DepthProfile& p, std::size_t q) {
-  Estimate* all[kQuantities] = {&p.n,  &p.phi, &p.phi_split, &p.vx, &p.vy,  &p.vz,       &p.vx_volume,
+  Estimate* all[kQuantities] = {&p.n,  &p.phi, &p.phi_split, &p.vx, &p.vy, &p.vz,       &p.vx_volume,
                                 &p.Tx, &p.Ty,  &p.Tz,        &p.T,  &p.Qx, &p.Qx_split, &p.Qx_paper};
   return *all[q];
 }

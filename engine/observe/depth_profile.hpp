@@ -37,13 +37,17 @@ struct DepthBins {
 
 // The per-bin sums of one snapshot, one array of `count` values per field.
 enum class BinField : std::size_t {
-  count = 0,          // N_b: grains whose centre lies in the bin
-  volume,             // sum V_i, centre counting (d^3)
-  volume_split,       // sum of the sphere parts inside the bin (d^3)
-  vx, vy, vz,         // sum c_i over centre-counted grains (sqrt(g d))
-  vx2, vy2, vz2,      // sum c_i^2 (g d)
-  volume_vx,          // sum V_i c_xi, centre counting (d^3 sqrt(g d))
-  volume_split_vx,    // sum V_i,bin c_xi, split counting (d^3 sqrt(g d))
+  count = 0,     // N_b: grains whose centre lies in the bin
+  volume,        // sum V_i, centre counting (d^3)
+  volume_split,  // sum of the sphere parts inside the bin (d^3)
+  vx,
+  vy,
+  vz,  // sum c_i over centre-counted grains (sqrt(g d))
+  vx2,
+  vy2,
+  vz2,              // sum c_i^2 (g d)
+  volume_vx,        // sum V_i c_xi, centre counting (d^3 sqrt(g d))
+  volume_split_vx,  // sum V_i,bin c_xi, split counting (d^3 sqrt(g d))
 };
 inline constexpr std::size_t kBinFields = 11;
 struct BinFieldInfo {
@@ -59,16 +63,16 @@ double sphere_slab_volume(double zc, double r, double lo, double hi);
 // Every snapshot's bin sums and scalars, in the order they were taken.
 struct ProfileSamples {
   DepthBins bins;
-  double area = 0;                       // A_b = L W (d^2)
-  std::size_t phases = 1;                // snapshots per vibration cycle (1: fixed base)
+  double area = 0;         // A_b = L W (d^2)
+  std::size_t phases = 1;  // snapshots per vibration cycle (1: fixed base)
   // Per snapshot:
-  std::vector<double> t;                 // time (sqrt(d/g))
+  std::vector<double> t;  // time (sqrt(d/g))
   std::vector<std::int64_t> step;
-  std::vector<std::int64_t> phase_index; // 0 .. phases-1: snapshot k of a cycle sits at phase k / phases
-  std::vector<double> phase;             // actual omega t / (2 pi) mod 1 (0 for a fixed base)
-  std::vector<double> base_offset;       // z_b(t) (d)
-  std::vector<double> mean_vx;           // v̄_x over all flowing grains (sqrt(g d))
-  std::vector<double> flux;              // sum_i V_i c_xi over all flowing grains (d^3 sqrt(g d))
+  std::vector<std::int64_t> phase_index;   // 0 .. phases-1: snapshot k of a cycle sits at phase k / phases
+  std::vector<double> phase;               // actual omega t / (2 pi) mod 1 (0 for a fixed base)
+  std::vector<double> base_offset;         // z_b(t) (d)
+  std::vector<double> mean_vx;             // v̄_x over all flowing grains (sqrt(g d))
+  std::vector<double> flux;                // sum_i V_i c_xi over all flowing grains (d^3 sqrt(g d))
   std::vector<std::int64_t> below, above;  // flowing grains whose centre lies outside the bins
   // Per snapshot and bin, field by field: fields[f][snapshot * bins.count + b].
   std::array<std::vector<double>, kBinFields> fields;
@@ -95,16 +99,16 @@ struct Estimate {
 // fix ave/chunk does); standard errors come from the same estimate on consecutive batches of
 // the set (batch means), sd / sqrt(B).
 struct DepthProfile {
-  std::vector<double> z;         // bin centres (d)
+  std::vector<double> z;  // bin centres (d)
   std::size_t snapshots = 0, batch_size = 0, batches = 0;
-  Estimate n;                    // mean grains per snapshot in the bin
-  Estimate phi, phi_split;       // volume fraction: centre counting (paper) and split
-  Estimate vx, vy, vz;           // mean over grains in the bin (paper Eq. 1), sqrt(g d)
-  Estimate vx_volume;            // volume-weighted (= mass-weighted) mean v_x, sqrt(g d)
-  Estimate Tx, Ty, Tz, T;        // granular temperature <(c - <c>)^2> per component, T = mean of three (g d)
-  Estimate Qx;                   // A_b phi v_x with the volume-weighted v_x: the true mass flux (see flow_rate.hpp)
-  Estimate Qx_split;             // the same with split-volume counting
-  Estimate Qx_paper;             // A_b phi <c_x>: the paper's Eq. (3) with the number-mean v_x
+  Estimate n;               // mean grains per snapshot in the bin
+  Estimate phi, phi_split;  // volume fraction: centre counting (paper) and split
+  Estimate vx, vy, vz;      // mean over grains in the bin (paper Eq. 1), sqrt(g d)
+  Estimate vx_volume;       // volume-weighted (= mass-weighted) mean v_x, sqrt(g d)
+  Estimate Tx, Ty, Tz, T;   // granular temperature <(c - <c>)^2> per component, T = mean of three (g d)
+  Estimate Qx;              // A_b phi v_x with the volume-weighted v_x: the true mass flux (see flow_rate.hpp)
+  Estimate Qx_split;        // the same with split-volume counting
+  Estimate Qx_paper;        // A_b phi <c_x>: the paper's Eq. (3) with the number-mean v_x
   std::vector<double> tau_phi, tau_vx;  // tau_int (snapshots) of the bin's phi and v_x series
 
   struct Column {

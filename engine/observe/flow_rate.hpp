@@ -13,8 +13,9 @@
 // (6/pi) Q. Q sums every flowing grain (ProfileSamples::flux), not the bins: a strongly vibrated
 // layer can rise above the highest bin (29 deg, A = 0.5 d, f = 5 f_g: 12 % of the grains above
 // z = 40 d, a third of the momentum), where the bins' sum would miss it. The profiles, H and Q_paper
-// come from the bins; above_top says how much of the layer they miss. The paper's literal product with the number-mean v_x (its Eq. 1) is also given,
-// as Q_paper; for the +-10 % polydisperse grains the two agree to a fraction of a per cent.
+// come from the bins; above_top says how much of the layer they miss. The paper's literal product with the number-mean
+// v_x (its Eq. 1) is also given, as Q_paper; for the +-10 % polydisperse grains the two agree to a fraction of a per
+// cent.
 //
 // H: the free surface height above z = 0 (the bottom of the resting base), where the split-volume
 // phi(z) (smooth) first falls below half of its maximum going up from the maximum, interpolated
@@ -40,14 +41,14 @@ struct FlowSummary {
   std::size_t snapshots = 0, batch_size = 0, batches = 0;
   double tau_Q = 1, tau_mean_vx = 1;  // tau_int of the per-snapshot Q and v̄_x series (snapshots)
   bool tau_reliable = true;
-  bool batches_long_enough = true;    // batch_size >= 10 tau_int; otherwise se may be underestimated
-  double Q = 0, Q_se = 0;             // mass flow rate, rho d^3 sqrt(g/d)
-  double Q_paper = 0, Q_paper_se = 0; // the paper's product A_b phi <c_x> summed over bins
-  double mean_vx = 0, mean_vx_se = 0; // v̄_x over all flowing grains, sqrt(g d)
-  double H = 0, H_se = 0;             // free surface height above z = 0, d
-  double slip = 0, slip_se = 0;       // v_x at z_slip, sqrt(g d)
+  bool batches_long_enough = true;     // batch_size >= 10 tau_int; otherwise se may be underestimated
+  double Q = 0, Q_se = 0;              // mass flow rate, rho d^3 sqrt(g/d)
+  double Q_paper = 0, Q_paper_se = 0;  // the paper's product A_b phi <c_x> summed over bins
+  double mean_vx = 0, mean_vx_se = 0;  // v̄_x over all flowing grains, sqrt(g d)
+  double H = 0, H_se = 0;              // free surface height above z = 0, d
+  double slip = 0, slip_se = 0;        // v_x at z_slip, sqrt(g d)
   double z_slip = 1.75;
-  double phi_bulk = 0;                // maximum of phi_split above z_slip
+  double phi_bulk = 0;  // maximum of phi_split above z_slip
   // Mean fraction of the flowing grains above the highest bin (sampling.z_top) over the snapshots:
   // the profiles, H and Q_paper miss them (Q does not); more than 1e-3 is reported by reduce.
   double above_top = 0;

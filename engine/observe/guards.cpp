@@ -36,12 +36,12 @@ std::string GuardBreach::message() const {
     const double came_in = k.work_gravity + k.work_base - k.dissipated_normal - k.dissipated_friction;
     s << "the energy books are off by " << value << " of their scale > guard.max_energy_error = " << limit << ": "
       << std::abs(k.residual) << " m_d g d "
-      << (k.residual < 0 ? "appeared from nowhere" : "vanished without a force to take it")
-      << " (W_gravity " << k.work_gravity << " + W_base " << k.work_base << " - D_normal " << k.dissipated_normal
-      << " - D_friction " << k.dissipated_friction << " = " << came_in
-      << " came in, but the kinetic + elastic energy changed by " << k.energy_change << "; residual " << k.residual
-      << " of scale " << k.scale << " m_d g d); grain " << grain << " has the most kinetic energy, " << grain_kinetic
-      << " m_d g d at " << grain_speed << " sqrt(g d) (time step too large, or a force the books miss?)";
+      << (k.residual < 0 ? "appeared from nowhere" : "vanished without a force to take it") << " (W_gravity "
+      << k.work_gravity << " + W_base " << k.work_base << " - D_normal " << k.dissipated_normal << " - D_friction "
+      << k.dissipated_friction << " = " << came_in << " came in, but the kinetic + elastic energy changed by "
+      << k.energy_change << "; residual " << k.residual << " of scale " << k.scale << " m_d g d); grain " << grain
+      << " has the most kinetic energy, " << grain_kinetic << " m_d g d at " << grain_speed
+      << " sqrt(g d) (time step too large, or a force the books miss?)";
   } else if (what == "kinetic")
     s << "the kinetic energy rose by " << value << " m_d g d per flowing grain since the check at step " << since_step
       << " (from " << kinetic_before << " to " << kinetic_now << " m_d g d over " << n_flowing

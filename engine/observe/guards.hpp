@@ -12,10 +12,10 @@
 namespace vibrochute {
 
 struct GuardLimits {
-  double max_overlap = 0.25;    // d: ~3.5x the worst impact overlap of the paper's cases (0.07 d at A = 0.5 d, f = 5 f_g)
-  double max_speed = 200.0;     // sqrt(gd): ~10x the fastest base (A w at A = 0.5 d, f = 5 f_g is 15.7)
-  double max_height = 1.0e4;    // d above z = 0: a grain higher than this has left the scene
-  double min_height = -2.0;     // d: a flowing centre below this has fallen through the base
+  double max_overlap = 0.25;  // d: ~3.5x the worst impact overlap of the paper's cases (0.07 d at A = 0.5 d, f = 5 f_g)
+  double max_speed = 200.0;   // sqrt(gd): ~10x the fastest base (A w at A = 0.5 d, f = 5 f_g is 15.7)
+  double max_height = 1.0e4;  // d above z = 0: a grain higher than this has left the scene
+  double min_height = -2.0;   // d: a flowing centre below this has fallen through the base
   // |ledger residual| / ledger scale (sim/energy_ledger.hpp), checked when the ledger is on. Measured
   // (worst of every check over 10 time units of the hard cases and the fixed base at 23 deg,
   // tests/physics/hard_cases_test.cpp): 5-7e-5 at the paper's dt, 1.2 % at 0.9x and 1.5 % at 1x the
@@ -37,16 +37,16 @@ struct GuardLimits {
 GuardLimits guard_limits(const Scene& scene);
 
 struct GuardBreach {
-  std::string what;      // "overlap", "non-finite", "speed", "height", "energy", "kinetic", "step"
+  std::string what;  // "overlap", "non-finite", "speed", "height", "energy", "kinetic", "step"
   std::int64_t step = 0;
   double time = 0;
   std::int64_t grain = -1, other = -1;  // grain ids (other: the second grain of an overlap)
   double value = 0, limit = 0;
-  std::string detail;    // "step": why the step failed
+  std::string detail;  // "step": why the step failed
   // "energy" and "kinetic": `grain` is the grain with the most kinetic energy, this much (m_d g d),
   // moving at grain_speed (sqrt(g d)).
   double grain_kinetic = 0, grain_speed = 0;
-  LedgerBalance books;   // "energy": the books at the breach
+  LedgerBalance books;  // "energy": the books at the breach
   // "kinetic": the kinetic energy of the flowing grains at the previous check (since_step) and now.
   double kinetic_before = 0, kinetic_now = 0;
   std::int64_t since_step = 0, n_flowing = 0;

@@ -1,11 +1,10 @@
 #include "observe/steady_state.hpp"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
-
-#include <Eigen/Dense>
 
 #include "observe/batch_means.hpp"
 
@@ -13,11 +12,16 @@ namespace vibrochute {
 
 const char* flow_state_name(FlowState s) {
   switch (s) {
-    case FlowState::steady: return "steady";
-    case FlowState::stopping: return "stopping";
-    case FlowState::accelerating: return "accelerating";
-    case FlowState::relaxing: return "relaxing";
-    default: return "transient";
+    case FlowState::steady:
+      return "steady";
+    case FlowState::stopping:
+      return "stopping";
+    case FlowState::accelerating:
+      return "accelerating";
+    case FlowState::relaxing:
+      return "relaxing";
+    default:
+      return "transient";
   }
 }
 
@@ -211,17 +215,16 @@ SteadyVerdict classify_flow(const std::vector<double>& t, const std::vector<doub
   if (available >= 3 * per_window) {
     const Acceleration acc = fit_acceleration(v, n - 3 * per_window, spacing, tau_ref);
     const double max_rate = 1.0 / c.accel_decay_time;
-    const bool above = acc.start_slope > c.accel_threshold + 3 * acc.slope_se &&
-                       acc.end_slope > c.accel_threshold + 3 * acc.slope_se;
+    const bool above =
+        acc.start_slope > c.accel_threshold + 3 * acc.slope_se && acc.end_slope > c.accel_threshold + 3 * acc.slope_se;
     if (above && acc.decay_rate + 3 * acc.decay_rate_se < max_rate) {
       out.state = FlowState::accelerating;
       out.slope = acc.end_slope;
       out.slope_se = acc.slope_se;
       out.record_start = now - 3 * c.window;
       why << "dv_x/dt = " << acc.start_slope << " to " << acc.end_slope << " +- " << acc.slope_se
-          << " g over the last three windows, above accel_threshold " << c.accel_threshold
-          << "; its decay rate " << acc.decay_rate << " +- " << acc.decay_rate_se << " is below 1/accel_decay_time = "
-          << max_rate;
+          << " g over the last three windows, above accel_threshold " << c.accel_threshold << "; its decay rate "
+          << acc.decay_rate << " +- " << acc.decay_rate_se << " is below 1/accel_decay_time = " << max_rate;
       out.reason = why.str();
       return out;
     }
@@ -254,8 +257,8 @@ SteadyVerdict classify_flow(const std::vector<double>& t, const std::vector<doub
     if (out.drift_bound <= out.tolerance) {
       out.state = FlowState::steady;
       why << "record t = " << out.record_start << " to " << now << " (tau_int " << s.tau << "): drift over the horizon "
-          << horizon << " = " << drift << " +- " << drift_se << ", bound " << out.drift_bound << " <= "
-          << c.drift_tolerance << " x mean " << s.mean;
+          << horizon << " = " << drift << " +- " << drift_se << ", bound " << out.drift_bound
+          << " <= " << c.drift_tolerance << " x mean " << s.mean;
       out.reason = why.str();
       return out;
     }

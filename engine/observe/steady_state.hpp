@@ -34,12 +34,12 @@
 //                approach v_inf (1 - exp(-t / tau_r)), whatever tau_r: the distance left to the
 //                plateau is s tau_r, and the approach comes within tol of it at t = tau_r ln(1/tol),
 //                where t / ln(1/tol) = tau_r. So a slow approach is held to a proportionally
-//                smaller slope, and a flow long on its plateau is not held to a growing one. A creep of more than drift_tolerance over H is never called steady
-//                (at 95 % confidence for z = 1.645), whatever v̄_x is. The shortest record k >= 2
-//                that passes is used; records grow (up to max_record_windows) only while the slope
-//                stays insignificant (|s| < 3 se), so a longer record buys resolution, never a
-//                transient: a transient that ends at T is confirmed by T + 2 w when two windows
-//                resolve the tolerance (se(D) <= tol |mean| / z), later by the record that does.
+//                smaller slope, and a flow long on its plateau is not held to a growing one. A creep of more than
+//                drift_tolerance over H is never called steady (at 95 % confidence for z = 1.645), whatever v̄_x is. The
+//                shortest record k >= 2 that passes is used; records grow (up to max_record_windows) only while the
+//                slope stays insignificant (|s| < 3 se), so a longer record buys resolution, never a transient: a
+//                transient that ends at T is confirmed by T + 2 w when two windows resolve the tolerance (se(D) <= tol
+//                |mean| / z), later by the record that does.
 //   relaxing     none of the above on a record of at least two windows: still approaching (a
 //                significant slope that is not acceleration), or a drift not yet resolved.
 //   transient    before start_time + two windows: too early to say.
@@ -78,10 +78,10 @@ SlopeFit fit_slope(const std::vector<double>& t, const std::vector<double>& x);
 
 // The statistics of one trailing record.
 struct RecordStats {
-  double start = 0, length = 0;     // sqrt(d/g)
-  double mean = 0, se = 0;          // from batch means
-  double tau = 0;                   // tau_int, sqrt(d/g)
-  double slope = 0, slope_se = 0;   // least squares on the batch means, g
+  double start = 0, length = 0;    // sqrt(d/g)
+  double mean = 0, se = 0;         // from batch means
+  double tau = 0;                  // tau_int, sqrt(d/g)
+  double slope = 0, slope_se = 0;  // least squares on the batch means, g
   std::size_t batches = 0, batch_blocks = 0;
 };
 // x: block means at uniform spacing `spacing` (time units); the record is x[first, end). tau_floor

@@ -8,8 +8,8 @@ double mean_vx(const Grains& g) {
   return g.n_flowing ? sum / static_cast<double>(g.n_flowing) : 0.0;
 }
 
-void TimeSeries::record(double time, const Grains& g, const ContactStats& stats, double base_z,
-                        std::int64_t builds, const LedgerBalance* balance, double elastic) {
+void TimeSeries::record(double time, const Grains& g, const ContactStats& stats, double base_z, std::int64_t builds,
+                        const LedgerBalance* balance, double elastic) {
   double ke = 0, kr = 0;
   for (std::size_t k = 0; k < g.n_flowing; ++k) {
     ke += 0.5 * g.mass[k] * (g.vx[k] * g.vx[k] + g.vy[k] * g.vy[k] + g.vz[k] * g.vz[k]);

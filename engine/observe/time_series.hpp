@@ -14,8 +14,8 @@ struct TimeSeries {
   std::vector<std::int64_t> contacts, neighbor_builds;
   // The energy ledger's balance (sim/energy_ledger.hpp), when the run keeps one.
   bool ledger = false;
-  std::vector<double> elastic_energy, work_gravity, work_base, dissipated_normal, dissipated_friction,
-      energy_change, ledger_residual, ledger_relative_residual;
+  std::vector<double> elastic_energy, work_gravity, work_base, dissipated_normal, dissipated_friction, energy_change,
+      ledger_residual, ledger_relative_residual;
 
   // `balance` is the ledger's at this time (required when `ledger`).
   void record(double time, const Grains& g, const ContactStats& stats, double base_z, std::int64_t builds,

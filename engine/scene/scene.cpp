@@ -1,14 +1,15 @@
 #include "scene/scene.hpp"
 
+#include <toml++/toml.h>
+
 #include <charconv>
-#include <filesystem>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
 #include <numbers>
 #include <sstream>
-#include <toml++/toml.h>
 #include <variant>
 
 #include "contact/contact_laws.hpp"
@@ -18,7 +19,9 @@ namespace vibrochute {
 
 SceneError::SceneError(const std::string& f, const std::string& k, const std::string& r)
     : std::runtime_error(f + ": " + (k.empty() ? std::string() : "key '" + k + "': ") + r),
-      file(f), key(k), reason(r) {}
+      file(f),
+      key(k),
+      reason(r) {}
 
 double Scene::omega() const { return 2.0 * std::numbers::pi * vibration.frequency; }
 
@@ -117,7 +120,8 @@ std::vector<Field> fields(Scene& s) {
        "detect (sample once steady) | fixed (sample from steady.start_time) | off (no sampling)"},
       {"steady.start_time", &s.steady.start_time, "fixed: sampling start; detect: earliest verdict (sqrt(d/g))"},
       {"steady.check_interval", &s.steady.check_interval, "detect: time between verdicts (sqrt(d/g))"},
-      {"steady.window", &s.steady.window, "detect: window w; steady is tested on trailing records of >= 2 w (sqrt(d/g))"},
+      {"steady.window", &s.steady.window,
+       "detect: window w; steady is tested on trailing records of >= 2 w (sqrt(d/g))"},
       {"steady.stop_speed", &s.steady.stop_speed, "detect: flow stopped when |mean v_x| < this (sqrt(g d))"},
       {"steady.accel_threshold", &s.steady.accel_threshold, "detect: accelerating when dv_x/dt stays above (g)"},
       {"steady.accel_decay_time", &s.steady.accel_decay_time,
@@ -133,12 +137,17 @@ std::vector<Field> fields(Scene& s) {
 }
 
 const char* type_name(const Slot& s) {
-  return std::visit([](auto* p) -> const char* {
-    using T = std::remove_pointer_t<decltype(p)>;
-    if constexpr (std::is_same_v<T, double>) return "float";
-    else if constexpr (std::is_same_v<T, std::int64_t>) return "integer";
-    else return "string";
-  }, s);
+  return std::visit(
+      [](auto* p) -> const char* {
+        using T = std::remove_pointer_t<decltype(p)>;
+        if constexpr (std::is_same_v<T, double>)
+          return "float";
+        else if constexpr (std::is_same_v<T, std::int64_t>)
+          return "integer";
+        else
+          return "string";
+      },
+      s);
 }
 
 std::string format_double(double v) {
@@ -146,8 +155,7 @@ std::string format_double(double v) {
   auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
   std::string out(buf, end);
   // TOML floats need a '.' or an exponent.
-  if (out.find_first_of(".eE") == std::string::npos && out.find_first_of("ni") == std::string::npos)
-    out += ".0";
+  if (out.find_first_of(".eE") == std::string::npos && out.find_first_of("ni") == std::string::npos) out += ".0";
   return out;
 }
 
@@ -161,50 +169,64 @@ std::string quote(const std::string& s) {
 }
 
 std::string value_text(const Slot& slot) {
-  return std::visit([](auto* p) -> std::string {
-    using T = std::remove_pointer_t<decltype(p)>;
-    if constexpr (std::is_same_v<T, double>) return format_double(*p);
-    else if constexpr (std::is_same_v<T, std::int64_t>) return std::to_string(*p);
-    else return quote(*p);
-  }, slot);
+  return std::visit(
+      [](auto* p) -> std::string {
+        using T = std::remove_pointer_t<decltype(p)>;
+        if constexpr (std::is_same_v<T, double>)
+          return format_double(*p);
+        else if constexpr (std::is_same_v<T, std::int64_t>)
+          return std::to_string(*p);
+        else
+          return quote(*p);
+      },
+      slot);
 }
 
 const char* toml_type(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    default: return "a date or time";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a float";
+    case toml::node_type::boolean:
+      return "a boolean";
+    default:
+      return "a date or time";
   }
 }
 
 // Assigns a TOML node to a schema slot, checking its type.
 void assign(const Field& f, const toml::node& node, const std::string& file) {
-  std::visit([&](auto* p) {
-    using T = std::remove_pointer_t<decltype(p)>;
-    if constexpr (std::is_same_v<T, double>) {
-      if (!node.is_number())
-        throw SceneError(file, f.key, std::string("expected a number, got ") + toml_type(node));
-      *p = node.value<double>().value();
-      if (!std::isfinite(*p)) throw SceneError(file, f.key, "must be finite");
-    } else if constexpr (std::is_same_v<T, std::int64_t>) {
-      if (node.is_integer()) {
-        *p = node.value<std::int64_t>().value();
-      } else if (node.is_floating_point() && std::floor(*node.value<double>()) == *node.value<double>() &&
-                 std::abs(*node.value<double>()) < 9e15) {
-        *p = static_cast<std::int64_t>(*node.value<double>());
-      } else {
-        throw SceneError(file, f.key, std::string("expected an integer, got ") + toml_type(node));
-      }
-    } else {
-      if (!node.is_string())
-        throw SceneError(file, f.key, std::string("expected a string, got ") + toml_type(node));
-      *p = *node.value<std::string>();
-    }
-  }, f.slot);
+  std::visit(
+      [&](auto* p) {
+        using T = std::remove_pointer_t<decltype(p)>;
+        if constexpr (std::is_same_v<T, double>) {
+          if (!node.is_number())
+            throw SceneError(file, f.key, std::string("expected a number, got ") + toml_type(node));
+          *p = node.value<double>().value();
+          if (!std::isfinite(*p)) throw SceneError(file, f.key, "must be finite");
+        } else if constexpr (std::is_same_v<T, std::int64_t>) {
+          if (node.is_integer()) {
+            *p = node.value<std::int64_t>().value();
+          } else if (node.is_floating_point() && std::floor(*node.value<double>()) == *node.value<double>() &&
+                     std::abs(*node.value<double>()) < 9e15) {
+            *p = static_cast<std::int64_t>(*node.value<double>());
+          } else {
+            throw SceneError(file, f.key, std::string("expected an integer, got ") + toml_type(node));
+          }
+        } else {
+          if (!node.is_string())
+            throw SceneError(file, f.key, std::string("expected a string, got ") + toml_type(node));
+          *p = *node.value<std::string>();
+        }
+      },
+      f.slot);
 }
 
 void apply_table(const toml::table& table, const std::string& prefix, std::map<std::string, const Field*>& by_key,
@@ -223,8 +245,7 @@ void apply_table(const toml::table& table, const std::string& prefix, std::map<s
 
 void apply_override(const std::string& text, std::map<std::string, const Field*>& by_key) {
   const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw SceneError("--set", text, "expected key.path=value");
+  if (eq == std::string::npos || eq == 0) throw SceneError("--set", text, "expected key.path=value");
   const std::string key = text.substr(0, eq);
   const std::string value = text.substr(eq + 1);
   auto it = by_key.find(key);
@@ -317,8 +338,7 @@ std::string describe_keys() {
   Scene defaults;
   std::ostringstream out;
   for (const auto& f : fields(defaults)) {
-    out << f.key << " (" << type_name(f.slot) << ", default " << value_text(f.slot) << ")\n    " << f.doc
-        << "\n";
+    out << f.key << " (" << type_name(f.slot) << ", default " << value_text(f.slot) << ")\n    " << f.doc << "\n";
   }
   return out.str();
 }
@@ -376,11 +396,12 @@ void validate(const Scene& s, const std::string& file) {
   // One of the two alone would silently run a fixed base (vibrated() needs both).
   if ((s.vibration.amplitude > 0) != (s.vibration.frequency > 0)) {
     const bool a = s.vibration.amplitude > 0;
-    throw SceneError(file, a ? "vibration.amplitude" : "vibration.frequency",
-                     std::string(a ? "A = " + format_double(s.vibration.amplitude) + " d without vibration.frequency"
-                                   : "f = " + format_double(s.vibration.frequency) + " f_g without vibration.amplitude") +
-                         ": a vibrated base needs both vibration.amplitude and vibration.frequency > 0, a fixed one "
-                         "both 0");
+    throw SceneError(
+        file, a ? "vibration.amplitude" : "vibration.frequency",
+        std::string(a ? "A = " + format_double(s.vibration.amplitude) + " d without vibration.frequency"
+                      : "f = " + format_double(s.vibration.frequency) + " f_g without vibration.amplitude") +
+            ": a vibrated base needs both vibration.amplitude and vibration.frequency > 0, a fixed one "
+            "both 0");
   }
   require(s.run.dt > 0, file, "run.dt", "must be > 0");
   require(s.run.duration >= 0, file, "run.duration", "must be >= 0");
@@ -397,7 +418,8 @@ void validate(const Scene& s, const std::string& file) {
   require(s.guard.max_energy_error > 0, file, "guard.max_energy_error", "must be > 0");
   require(s.guard.max_energy_jump > 0, file, "guard.max_energy_jump", "must be > 0");
   require(s.guard.check_interval >= 1, file, "guard.check_interval", "must be >= 1");
-  require(one_of(s.run.progress, {"auto", "on", "off", "lines"}), file, "run.progress", "must be auto, on, off or lines");
+  require(one_of(s.run.progress, {"auto", "on", "off", "lines"}), file, "run.progress",
+          "must be auto, on, off or lines");
   require(s.sampling.snapshots >= 1, file, "sampling.snapshots", "must be >= 1");
   require(s.sampling.interval_steps >= 1, file, "sampling.interval_steps", "must be >= 1");
   require(s.sampling.phases >= 1, file, "sampling.phases", "must be >= 1");
@@ -418,8 +440,8 @@ void validate(const Scene& s, const std::string& file) {
   if (s.vibrated() && s.steady.mode != "off") {
     require(s.sampling.snapshots % s.sampling.phases == 0, file, "sampling.snapshots",
             "must be a whole number of cycles: a multiple of sampling.phases");
-    require(1.0 / (s.vibration.frequency * static_cast<double>(s.sampling.phases)) >= s.run.dt, file,
-            "sampling.phases", "gives snapshots closer than one time step: 1 / (f phases) < run.dt");
+    require(1.0 / (s.vibration.frequency * static_cast<double>(s.sampling.phases)) >= s.run.dt, file, "sampling.phases",
+            "gives snapshots closer than one time step: 1 / (f phases) < run.dt");
   }
   const double cutoff = 2 * 0.5 * std::max(s.grains.diameter * (1 + s.grains.polydispersity), s.base.diameter);
   require(s.box.length >= 3 * (cutoff + s.run.skin), file, "box.length",

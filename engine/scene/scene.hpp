@@ -27,32 +27,32 @@ struct Scene {
   } gravity;
   struct GrainSpec {
     std::int64_t count = 1000;
-    double diameter = 1.0;                 // mean diameter d
-    double polydispersity = 0.1;           // diameters uniform in d(1 +- p)
-    double density = 1.909859317102744;    // 6/pi, so that a grain of diameter d has unit mass
-    std::string initial_packing = "loose"; // loose | dense
-    double loose_fraction = 0.22;          // phi_i of the loose random placement
-    double dense_settle_time = 30.0;       // dense: settle under normal gravity at most this long
+    double diameter = 1.0;                  // mean diameter d
+    double polydispersity = 0.1;            // diameters uniform in d(1 +- p)
+    double density = 1.909859317102744;     // 6/pi, so that a grain of diameter d has unit mass
+    std::string initial_packing = "loose";  // loose | dense
+    double loose_fraction = 0.22;           // phi_i of the loose random placement
+    double dense_settle_time = 30.0;        // dense: settle under normal gravity at most this long
   } grains;
   struct ContactSpec {
-    std::string normal = "hooke";          // hooke (Silbert L3) | hertz (H3, LAMMPS gran/hertz/history)
-    std::string tangential = "history";    // history (spring with Coulomb cap) | none
+    std::string normal = "hooke";        // hooke (Silbert L3) | hertz (H3, LAMMPS gran/hertz/history)
+    std::string tangential = "history";  // history (spring with Coulomb cap) | none
     double kn = 2.0e5;
     double kt_over_kn = 2.0 / 7.0;
     double gamma_n = 50.0;
     double gamma_t = 0.0;
-    double friction = 0.5;                 // mu
-    std::string base_mass = "frozen";      // frozen: m_eff = m_flowing (fix freeze) | pair: m_i m_j/(m_i+m_j)
+    double friction = 0.5;             // mu
+    std::string base_mass = "frozen";  // frozen: m_eff = m_flowing (fix freeze) | pair: m_i m_j/(m_i+m_j)
   } contact;
   struct BaseSpec {
-    std::string file;                      // bumpy base HDF5 (from `vibrochute base`); empty: build it here
-    std::int64_t seed = 1;                 // the base's own seed, so cases share one base
-    double diameter = 1.0;                 // monodisperse base grains
-    std::int64_t bed_count = 600;          // grains poured to make the bed the slab is cut from
-    double slab_thickness = 2.0;           // t_b
-    std::string keep = "whole";            // whole: grain lies wholly in the slab | centre: centre in slab
+    std::string file;              // bumpy base HDF5 (from `vibrochute base`); empty: build it here
+    std::int64_t seed = 1;         // the base's own seed, so cases share one base
+    double diameter = 1.0;         // monodisperse base grains
+    std::int64_t bed_count = 600;  // grains poured to make the bed the slab is cut from
+    double slab_thickness = 2.0;   // t_b
+    std::string keep = "whole";    // whole: grain lies wholly in the slab | centre: centre in slab
     double pour_dt = 1.0e-4;
-    double rest_speed = 1.0e-2;            // at rest when every grain is slower than this (sqrt(g d))
+    double rest_speed = 1.0e-2;  // at rest when every grain is slower than this (sqrt(g d))
     double max_pour_time = 200.0;
   } base;
   struct VibrationSpec {
@@ -61,55 +61,56 @@ struct Scene {
   } vibration;
   struct RunSpec {
     double dt = 5.0e-5;
-    double duration = 500.0;             // sqrt(d/g)
-    double skin = 0.3;                   // Verlet skin, d
-    double timeseries_interval = 0.1;    // sqrt(d/g)
-    double snapshot_interval = 0.0;      // 0: no snapshots
-    std::string progress = "auto";       // auto (when stderr is a terminal) | on | off | lines
+    double duration = 500.0;           // sqrt(d/g)
+    double skin = 0.3;                 // Verlet skin, d
+    double timeseries_interval = 0.1;  // sqrt(d/g)
+    double snapshot_interval = 0.0;    // 0: no snapshots
+    std::string progress = "auto";     // auto (when stderr is a terminal) | on | off | lines
     // A finished run file whose final state the flowing grains start from (io/warm_start.hpp);
     // empty: the initial packing. Written into a scene's text only when set.
     std::string from;
   } run;
-  struct ApproachSpec {                   // the coarse-dt approach (app/run.cpp, issue 16)
-    double dt = 0.0;                      // 0: off; else the transient runs at this dt until the
-                                          // sampler's verdict, then run.dt from there to the end
-    double settle = 50.0;                 // time at run.dt between the switch and the first snapshot
+  struct ApproachSpec {    // the coarse-dt approach (app/run.cpp, issue 16)
+    double dt = 0.0;       // 0: off; else the transient runs at this dt until the
+                           // sampler's verdict, then run.dt from there to the end
+    double settle = 50.0;  // time at run.dt between the switch and the first snapshot
     // wait: an accelerating verdict at the coarse dt does not end the approach (it goes on to a steady
     // verdict or the bound); final: it does, as without an approach. Why: README, The coarse-dt approach.
     std::string accelerating = "wait";
     bool on() const { return dt > 0.0; }
   } approach;
-  struct FrameSpec {                      // io/frames.hpp: trajectories for ParaView, OVITO, movies
-    double interval = 0.0;                // sqrt(d/g) between frames; 0: no frames
-    double start = 0.0;                   // time of the first frame; frame k at start + k interval
+  struct FrameSpec {        // io/frames.hpp: trajectories for ParaView, OVITO, movies
+    double interval = 0.0;  // sqrt(d/g) between frames; 0: no frames
+    double start = 0.0;     // time of the first frame; frame k at start + k interval
   } frames;
-  struct SamplingSpec {                   // depth profiles at steady state (paper Sec. II)
-    std::int64_t snapshots = 4000;        // snapshots averaged
-    std::int64_t interval_steps = 500;    // fixed base: steps between snapshots
-    std::int64_t phases = 40;             // vibrated base: snapshots per cycle, at equal phases
-    double bin_width = 0.5;               // bin thickness, d
-    double z_top = 40.0;                  // top of the highest bin, d (bins start at z = 0)
+  struct SamplingSpec {                 // depth profiles at steady state (paper Sec. II)
+    std::int64_t snapshots = 4000;      // snapshots averaged
+    std::int64_t interval_steps = 500;  // fixed base: steps between snapshots
+    std::int64_t phases = 40;           // vibrated base: snapshots per cycle, at equal phases
+    double bin_width = 0.5;             // bin thickness, d
+    double z_top = 40.0;                // top of the highest bin, d (bins start at z = 0)
   } sampling;
-  struct SteadySpec {                     // when sampling starts (observe/steady_state.hpp)
-    std::string mode = "detect";          // detect | fixed | off
-    double start_time = 20.0;             // fixed: sampling starts here; detect: earliest verdict
-    double check_interval = 5.0;          // detect: time between verdicts
-    double window = 50.0;                 // detect: window w; the record tested is >= 2 w
-    double stop_speed = 0.01;             // detect: stopped below this mean speed, sqrt(g d)
-    double accel_threshold = 0.01;        // detect: accelerating above this dv/dt, g
-    double accel_decay_time = 1000.0;     // detect: slopes decaying slower than this are acceleration
-    double drift_tolerance = 0.01;        // detect: relative drift over the horizon still called steady
-    double drift_horizon = 100.0;         // detect: least horizon of the drift (raised to the averaging window)
-    std::string on_unsteady = "sample";   // stopping/accelerating verdict: sample anyway | stop the run | wait (until steady or the bound)
+  struct SteadySpec {                  // when sampling starts (observe/steady_state.hpp)
+    std::string mode = "detect";       // detect | fixed | off
+    double start_time = 20.0;          // fixed: sampling starts here; detect: earliest verdict
+    double check_interval = 5.0;       // detect: time between verdicts
+    double window = 50.0;              // detect: window w; the record tested is >= 2 w
+    double stop_speed = 0.01;          // detect: stopped below this mean speed, sqrt(g d)
+    double accel_threshold = 0.01;     // detect: accelerating above this dv/dt, g
+    double accel_decay_time = 1000.0;  // detect: slopes decaying slower than this are acceleration
+    double drift_tolerance = 0.01;     // detect: relative drift over the horizon still called steady
+    double drift_horizon = 100.0;      // detect: least horizon of the drift (raised to the averaging window)
+    std::string on_unsteady =
+        "sample";  // stopping/accelerating verdict: sample anyway | stop the run | wait (until steady or the bound)
   } steady;
 
-  struct GuardSpec {              // observe/guards.hpp: a breach stops the run with a clear message
-    double max_overlap = 0.25;    // d: ~3.5x the worst impact of the paper's cases (`vibrochute check`)
-    double max_speed = 200.0;     // sqrt(g d)
-    double max_height = 1.0e4;    // d
-    double min_height = -2.0;     // d: a flowing centre below has fallen through the base
-    double max_energy_error = 0.1;  // ledger on: |residual| / scale (measured 7e-5 at the paper's dt)
-    double max_energy_jump = 20.0;  // m_d g d per flowing grain: kinetic energy rise between two checks
+  struct GuardSpec {                    // observe/guards.hpp: a breach stops the run with a clear message
+    double max_overlap = 0.25;          // d: ~3.5x the worst impact of the paper's cases (`vibrochute check`)
+    double max_speed = 200.0;           // sqrt(g d)
+    double max_height = 1.0e4;          // d
+    double min_height = -2.0;           // d: a flowing centre below has fallen through the base
+    double max_energy_error = 0.1;      // ledger on: |residual| / scale (measured 7e-5 at the paper's dt)
+    double max_energy_jump = 20.0;      // m_d g d per flowing grain: kinetic energy rise between two checks
     std::int64_t check_interval = 100;  // steps between checks
   } guard;
 
@@ -126,8 +127,7 @@ struct Scene {
 // Loads a scene file, applies `key.path=value` overrides in order, validates. Throws SceneError.
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 // Parses scene text (file is used in messages only).
-Scene parse_scene(const std::string& text, const std::string& file,
-                  const std::vector<std::string>& overrides = {});
+Scene parse_scene(const std::string& text, const std::string& file, const std::vector<std::string>& overrides = {});
 // The scene with one `key.path=value` assignment applied as --set applies it, not validated: a query
 // (campaign/plan.hpp select_cases asks whether a case holds a value). Throws SceneError on an unknown key.
 Scene with_override(const Scene& scene, const std::string& assignment);

@@ -5,13 +5,13 @@
 namespace vibrochute {
 
 struct TimeStepAdvice {
-  double m_eff_min = 0;       // smallest effective mass of any contact (two smallest flowing grains)
-  double omega0 = 0;          // sqrt(kn / m_eff_min), undamped contact frequency
-  double collision_time = 0;  // t_c = pi / sqrt(kn/m_eff - gamma_n^2/4): the shortest contact
-  double stability_limit = 0; // dt above this is refused
-  double accuracy_limit = 0;  // dt above this draws a warning
+  double m_eff_min = 0;          // smallest effective mass of any contact (two smallest flowing grains)
+  double omega0 = 0;             // sqrt(kn / m_eff_min), undamped contact frequency
+  double collision_time = 0;     // t_c = pi / sqrt(kn/m_eff - gamma_n^2/4): the shortest contact
+  double stability_limit = 0;    // dt above this is refused
+  double accuracy_limit = 0;     // dt above this draws a warning
   double instability_limit = 0;  // 2 / omega0: above it a lone collision of the stiffest pair is unstable
-  double restitution = 0;     // e = exp(-gamma_n t_c / 2) of that stiffest pair
+  double restitution = 0;        // e = exp(-gamma_n t_c / 2) of that stiffest pair
   // The energy ledger's bound (sim/energy_ledger.hpp) at the scene's dt: |residual| / scale stays below
   // this, ledger_bound_factor (omega0 dt)^2.
   double ledger_bound = 0;

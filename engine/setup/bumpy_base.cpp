@@ -5,8 +5,8 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "setup/random_packing.hpp"
 #include "core/rng.hpp"
+#include "setup/random_packing.hpp"
 #include "sim/simulation.hpp"
 
 namespace vibrochute {

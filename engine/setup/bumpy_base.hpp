@@ -14,10 +14,10 @@ namespace vibrochute {
 
 struct BumpyBase {
   std::vector<double> x, y, z, radius;  // z at rest (z_b = 0)
-  double thickness = 0;    // top of the highest grain above z = 0
-  double slab_mid = 0;     // bed mid-plane (median of centre heights) in the pour frame
+  double thickness = 0;                 // top of the highest grain above z = 0
+  double slab_mid = 0;                  // bed mid-plane (median of centre heights) in the pour frame
   std::int64_t bed_count = 0;
-  double pour_time = 0;    // simulated time until the bed was at rest
+  double pour_time = 0;  // simulated time until the bed was at rest
   double max_speed_at_rest = 0;
   std::string keep;
 

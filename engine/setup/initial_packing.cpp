@@ -5,8 +5,8 @@
 #include <numbers>
 #include <sstream>
 
-#include "setup/random_packing.hpp"
 #include "core/rng.hpp"
+#include "setup/random_packing.hpp"
 #include "sim/simulation.hpp"
 
 namespace vibrochute {
@@ -54,8 +54,8 @@ Grains make_initial_grains(const Scene& scene, const BumpyBase& base,
   Placement place;
   if (!place_randomly(diameters, scene.box, z_lo, z_lo + height, rng, place)) {
     std::ostringstream why;
-    why << "could not place " << n << " grains without overlap at phi_i = " << scene.grains.loose_fraction
-        << " in a " << scene.box.length << " x " << scene.box.width << " column";
+    why << "could not place " << n << " grains without overlap at phi_i = " << scene.grains.loose_fraction << " in a "
+        << scene.box.length << " x " << scene.box.width << " column";
     throw SceneError("scene", "grains.loose_fraction", why.str());
   }
   Grains g;

@@ -5,9 +5,9 @@
 // gravity on the fixed base until at rest, then released at t = 0 with zero velocity.
 #include <functional>
 
-#include "setup/bumpy_base.hpp"
 #include "core/grains.hpp"
 #include "scene/scene.hpp"
+#include "setup/bumpy_base.hpp"
 
 namespace vibrochute {
 

@@ -2,8 +2,8 @@
 
 #include <cmath>
 #include <numbers>
-#include <string>
 #include <stdexcept>
+#include <string>
 
 #include "contact/contact_power.hpp"
 #include "contact/pair_view.hpp"
@@ -62,7 +62,8 @@ void add_floor(Grains& g, const ContactParams& c, std::size_t b, std::size_t e) 
 }
 
 // Gravity (and the floor) on the flowing grains among slots [b, e).
-void add_body_forces(Grains& g, double gx, double gz, bool floor, const ContactParams& c, std::size_t b, std::size_t e) {
+void add_body_forces(Grains& g, double gx, double gz, bool floor, const ContactParams& c, std::size_t b,
+                     std::size_t e) {
   e = std::min(e, g.n_flowing);
   if (b >= e) return;
   add_weight(g.fx.data() + b, g.mass.data() + b, gx, e - b);
@@ -92,8 +93,10 @@ Simulation::Simulation(Grains grains, const Physics& physics)
   const bool moving = physics.motion.moving(), with_ledger = physics.ledger;
   NormalLaws::visit(physics.normal, [&]<class Normal>(Normal) {
     TangentialLaws::visit(physics.tangential, [&]<class Tangential>(Tangential) {
-      kernel_ = moving ? (with_ledger ? &kernel<Normal, Tangential, true, true>() : &kernel<Normal, Tangential, true, false>())
-                       : (with_ledger ? &kernel<Normal, Tangential, false, true>() : &kernel<Normal, Tangential, false, false>());
+      kernel_ = moving ? (with_ledger ? &kernel<Normal, Tangential, true, true>()
+                                      : &kernel<Normal, Tangential, true, false>())
+                       : (with_ledger ? &kernel<Normal, Tangential, false, true>()
+                                      : &kernel<Normal, Tangential, false, false>());
       kernel_name_ = std::string(Normal::names.kernel) + "+" + std::string(Tangential::names.kernel) +
                      (moving ? "+vibrated" : "+fixed") + (with_ledger ? "+ledger" : "");
     });
@@ -152,7 +155,8 @@ void Simulation::ledger_powers(Simulation& s, double& base, double& damping, dou
   // The contact forces on the base grains (they feel nothing else) against the base's velocity:
   // minus their power is what the base does on the grains.
   if constexpr (Moving)
-    for (std::size_t k = g.n_flowing; k < g.size(); ++k) base -= g.fx[k] * g.vx[k] + g.fy[k] * g.vy[k] + g.fz[k] * g.vz[k];
+    for (std::size_t k = g.n_flowing; k < g.size(); ++k)
+      base -= g.fx[k] * g.vx[k] + g.fy[k] * g.vy[k] + g.fz[k] * g.vz[k];
 }
 
 template <class Tangential, bool Moving>

@@ -24,16 +24,16 @@ namespace vibrochute {
 struct Physics {
   Box box;
   ContactParams contact;
-  std::string normal = "hooke";         // a NormalLaws name (contact/contact_laws.hpp)
-  std::string tangential = "history";   // a TangentialLaws name; "none": frictionless, no history, no rotation
-  double gravity_angle = 0;             // degrees
-  double gravity = 1;                   // g
+  std::string normal = "hooke";        // a NormalLaws name (contact/contact_laws.hpp)
+  std::string tangential = "history";  // a TangentialLaws name; "none": frictionless, no history, no rotation
+  double gravity_angle = 0;            // degrees
+  double gravity = 1;                  // g
   BaseMotion motion;
   double dt = 5e-5;
   double skin = 0.3;
-  bool frozen_base = true;              // base m_eff rule: m_eff = m_flowing
-  bool floor = false;                   // a flat frictionless wall at z = 0 (used by the base pour)
-  bool ledger = false;                  // keep the energy ledger (sim/energy_ledger.hpp); runs turn it on
+  bool frozen_base = true;  // base m_eff rule: m_eff = m_flowing
+  bool floor = false;       // a flat frictionless wall at z = 0 (used by the base pour)
+  bool ledger = false;      // keep the energy ledger (sim/energy_ledger.hpp); runs turn it on
 };
 
 // The physics a scene asks for.

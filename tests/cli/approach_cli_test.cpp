@@ -20,12 +20,14 @@ const std::string kSmall = " --set grains.count=300 --set base.bed_count=250 --s
 }  // namespace
 
 TEST(ApproachCli, SamplesOnlyAtRunDtAfterTheSettlingAndRecordsTheSwitch) {
-  const std::string out = (fs::temp_directory_path() / ("vibrochute_approach_" + std::to_string(getpid()) + ".h5")).string();
+  const std::string out =
+      (fs::temp_directory_path() / ("vibrochute_approach_" + std::to_string(getpid()) + ".h5")).string();
   fs::remove(out);
   const auto r = run("run " + kScene + kSmall +
                      " --set vibration.amplitude=0.3 --set vibration.frequency=3 --set run.duration=12"
                      " --set steady.mode=fixed --set steady.start_time=4 --set sampling.snapshots=200"
-                     " --set approach.dt=2e-4 --set approach.settle=2.5 --out " + out);
+                     " --set approach.dt=2e-4 --set approach.settle=2.5 --out " +
+                     out);
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("approach: dt = 0.0002 until the verdict, run.dt = 5e-05 from t = 4"), std::string::npos)
       << r.output;

@@ -1,8 +1,5 @@
 // The binary's behaviour on bad input: exit code and a message naming file, key and reason.
 #include <gtest/gtest.h>
-
-#include "run_command.hpp"
-
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -17,6 +14,7 @@
 
 #include "io/base_file.hpp"
 #include "io/hdf5_file.hpp"
+#include "run_command.hpp"
 #include "scene/scene.hpp"
 
 extern char** environ;
@@ -36,7 +34,8 @@ std::string write_scene(const std::string& name, const std::string& text) {
 
 void expect_refused(const Result& r, std::initializer_list<const char*> words) {
   EXPECT_EQ(r.code, 2) << r.output;
-  for (const char* w : words) EXPECT_NE(r.output.find(w), std::string::npos) << "missing '" << w << "' in: " << r.output;
+  for (const char* w : words)
+    EXPECT_NE(r.output.find(w), std::string::npos) << "missing '" << w << "' in: " << r.output;
 }
 
 }  // namespace
@@ -155,8 +154,10 @@ TEST(Cli, TrippedGuardStopsWithExit3AndLeavesFinishedResultsIntact) {
   std::ofstream(out) << "a finished result";
   std::filesystem::remove(out + ".breach.h5");
   // The loose column falls faster than 0.5 sqrt(gd) within a time unit: the speed guard trips.
-  const auto r = run("run " + paper + " --set grains.count=200 --set base.bed_count=150 --set guard.max_speed=0.5 "
-                     "--set run.duration=5 --checkpoint-every 0 --out " + out);
+  const auto r = run("run " + paper +
+                     " --set grains.count=200 --set base.bed_count=150 --set guard.max_speed=0.5 "
+                     "--set run.duration=5 --checkpoint-every 0 --out " +
+                     out);
   EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_NE(r.output.find("guard 'speed' tripped at step"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("guard.max_speed = 0.5"), std::string::npos) << r.output;
@@ -183,11 +184,12 @@ TEST(Cli, OverlappingInitialPairStopsAtStepZero) {
     }
   base.thickness = 1.0;
   base.keep = "whole";
-  for (const auto& [x, y, z] : {std::array{2.5, 2.5, 6.0}, {7.5, 2.5, 9.0}, {2.5, 7.5, 12.0}, {7.5, 7.5, 15.0},
-                                {5.0, 5.0, 18.0}})
+  for (const auto& [x, y, z] :
+       {std::array{2.5, 2.5, 6.0}, {7.5, 2.5, 9.0}, {2.5, 7.5, 12.0}, {7.5, 7.5, 15.0}, {5.0, 5.0, 18.0}})
     base.x.push_back(x), base.y.push_back(y), base.z.push_back(z), base.radius.push_back(0.5);
   vibrochute::write_base_file(base_path, base, vibrochute::load_scene(paper), vibrochute::Provenance{"test", "base"});
-  const auto r = run("run " + paper + " --set base.file=" + base_path + " --set run.duration=1 --checkpoint-every 0 --out " + out);
+  const auto r =
+      run("run " + paper + " --set base.file=" + base_path + " --set run.duration=1 --checkpoint-every 0 --out " + out);
   EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_NE(r.output.find("guard 'overlap' tripped at step 0 (t = 0)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("> guard.max_overlap = 0.25 (the starting state overlaps"), std::string::npos) << r.output;
@@ -209,9 +211,21 @@ TEST(Cli, PlantedEnergyFaultStopsOnTheEnergyGuard) {
   fs::create_directories(dir);
   const std::string out = (dir / "run.h5").string(), base = (dir / "base.h5").string();
   ASSERT_EQ(run("base " + paper + " --set base.bed_count=150 --set run.progress=off --out " + base).code, 0);
-  const std::vector<std::string> args = {VIBROCHUTE_BINARY, "run", paper, "--set", "base.file=" + base, "--set",
-                                         "grains.count=200", "--set", "run.duration=50", "--set", "run.progress=off",
-                                         "--checkpoint-every", "0.05", "--out", out};
+  const std::vector<std::string> args = {VIBROCHUTE_BINARY,
+                                         "run",
+                                         paper,
+                                         "--set",
+                                         "base.file=" + base,
+                                         "--set",
+                                         "grains.count=200",
+                                         "--set",
+                                         "run.duration=50",
+                                         "--set",
+                                         "run.progress=off",
+                                         "--checkpoint-every",
+                                         "0.05",
+                                         "--out",
+                                         out};
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
@@ -240,9 +254,9 @@ TEST(Cli, PlantedEnergyFaultStopsOnTheEnergyGuard) {
   const auto r = run(command);
   EXPECT_EQ(r.code, 3) << r.output;
   for (const std::string& w : {std::string("resuming"), "guard 'energy' tripped at step " + std::to_string(step) + " ",
-                              std::string("of their scale > guard.max_energy_error = 0.1"),
-                              std::string("m_d g d appeared from nowhere (W_gravity "), std::string("- D_friction "),
-                              std::string("has the most kinetic energy"), out + ".breach.h5"})
+                               std::string("of their scale > guard.max_energy_error = 0.1"),
+                               std::string("m_d g d appeared from nowhere (W_gravity "), std::string("- D_friction "),
+                               std::string("has the most kinetic energy"), out + ".breach.h5"})
     EXPECT_NE(r.output.find(w), std::string::npos) << "missing '" << w << "' in: " << r.output;
   EXPECT_FALSE(fs::exists(out));
   EXPECT_FALSE(fs::exists(out + ".partial"));

@@ -2,8 +2,6 @@
 // frames and XDMF sidecar as one never interrupted; export-frames refuses bad input with exit 2,
 // naming the option or file and the reason, and writes nothing.
 #include <gtest/gtest.h>
-
-#include "run_command.hpp"
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -18,6 +16,7 @@
 #include <thread>
 
 #include "io/hdf5_file.hpp"
+#include "run_command.hpp"
 
 extern char** environ;
 namespace fs = std::filesystem;
@@ -28,11 +27,29 @@ namespace {
 const std::string kTmp = (fs::temp_directory_path() / ("vibrochute_frames_cli_" + std::to_string(getpid()))).string();
 
 std::vector<std::string> run_args(const std::string& out, double checkpoint_every, const std::string& frames = "0.02") {
-  return {VIBROCHUTE_BINARY, "run", VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml", "--out", out,
-          "--checkpoint-every", std::to_string(checkpoint_every), "--set", "base.file=" + kTmp + "/base.h5",
-          "--set", "grains.count=300", "--set", "run.duration=8", "--set", "steady.mode=off",
-          "--set", "vibration.amplitude=0.3", "--set", "vibration.frequency=3",
-          "--set", "frames.interval=" + frames, "--set", "run.progress=off"};
+  return {VIBROCHUTE_BINARY,
+          "run",
+          VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml",
+          "--out",
+          out,
+          "--checkpoint-every",
+          std::to_string(checkpoint_every),
+          "--set",
+          "base.file=" + kTmp + "/base.h5",
+          "--set",
+          "grains.count=300",
+          "--set",
+          "run.duration=8",
+          "--set",
+          "steady.mode=off",
+          "--set",
+          "vibration.amplitude=0.3",
+          "--set",
+          "vibration.frequency=3",
+          "--set",
+          "frames.interval=" + frames,
+          "--set",
+          "run.progress=off"};
 }
 
 pid_t spawn(const std::vector<std::string>& args) {
@@ -84,7 +101,8 @@ class FramesCli : public ::testing::Test {
 
 void expect_refused(const Result& r, std::initializer_list<const char*> words) {
   EXPECT_EQ(r.code, 2) << r.output;
-  for (const char* w : words) EXPECT_NE(r.output.find(w), std::string::npos) << "missing '" << w << "' in: " << r.output;
+  for (const char* w : words)
+    EXPECT_NE(r.output.find(w), std::string::npos) << "missing '" << w << "' in: " << r.output;
 }
 
 }  // namespace

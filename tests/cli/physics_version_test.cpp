@@ -3,6 +3,8 @@
 // final-state digests stored for it in tests/data/physics-version.txt. A change that alters any bit
 // of a trajectory fails here until kPhysicsVersion is bumped and the new digests are stored (the
 // message says how); published results made with another version then fail results.published.
+#include "sim/physics_version.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -14,7 +16,6 @@
 
 #include "io/hdf5_file.hpp"
 #include "run_command.hpp"
-#include "sim/physics_version.hpp"
 
 namespace fs = std::filesystem;
 using vibrochute::H5File;
@@ -30,7 +31,8 @@ const std::map<std::string, std::string> kRuns = {
 std::string digest_of(const std::string& name, const std::string& extra) {
   const std::string out =
       (fs::temp_directory_path() / ("vibrochute_physics_" + name + "_" + std::to_string(getpid()) + ".h5")).string();
-  const auto r = run("run " VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml --set grains.count=300"
+  const auto r = run("run " VIBROCHUTE_SOURCE_DIR
+                     "/campaigns/scenes/paper.toml --set grains.count=300"
                      " --set base.bed_count=250 --set run.duration=2 --set steady.mode=off --set run.progress=off" +
                      extra + " --out " + out);
   EXPECT_EQ(r.code, 0) << r.output;
@@ -50,8 +52,10 @@ TEST(PhysicsVersion, ReferenceRunsEndWhereThisVersionSays) {
     std::istringstream words(line);
     std::string key, value;
     words >> key >> value;
-    if (key == "version") version = std::stoi(value);
-    else stored[key] = value;
+    if (key == "version")
+      version = std::stoi(value);
+    else
+      stored[key] = value;
   }
   std::ostringstream now;
   bool same = true;
@@ -68,7 +72,8 @@ TEST(PhysicsVersion, ReferenceRunsEndWhereThisVersionSays) {
     ADD_FAILURE() << "the reference trajectories changed: this is new physics. Bump kPhysicsVersion in "
                      "engine/sim/physics_version.hpp, store in "
                   << kStore << ":\nversion " << vibrochute::kPhysicsVersion + (version == vibrochute::kPhysicsVersion)
-                  << "\n" << now.str()
+                  << "\n"
+                  << now.str()
                   << "and regenerate the published results (README, Results: make publish FIDELITY=paper).";
   }
 }

@@ -24,11 +24,29 @@ namespace {
 const std::string kTmp = (fs::temp_directory_path() / ("vibrochute_resume_" + std::to_string(getpid()))).string();
 
 std::vector<std::string> run_args(const std::string& out, double every) {
-  return {VIBROCHUTE_BINARY, "run", VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml", "--out", out,
-          "--checkpoint-every", std::to_string(every), "--set", "base.file=" + kTmp + "/base.h5",
-          "--set", "grains.count=300", "--set", "run.duration=14", "--set", "steady.mode=fixed",
-          "--set", "steady.start_time=2", "--set", "sampling.snapshots=400", "--set", "sampling.interval_steps=500",
-          "--set", "run.progress=off"};
+  return {VIBROCHUTE_BINARY,
+          "run",
+          VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml",
+          "--out",
+          out,
+          "--checkpoint-every",
+          std::to_string(every),
+          "--set",
+          "base.file=" + kTmp + "/base.h5",
+          "--set",
+          "grains.count=300",
+          "--set",
+          "run.duration=14",
+          "--set",
+          "steady.mode=fixed",
+          "--set",
+          "steady.start_time=2",
+          "--set",
+          "sampling.snapshots=400",
+          "--set",
+          "sampling.interval_steps=500",
+          "--set",
+          "run.progress=off"};
 }
 
 pid_t spawn(const std::vector<std::string>& args) {
@@ -62,7 +80,8 @@ bool wait_for_term_handler(pid_t pid, double seconds) {
   while (std::chrono::steady_clock::now() < end) {
     std::ifstream status("/proc/" + std::to_string(pid) + "/status");
     for (std::string line; std::getline(status, line);)
-      if (line.rfind("SigCgt:", 0) == 0 && (std::stoull(line.substr(7), nullptr, 16) >> (SIGTERM - 1)) & 1u) return true;
+      if (line.rfind("SigCgt:", 0) == 0 && (std::stoull(line.substr(7), nullptr, 16) >> (SIGTERM - 1)) & 1u)
+        return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   return false;
@@ -70,10 +89,10 @@ bool wait_for_term_handler(pid_t pid, double seconds) {
 
 void expect_same_run(const std::string& a, const std::string& b) {
   const auto fa = H5File::open(a), fb = H5File::open(b);
-  for (const char* d : {"/final/position", "/final/velocity", "/final/angular_velocity", "/timeseries/t",
-                        "/timeseries/mean_vx", "/timeseries/kinetic_energy", "/timeseries/work_gravity",
-                        "/timeseries/dissipated_friction", "/timeseries/ledger_residual", "/samples/bins/sum_vx",
-                        "/samples/bins/volume", "/samples/t"})
+  for (const char* d :
+       {"/final/position", "/final/velocity", "/final/angular_velocity", "/timeseries/t", "/timeseries/mean_vx",
+        "/timeseries/kinetic_energy", "/timeseries/work_gravity", "/timeseries/dissipated_friction",
+        "/timeseries/ledger_residual", "/samples/bins/sum_vx", "/samples/bins/volume", "/samples/t"})
     EXPECT_TRUE(fa.read_doubles(d) == fb.read_doubles(d)) << d << " differs";
   EXPECT_TRUE(fa.read_ints("/timeseries/neighbor_builds") == fb.read_ints("/timeseries/neighbor_builds"));
 }
@@ -83,8 +102,8 @@ class Resume : public ::testing::Test {
   static void SetUpTestSuite() {
     fs::create_directories(kTmp);
     if (!fs::exists(kTmp + "/base.h5")) {
-      const auto pid = spawn({VIBROCHUTE_BINARY, "base", VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml",
-                              "--set", "base.bed_count=250", "--out", kTmp + "/base.h5"});
+      const auto pid = spawn({VIBROCHUTE_BINARY, "base", VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml", "--set",
+                              "base.bed_count=250", "--out", kTmp + "/base.h5"});
       ASSERT_EQ(wait_exit(pid), 0);
     }
     fs::remove(kTmp + "/straight.h5");
@@ -171,9 +190,9 @@ TEST_F(Resume, WarmStartedRunResumesBitForBit) {
 TEST_F(Resume, CoarseApproachRunResumesAfterItsSwitchBitForBit) {
   const auto coarse_args = [](const std::string& out, double every) {
     auto args = run_args(out, every);
-    args.insert(args.end(), {"--set", "approach.dt=2e-4", "--set", "approach.settle=1", "--set",
-                             "steady.start_time=0.5", "--set", "vibration.amplitude=0.1", "--set",
-                             "vibration.frequency=3", "--set", "sampling.snapshots=4000"});
+    args.insert(args.end(),
+                {"--set", "approach.dt=2e-4", "--set", "approach.settle=1", "--set", "steady.start_time=0.5", "--set",
+                 "vibration.amplitude=0.1", "--set", "vibration.frequency=3", "--set", "sampling.snapshots=4000"});
     return args;
   };
   const std::string straight = kTmp + "/coarse_straight.h5", out = kTmp + "/coarse_killed.h5";

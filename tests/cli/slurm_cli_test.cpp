@@ -22,8 +22,7 @@ struct Result {
 // Runs the binary in `dir`; stderr goes to a file so that stdout alone can be checked.
 Result run(const std::string& dir, const std::string& args, const std::string& env = "") {
   const std::string err = dir + "/stderr.txt";
-  const std::string cmd =
-      "cd '" + dir + "' && " + env + " " + VIBROCHUTE_BINARY + " " + args + " 2>'" + err + "'";
+  const std::string cmd = "cd '" + dir + "' && " + env + " " + VIBROCHUTE_BINARY + " " + args + " 2>'" + err + "'";
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf{};
@@ -60,8 +59,8 @@ TEST(CliSlurm, DryRunPrintsAScriptBashAcceptsAndWritesNothing) {
   std::ofstream(dir + "/array.sbatch") << r.out;
   EXPECT_EQ(std::system(("bash -n '" + dir + "/array.sbatch'").c_str()), 0);
   // Outside Slurm the script refuses to guess a task.
-  FILE* pipe = popen(
-      ("cd '" + dir + "' && env -u SLURM_ARRAY_TASK_ID bash array.sbatch 2>&1; echo rc=$?").c_str(), "r");
+  FILE* pipe =
+      popen(("cd '" + dir + "' && env -u SLURM_ARRAY_TASK_ID bash array.sbatch 2>&1; echo rc=$?").c_str(), "r");
   std::string outside;
   std::array<char, 4096> buf{};
   while (pipe && fgets(buf.data(), buf.size(), pipe)) outside += buf.data();

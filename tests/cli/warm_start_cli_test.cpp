@@ -2,8 +2,6 @@
 // box runs; anything else is refused with exit 2, naming the file, the key and the reason, and
 // writes nothing.
 #include <gtest/gtest.h>
-
-#include "run_command.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -13,6 +11,7 @@
 #include <fstream>
 
 #include "io/hdf5_file.hpp"
+#include "run_command.hpp"
 
 namespace fs = std::filesystem;
 using vibrochute::H5File;
@@ -37,8 +36,8 @@ class WarmStartCli : public ::testing::Test {
     fs::create_directories(kTmp);
     for (const char* seed : {"1", "2"}) {
       const std::string base = kTmp + (seed[0] == '1' ? "/base.h5" : "/other_base.h5");
-      ASSERT_EQ(run("base " + kPaper + " --set base.bed_count=250 --set base.seed=" + seed + " --set run.progress=off --out " +
-                    base)
+      ASSERT_EQ(run("base " + kPaper + " --set base.bed_count=250 --set base.seed=" + seed +
+                    " --set run.progress=off --out " + base)
                     .code,
                 0);
     }
@@ -51,7 +50,8 @@ class WarmStartCli : public ::testing::Test {
     const std::string out = kTmp + "/refused.h5";
     const auto r = run(run_args(out, extra));
     EXPECT_EQ(r.code, 2) << r.output;
-    for (const char* w : words) EXPECT_NE(r.output.find(w), std::string::npos) << "missing '" << w << "' in: " << r.output;
+    for (const char* w : words)
+      EXPECT_NE(r.output.find(w), std::string::npos) << "missing '" << w << "' in: " << r.output;
     EXPECT_FALSE(fs::exists(out)) << "a refused run wrote its file";
   }
 };
@@ -60,7 +60,8 @@ class WarmStartCli : public ::testing::Test {
 
 TEST_F(WarmStartCli, RunsFromAFinishedRunAndNamesIt) {
   const std::string out = kTmp + "/warm.h5";
-  const auto r = run(run_args(out, "--from " + kTmp + "/pred.h5 --set vibration.amplitude=0.1 --set vibration.frequency=3"));
+  const auto r =
+      run(run_args(out, "--from " + kTmp + "/pred.h5 --set vibration.amplitude=0.1 --set vibration.frequency=3"));
   ASSERT_EQ(r.code, 0) << r.output;
   const auto f = H5File::open(out), p = H5File::open(kTmp + "/pred.h5");
   EXPECT_EQ(f.read_string_attr("/", "from"), kTmp + "/pred.h5");
@@ -75,7 +76,8 @@ TEST_F(WarmStartCli, RunsFromAFinishedRunAndNamesIt) {
 }
 
 TEST_F(WarmStartCli, AnotherNIsRefused) {
-  expect_refused("--from " + kTmp + "/pred.h5 --set grains.count=200", {"pred.h5", "run.from", "another N", "300", "200"});
+  expect_refused("--from " + kTmp + "/pred.h5 --set grains.count=200",
+                 {"pred.h5", "run.from", "another N", "300", "200"});
 }
 
 TEST_F(WarmStartCli, AnotherBoxIsRefused) {

@@ -3,9 +3,9 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <array>
 #include <cstdio>
 #include <filesystem>
-#include <array>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -39,15 +39,16 @@ inline PeerState find_peer(std::string (*find)(), const char* peer, std::string*
   return PeerState::missing;
 }
 
-#define REQUIRE_PEER(var, find, peer, package, debian, env)                                                      \
-  std::string var;                                                                                               \
-  if (std::string why_##var; true) switch (find_peer(find, peer, &var, &why_##var)) {                           \
-      case PeerState::found: break;                                                                              \
-      case PeerState::opted_out:                                                                                 \
-        std::fprintf(stderr, "\n*** %s PARITY NOT CHECKED: VIBROCHUTE_PEERS=off ***\n\n", package);              \
-        GTEST_SKIP() << package << " parity check skipped (VIBROCHUTE_PEERS=off): it did NOT run";              \
-      case PeerState::missing:                                                                                   \
-        FAIL() << package << " parity check cannot run: " << why_##var << ". Install Debian's " debian            \
+#define REQUIRE_PEER(var, find, peer, package, debian, env)                                                          \
+  std::string var;                                                                                                   \
+  if (std::string why_##var; true) switch (find_peer(find, peer, &var, &why_##var)) {                                \
+      case PeerState::found:                                                                                         \
+        break;                                                                                                       \
+      case PeerState::opted_out:                                                                                     \
+        std::fprintf(stderr, "\n*** %s PARITY NOT CHECKED: VIBROCHUTE_PEERS=off ***\n\n", package);                  \
+        GTEST_SKIP() << package << " parity check skipped (VIBROCHUTE_PEERS=off): it did NOT run";                   \
+      case PeerState::missing:                                                                                       \
+        FAIL() << package << " parity check cannot run: " << why_##var << ". Install Debian's " debian               \
                << " (make deps), set " env " to its path, or opt out of every peer check with VIBROCHUTE_PEERS=off"; \
     }
 

@@ -51,8 +51,8 @@ void record_peer_check(const std::string& check, const std::string& peer) {
 
 void run_script(const std::string& binary, const std::string& dir, const std::string& script, const std::string& log,
                 const std::vector<std::pair<std::string, std::string>>& vars) {
-  std::string cmd = "cd '" + dir + "' && OMP_NUM_THREADS=1 '" + binary + "' -in " + script + " -log " + log +
-                    " -screen none -nocite";
+  std::string cmd =
+      "cd '" + dir + "' && OMP_NUM_THREADS=1 '" + binary + "' -in " + script + " -log " + log + " -screen none -nocite";
   for (const auto& [k, v] : vars) cmd += " -var " + k + " " + v;
   const int rc = std::system(cmd.c_str());
   if (rc != 0)
@@ -157,11 +157,16 @@ FieldError compare(const Frame& a, const Frame& b, Field field, int type, const 
     if (type != 0 && b[k].type != type) continue;
     const auto pick = [field](const GrainRow& r) -> const std::array<double, 3>& {
       switch (field) {
-        case Field::x: return r.x;
-        case Field::v: return r.v;
-        case Field::w: return r.w;
-        case Field::f: return r.f;
-        default: return r.t;
+        case Field::x:
+          return r.x;
+        case Field::v:
+          return r.v;
+        case Field::w:
+          return r.w;
+        case Field::f:
+          return r.f;
+        default:
+          return r.t;
       }
     };
     const auto& va = pick(a[k]);

@@ -53,10 +53,10 @@ Frame engine_frame(const Grains& g);
 
 // |a - b| over the grains of `type` (0: all) for one 3-vector field, with the reference scale.
 struct FieldError {
-  double max_abs = 0;      // max_i |a_i - b_i|
-  double max_ref = 0;      // max_i |b_i|
-  double rms_ref = 0;      // sqrt(mean_i |b_i|^2)
-  double l2_rel = 0;       // ||a - b||_2 / ||b||_2 over all grains and components
+  double max_abs = 0;  // max_i |a_i - b_i|
+  double max_ref = 0;  // max_i |b_i|
+  double rms_ref = 0;  // sqrt(mean_i |b_i|^2)
+  double l2_rel = 0;   // ||a - b||_2 / ||b||_2 over all grains and components
   std::int64_t worst_id = 0;
   double max_rel() const { return max_ref > 0 ? max_abs / max_ref : max_abs; }
 };

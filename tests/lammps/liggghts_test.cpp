@@ -12,14 +12,14 @@
 
 #include <algorithm>
 #include <array>
-#include <map>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numbers>
 #include <numeric>
 
-#include "app/make_simulation.hpp"
 #include "app/export_lammps.hpp"
+#include "app/make_simulation.hpp"
 #include "cases.hpp"
 #include "io/lammps_export.hpp"
 #include "lammps_harness.hpp"
@@ -31,7 +31,8 @@ using namespace vibrochute::lammps_test;
 
 namespace {
 
-#define REQUIRE_LIGGGHTS(var) REQUIRE_PEER(var, find_liggghts, "liggghts", "LIGGGHTS", "`liggghts`", "VIBROCHUTE_LIGGGHTS")
+#define REQUIRE_LIGGGHTS(var) \
+  REQUIRE_PEER(var, find_liggghts, "liggghts", "LIGGGHTS", "`liggghts`", "VIBROCHUTE_LIGGGHTS")
 
 constexpr double kDt = 5e-5;  // the paper's time step
 
@@ -163,10 +164,10 @@ TEST(LiggghtsParity, TangentialLeverArmTwoGrains) {
   const double ft_ratio = theirs[0].f[1] / mine[0].f[1];  // F_y on A: the tangential force
   const double ta_ratio = theirs[0].t[2] / mine[0].t[2], tb_ratio = theirs[1].t[2] / mine[1].t[2];
   const double want_f = (rb - delta / 2) / rb;
-  std::printf("  overlap %.6g: F_t LIGGGHTS/engine %.12f (predicted (r_B - delta/2)/r_B = %.12f); torque on A %.12f "
-              "(predicted %.12f), on B %.12f (predicted %.12f)\n",
-              delta, ft_ratio, want_f, ta_ratio, want_f * (ra - delta / 2) / ra, tb_ratio,
-              want_f * (rb - delta / 2) / rb);
+  std::printf(
+      "  overlap %.6g: F_t LIGGGHTS/engine %.12f (predicted (r_B - delta/2)/r_B = %.12f); torque on A %.12f "
+      "(predicted %.12f), on B %.12f (predicted %.12f)\n",
+      delta, ft_ratio, want_f, ta_ratio, want_f * (ra - delta / 2) / ra, tb_ratio, want_f * (rb - delta / 2) / rb);
   EXPECT_NEAR(theirs[0].f[0], mine[0].f[0], 1e-9 * std::abs(mine[0].f[0])) << "normal force";
   EXPECT_NEAR(ft_ratio, want_f, 1e-9);
   EXPECT_NEAR(ta_ratio, want_f * (ra - delta / 2) / ra, 1e-9);
@@ -205,14 +206,16 @@ TEST(LiggghtsParity, TangentialHistoryAtRecontact) {
     sim.run(1);
     const Grains& g = sim.grains();
     const double gap = std::sqrt((g.x[0] - g.x[1]) * (g.x[0] - g.x[1]) + (g.y[0] - g.y[1]) * (g.y[0] - g.y[1]) +
-                                 (g.z[0] - g.z[1]) * (g.z[0] - g.z[1])) - 2 * r;
+                                 (g.z[0] - g.z[1]) * (g.z[0] - g.z[1])) -
+                       2 * r;
     if (parted < 0 && gap > 0) parted = k;
     const Frame mine = engine_frame(g);
     const auto diff = [&](const Frame& theirs) {
       return std::hypot(mine[0].f[0] - theirs[0].f[0], mine[0].f[1] - theirs[0].f[1], mine[0].f[2] - theirs[0].f[2]);
     };
     // The contact force alone: the grain's force less its weight (zero in flight).
-    const double fc = std::hypot(mine[0].f[0] - g.mass[0] * std::sin(th), mine[0].f[1], mine[0].f[2] + g.mass[0] * std::cos(th));
+    const double fc =
+        std::hypot(mine[0].f[0] - g.mass[0] * std::sin(th), mine[0].f[1], mine[0].f[2] + g.mass[0] * std::cos(th));
     if (fc == 0) continue;
     const double dl = diff(lamm.at(k)) / fc, dg = diff(ligg.at(k)) / fc;
     if (parted > 0 && landed < 0 && gap < 0) {
@@ -226,10 +229,11 @@ TEST(LiggghtsParity, TangentialHistoryAtRecontact) {
       lammps_after = std::max(lammps_after, dl);
     }
   }
-  std::printf("  first contact parts at step %lld, lands at step %lld; |F_peer - F_engine| / |F_contact|: LIGGGHTS up "
-              "to %.3e before the landing, %.3e at it; LAMMPS up to %.3e before, %.3e over the %lld steps from it\n",
-              static_cast<long long>(parted), static_cast<long long>(landed), before, at_landing, lammps_before,
-              lammps_after, static_cast<long long>(after));
+  std::printf(
+      "  first contact parts at step %lld, lands at step %lld; |F_peer - F_engine| / |F_contact|: LIGGGHTS up "
+      "to %.3e before the landing, %.3e at it; LAMMPS up to %.3e before, %.3e over the %lld steps from it\n",
+      static_cast<long long>(parted), static_cast<long long>(landed), before, at_landing, lammps_before, lammps_after,
+      static_cast<long long>(after));
   ASSERT_GT(parted, 0) << "the grain never left the base grain";
   ASSERT_GT(landed, parted) << "the grain never landed";
   EXPECT_LT(lammps_before, 1e-9) << "the engine differs from LAMMPS before the re-contact";
@@ -316,7 +320,8 @@ TEST(LiggghtsParity, MeanFlowAfterOneTimeUnitFixedBase) {
   for (double v : ke_e) std::printf(" %.6f", v);
   std::printf("\n  mean v_x: engine %.6f +- %.6f (sd), LIGGGHTS %.6f, t = %.2f\n", vx_m, vx_sd, vx_l,
               (vx_l - vx_m) / vx_sd);
-  std::printf("  mean KE:  engine %.6f +- %.6f (sd), LIGGGHTS %.6f, t = %.2f\n", ke_m, ke_sd, ke_l, (ke_l - ke_m) / ke_sd);
+  std::printf("  mean KE:  engine %.6f +- %.6f (sd), LIGGGHTS %.6f, t = %.2f\n", ke_m, ke_sd, ke_l,
+              (ke_l - ke_m) / ke_sd);
   ASSERT_GT(vx_sd, 0.0);
   ASSERT_GT(ke_sd, 0.0);
   EXPECT_LE(std::abs(vx_l - vx_m), 4 * vx_sd);

@@ -88,17 +88,17 @@ void force_parity(const std::string& lmp, const std::string& name, const std::ve
   ASSERT_EQ(dump.count(steps), 1u);
 
   const HistoryCensus c = census(twin);
-  std::printf("[%s] engine step %lld (base phase %.3f rad) + %lld steps at dt = %g: %zu contacts, %zu with a "
-              "tangential spring, %zu near the Coulomb cap\n",
-              name.c_str(), static_cast<long long>(mid.steps()),
-              std::fmod(scene.omega() * mid.time(), 2 * std::numbers::pi), static_cast<long long>(steps), dt, c.contacts,
-              c.with_history, c.near_cap);
+  std::printf(
+      "[%s] engine step %lld (base phase %.3f rad) + %lld steps at dt = %g: %zu contacts, %zu with a "
+      "tangential spring, %zu near the Coulomb cap\n",
+      name.c_str(), static_cast<long long>(mid.steps()), std::fmod(scene.omega() * mid.time(), 2 * std::numbers::pi),
+      static_cast<long long>(steps), dt, c.contacts, c.with_history, c.near_cap);
   EXPECT_GT(c.contacts, 50u) << "the state is not a flowing bed in contact";
   EXPECT_GT(c.with_history, c.contacts / 2) << "too few springs for the check to test the history";
   EXPECT_GT(c.near_cap, 0u) << "no contact near the Coulomb cap: the sliding branch was not tested";
 
-  for (const auto& [label, mine, theirs] : {std::tuple{"set-up (springs zero)", &f0, &dump.at(0)},
-                                            std::tuple{"after the steps", &fN, &dump.at(steps)}}) {
+  for (const auto& [label, mine, theirs] :
+       {std::tuple{"set-up (springs zero)", &f0, &dump.at(0)}, std::tuple{"after the steps", &fN, &dump.at(steps)}}) {
     std::printf("  %s\n", label);
     const auto ff = compare(*mine, *theirs, Field::f, 1, scene.box);
     const auto tf = compare(*mine, *theirs, Field::t, 1, scene.box);
@@ -126,8 +126,8 @@ void force_parity(const std::string& lmp, const std::string& name, const std::ve
 // the measured one). The older bound, one e-fold per collision time (1/t_c = 236), allowed 4.9e-4 d at
 // step 2000, 10^8 times the measured 1.4e-12: gamma_n x (1 + 1e-9) in LAMMPS passed it, where this
 // envelope fails gamma_n x (1 + 1e-10).
-constexpr double kEnvelopeRate = 80;   // per sqrt(d/g)
-constexpr double kGrowthBound = 100;   // per sqrt(d/g)
+constexpr double kEnvelopeRate = 80;  // per sqrt(d/g)
+constexpr double kGrowthBound = 100;  // per sqrt(d/g)
 void trajectory_parity(const std::string& lmp, const std::string& name, const std::vector<std::string>& sets) {
   const double dt = 5e-5;
   const std::int64_t steps = 2000, every = 50;
@@ -173,9 +173,10 @@ void trajectory_parity(const std::string& lmp, const std::string& name, const st
   for (const auto& [t, e] : growth) st += t, se += e, stt += t * t, ste += t * e;
   const double n = static_cast<double>(growth.size());
   const double rate = (n * ste - st * se) / (n * stt - st * st);
-  std::printf("[%s] measured error growth rate %.4g per sqrt(d/g) (e-folding time %.3g = %.2f t_c); bound %.4g "
-              "(envelope %.4g; one e-fold per t_c would be %.4g)\n",
-              name.c_str(), rate, 1 / rate, 1 / rate / t_c, kGrowthBound, kEnvelopeRate, 1 / t_c);
+  std::printf(
+      "[%s] measured error growth rate %.4g per sqrt(d/g) (e-folding time %.3g = %.2f t_c); bound %.4g "
+      "(envelope %.4g; one e-fold per t_c would be %.4g)\n",
+      name.c_str(), rate, 1 / rate, 1 / rate / t_c, kGrowthBound, kEnvelopeRate, 1 / t_c);
   EXPECT_LT(rate, kGrowthBound);
 }
 

@@ -25,7 +25,8 @@ std::array<double, kNq> sample(const Grains& g) {
   for (std::size_t k = 0; k < g.n_flowing; ++k) {
     vx += g.vx[k];
     ke += 0.5 * g.mass[k] * (g.vx[k] * g.vx[k] + g.vy[k] * g.vy[k] + g.vz[k] * g.vz[k]);
-    kr += 0.5 * 0.4 * g.mass[k] * g.radius[k] * g.radius[k] * (g.wx[k] * g.wx[k] + g.wy[k] * g.wy[k] + g.wz[k] * g.wz[k]);
+    kr +=
+        0.5 * 0.4 * g.mass[k] * g.radius[k] * g.radius[k] * (g.wx[k] * g.wx[k] + g.wy[k] * g.wy[k] + g.wz[k] * g.wz[k]);
     z += g.z[k];
   }
   const double n = static_cast<double>(g.n_flowing);
@@ -61,7 +62,9 @@ SteadyFlowResult compare_steady_flow(const std::string& lmp, const Simulation& s
   auto lammps = std::async(std::launch::async, [&] {
     const auto t0 = std::chrono::steady_clock::now();
     run_lmp(lmp, dir, "state",
-            {{"steps", std::to_string(total)}, {"series_every", std::to_string(every)}, {"dump_every", std::to_string(total)}});
+            {{"steps", std::to_string(total)},
+             {"series_every", std::to_string(every)},
+             {"dump_every", std::to_string(total)}});
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   });
   std::array<std::vector<double>, kNq> ours;
@@ -82,8 +85,8 @@ SteadyFlowResult compare_steady_flow(const std::string& lmp, const Simulation& s
     for (std::size_t i = 0; i < kNq; ++i) theirs[i].push_back(row.values[i]);
   }
   if (theirs[0].size() != ours[0].size())
-    throw std::runtime_error("LAMMPS series holds " + std::to_string(theirs[0].size()) + " samples in the window, the engine " +
-                             std::to_string(ours[0].size()));
+    throw std::runtime_error("LAMMPS series holds " + std::to_string(theirs[0].size()) +
+                             " samples in the window, the engine " + std::to_string(ours[0].size()));
   result.samples = ours[0].size();
   for (std::size_t i = 0; i < kNq; ++i) {
     QuantityRow r;
@@ -100,12 +103,12 @@ SteadyFlowResult compare_steady_flow(const std::string& lmp, const Simulation& s
 
 void print_table(const std::string& title, const SteadyFlowSpec& spec, const SteadyFlowResult& res) {
   std::printf("\n%s\n", title.c_str());
-  std::printf("  window %.4g sqrt(d/g) after %.4g of shared start, %zu samples every %.4g, %zu batch means; "
-              "engine %.1f s, LAMMPS %.1f s (wall)\n",
-              spec.window, spec.skip, res.samples, spec.sample_interval, spec.batches, res.engine_seconds,
-              res.lammps_seconds);
-  std::printf("  %-30s %12s %10s %12s %10s %10s %6s  %s\n", "quantity", "vibrochute", "+-", "LAMMPS", "+-",
-              "combined", "z", "verdict");
+  std::printf(
+      "  window %.4g sqrt(d/g) after %.4g of shared start, %zu samples every %.4g, %zu batch means; "
+      "engine %.1f s, LAMMPS %.1f s (wall)\n",
+      spec.window, spec.skip, res.samples, spec.sample_interval, spec.batches, res.engine_seconds, res.lammps_seconds);
+  std::printf("  %-30s %12s %10s %12s %10s %10s %6s  %s\n", "quantity", "vibrochute", "+-", "LAMMPS", "+-", "combined",
+              "z", "verdict");
   for (const auto& r : res.rows)
     std::printf("  %-30s %12.6g %10.3g %12.6g %10.3g %10.3g %6.2f  %s\n", r.quantity.c_str(), r.ours.mean, r.ours.se,
                 r.theirs.mean, r.theirs.se, r.combined_se, r.z, r.agrees ? "agree" : "DISAGREE");
@@ -176,7 +179,8 @@ EnsembleFlowResult compare_flow_ensembles(const std::string& lmp, const Simulati
       text << in.rdbuf();
       std::string script = text.str();
       const auto at = script.find(lammps_mutation.first);
-      if (at == std::string::npos) throw std::runtime_error("mutation: '" + lammps_mutation.first + "' not in state.in");
+      if (at == std::string::npos)
+        throw std::runtime_error("mutation: '" + lammps_mutation.first + "' not in state.in");
       script.replace(at, lammps_mutation.first.size(), lammps_mutation.second);
       std::ofstream(dirs.back() + "/state.in") << script;
     }
@@ -186,7 +190,9 @@ EnsembleFlowResult compare_flow_ensembles(const std::string& lmp, const Simulati
     const auto t0 = std::chrono::steady_clock::now();
     for (const auto& dir : dirs)
       run_lmp(lmp, dir, "state",
-              {{"steps", std::to_string(total)}, {"series_every", std::to_string(every)}, {"dump_every", std::to_string(total)}});
+              {{"steps", std::to_string(total)},
+               {"series_every", std::to_string(every)},
+               {"dump_every", std::to_string(total)}});
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   });
   std::array<std::vector<double>, kNq> ours, theirs;  // per quantity, one window mean per member
@@ -238,16 +244,19 @@ EnsembleFlowResult compare_flow_ensembles(const std::string& lmp, const Simulati
 
 void print_table(const std::string& title, const EnsembleFlowSpec& spec, const EnsembleFlowResult& res) {
   std::printf("\n%s\n", title.c_str());
-  std::printf("  %d members per engine, window %.4g sqrt(d/g) after %.4g of shared start, a sample every %.4g; "
-              "engine %.1f s, LAMMPS %.1f s (wall)\n",
-              spec.members, spec.window, spec.skip, spec.sample_interval, res.engine_seconds, res.lammps_seconds);
+  std::printf(
+      "  %d members per engine, window %.4g sqrt(d/g) after %.4g of shared start, a sample every %.4g; "
+      "engine %.1f s, LAMMPS %.1f s (wall)\n",
+      spec.members, spec.window, spec.skip, spec.sample_interval, res.engine_seconds, res.lammps_seconds);
   std::printf("  %-30s %12s %10s %12s %10s %11s %6s  %s\n", "quantity", "vibrochute", "sd", "LAMMPS", "sd",
               "resolution", "t", "verdict");
   for (const auto& r : res.rows)
     std::printf("  %-30s %12.6g %10.3g %12.6g %10.3g %11.3g %6.2f  %s\n", r.quantity.c_str(), r.ours, r.ours_sd,
                 r.theirs, r.theirs_sd, r.resolution, r.t, r.agrees ? "agree" : "DISAGREE");
-  std::printf("  verdict: |t| <= %.3g (two-sample t of the members' window means, pooled variance); resolution: the "
-              "difference of means at |t| = %.3g\n", spec.t_max, spec.t_max);
+  std::printf(
+      "  verdict: |t| <= %.3g (two-sample t of the members' window means, pooled variance); resolution: the "
+      "difference of means at |t| = %.3g\n",
+      spec.t_max, spec.t_max);
 }
 
 }  // namespace vibrochute::lammps_test

@@ -10,12 +10,12 @@
 namespace vibrochute::lammps_test {
 
 struct SteadyFlowSpec {
-  std::string name;               // label and scratch directory
-  double skip = 10;               // time after the shared start left out of the window (sqrt(d/g))
-  double window = 100;            // averaging window (sqrt(d/g))
-  double sample_interval = 0.025; // time between samples (sqrt(d/g))
-  std::size_t batches = 5;        // batch means for the standard errors
-  double z_max = 3;               // verdict: |difference| <= z_max combined standard errors
+  std::string name;                // label and scratch directory
+  double skip = 10;                // time after the shared start left out of the window (sqrt(d/g))
+  double window = 100;             // averaging window (sqrt(d/g))
+  double sample_interval = 0.025;  // time between samples (sqrt(d/g))
+  std::size_t batches = 5;         // batch means for the standard errors
+  double z_max = 3;                // verdict: |difference| <= z_max combined standard errors
 };
 
 struct QuantityRow {
@@ -60,7 +60,7 @@ struct EnsembleFlowSpec {
 struct EnsembleRow {
   std::string quantity;
   double ours = 0, ours_sd = 0, theirs = 0, theirs_sd = 0;  // ensemble means and member sds
-  double resolution = 0;  // the difference of means at which |t| = t_max
+  double resolution = 0;                                    // the difference of means at which |t| = t_max
   double t = 0;
   bool agrees = false;
 };

@@ -1,10 +1,11 @@
 // Parity with LAMMPS, (3): steady-flow statistics from the same state (tests/lammps/README.md).
 // A binary of its own so that CTest can book two processors for it: LAMMPS and the engine run at once.
+#include "steady_flow.hpp"
+
 #include <gtest/gtest.h>
 
 #include "app/export_lammps.hpp"
 #include "cases.hpp"
-#include "steady_flow.hpp"
 
 using namespace vibrochute;
 using namespace vibrochute::lammps_test;
@@ -41,8 +42,10 @@ void strong_flow_parity(const std::string& lmp, const std::pair<std::string, std
   EnsembleFlowSpec spec;
   spec.name = "strong";
   const auto result = compare_flow_ensembles(lmp, state_from_run_file(scene, spinup_file("strong")), spec, mutation);
-  print_table("flow from the same state, strongly vibrated base (A = 0.3 d, f = 3 f_g), theta = 26 deg, dt = 4e-4 "
-              "(CI length)", spec, result);
+  print_table(
+      "flow from the same state, strongly vibrated base (A = 0.3 d, f = 3 f_g), theta = 26 deg, dt = 4e-4 "
+      "(CI length)",
+      spec, result);
   for (const auto& r : result.rows) EXPECT_TRUE(r.agrees) << r.quantity << ": t = " << r.t;
 }
 

@@ -61,16 +61,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "lammps_validate: no `lmp` on PATH (install Debian's `lammps`, or set VIBROCHUTE_LMP)\n");
     return 2;
   }
-  const std::vector<Case> cases = {
-      {"fixed", {}, 80.0},
-      {"vibrated",
-       {"vibration.amplitude=" + std::to_string(VIBROCHUTE_LAMMPS_AMPLITUDE),
-        "vibration.frequency=" + std::to_string(VIBROCHUTE_LAMMPS_FREQUENCY)},
-       120.0},
-      {"strong",
-       {"vibration.amplitude=" + std::to_string(VIBROCHUTE_LAMMPS_STRONG_AMPLITUDE),
-        "vibration.frequency=" + std::to_string(VIBROCHUTE_LAMMPS_STRONG_FREQUENCY)},
-       60.0}};
+  const std::vector<Case> cases = {{"fixed", {}, 80.0},
+                                   {"vibrated",
+                                    {"vibration.amplitude=" + std::to_string(VIBROCHUTE_LAMMPS_AMPLITUDE),
+                                     "vibration.frequency=" + std::to_string(VIBROCHUTE_LAMMPS_FREQUENCY)},
+                                    120.0},
+                                   {"strong",
+                                    {"vibration.amplitude=" + std::to_string(VIBROCHUTE_LAMMPS_STRONG_AMPLITUDE),
+                                     "vibration.frequency=" + std::to_string(VIBROCHUTE_LAMMPS_STRONG_FREQUENCY)},
+                                    60.0}};
   std::vector<std::string> wanted(argv + 1, argv + argc);
   bool all_agree = true;
   try {
@@ -86,8 +85,10 @@ int main(int argc, char** argv) {
                     spec.skip + spec.window);
         std::fflush(stdout);
         const auto result = compare_flow_ensembles(lmp, state_from_run_file(scene, file), spec);
-        print_table("flow from the same state, strongly vibrated base (A = 0.3 d, f = 3 f_g), theta = 26 deg, "
-                    "dt = 5e-5 (the paper's)", spec, result);
+        print_table(
+            "flow from the same state, strongly vibrated base (A = 0.3 d, f = 3 f_g), theta = 26 deg, "
+            "dt = 5e-5 (the paper's)",
+            spec, result);
         for (const auto& r : result.rows) all_agree = all_agree && r.agrees;
         continue;
       }
@@ -97,7 +98,8 @@ int main(int argc, char** argv) {
       spec.window = 300;
       spec.sample_interval = 0.025;  // 500 steps; at f = 1 f_g also the paper's 40 snapshots per cycle
       spec.batches = 5;
-      std::printf("running %s: %g sqrt(d/g) at dt = 5e-5 in both engines ...\n", c.name.c_str(), spec.skip + spec.window);
+      std::printf("running %s: %g sqrt(d/g) at dt = 5e-5 in both engines ...\n", c.name.c_str(),
+                  spec.skip + spec.window);
       std::fflush(stdout);
       const auto result = compare_steady_flow(lmp, state_from_run_file(scene, file), spec);
       print_table("steady flow, " + c.name + " base, theta = 26 deg, dt = 5e-5 (the paper's)", spec, result);

@@ -28,8 +28,7 @@ TEST(Long, EnergyConservedOverAMillionSteps) {
   Simulation sim(make_initial_grains(s, paper_base(paper_scene())), physics);
   sim.setup();
   double potential0 = 0;
-  for (std::size_t k = 0; k < sim.grains().n_flowing; ++k)
-    potential0 += sim.grains().mass[k] * sim.grains().z[k];
+  for (std::size_t k = 0; k < sim.grains().n_flowing; ++k) potential0 += sim.grains().mass[k] * sim.grains().z[k];
   const double total0 = sim.mechanical_energy().total() + s.gravity.magnitude * potential0;
   const std::int64_t steps = 1000000, every = 2000;
   std::vector<double> error;  // (E_total(t) - E_total(0)) / E_total(0), every 2000 steps
@@ -46,8 +45,7 @@ TEST(Long, EnergyConservedOverAMillionSteps) {
   const std::size_t tenth = error.size() / 10;
   double early = 0, late = 0;
   for (std::size_t k = 0; k < tenth; ++k) early += error[tenth + k] / static_cast<double>(tenth);
-  for (std::size_t k = error.size() - tenth; k < error.size(); ++k)
-    late += error[k] / static_cast<double>(tenth);
+  for (std::size_t k = error.size() - tenth; k < error.size(); ++k) late += error[k] / static_cast<double>(tenth);
   std::printf(
       "1e6 steps, E_total = %.5g m_d g d: largest |relative energy error| %.3g, mean over the second tenth "
       "%.3g, over the last tenth %.3g, drift %.3g; %zu contacts seen\n",
@@ -75,8 +73,8 @@ void expect_stable_long(const std::vector<std::string>& sets, double duration) {
   const double bound = advise_time_step(s).ledger_bound;
   EXPECT_LT(r.worst_relative_residual, bound) << "at t = " << r.worst_time;
   EXPECT_LT(r.max_overlap, 0.07);  // d, as tests/physics/hard_cases_test.cpp
-  std::printf("%g time units: max overlap %.4f d, worst ledger residual %.3g (bound %.3g), at the end %.3g\n",
-              duration, r.max_overlap, r.worst_relative_residual, bound, r.balance.relative_residual());
+  std::printf("%g time units: max overlap %.4f d, worst ledger residual %.3g (bound %.3g), at the end %.3g\n", duration,
+              r.max_overlap, r.worst_relative_residual, bound, r.balance.relative_residual());
 }
 }  // namespace
 

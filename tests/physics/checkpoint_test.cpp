@@ -1,13 +1,14 @@
 // A run resumed from a checkpoint continues bit for bit as if it had never stopped.
+#include "io/checkpoint.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstring>
 #include <filesystem>
 
+#include "scene/scene.hpp"
 #include "setup/bumpy_base.hpp"
 #include "setup/initial_packing.hpp"
-#include "io/checkpoint.hpp"
-#include "scene/scene.hpp"
 
 using namespace vibrochute;
 
@@ -17,8 +18,9 @@ namespace {
 // A run checkpointed `after_build` steps after a neighbour rebuild and resumed in a fresh simulation
 // ends bit for bit where an uninterrupted run does.
 void expect_resume_identical(std::int64_t after_build) {
-  const Scene s = load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml",
-                             {"grains.count=300", "base.bed_count=250", "vibration.amplitude=0.1", "vibration.frequency=1"});
+  const Scene s =
+      load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml",
+                 {"grains.count=300", "base.bed_count=250", "vibration.amplitude=0.1", "vibration.frequency=1"});
   Physics physics = physics_from_scene(s);
   physics.ledger = true;
   const BumpyBase base = build_bumpy_base(s);

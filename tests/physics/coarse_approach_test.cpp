@@ -6,10 +6,10 @@
 #include <filesystem>
 
 #include "app/make_simulation.hpp"
-#include "setup/bumpy_base.hpp"
-#include "setup/initial_packing.hpp"
 #include "io/checkpoint.hpp"
 #include "scene/scene.hpp"
+#include "setup/bumpy_base.hpp"
+#include "setup/initial_packing.hpp"
 
 using namespace vibrochute;
 

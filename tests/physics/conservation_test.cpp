@@ -2,8 +2,8 @@
 // is conserved; linear momentum is conserved in a periodic box without gravity in any case.
 #include <gtest/gtest.h>
 
-#include "setup/random_packing.hpp"
 #include "core/rng.hpp"
+#include "setup/random_packing.hpp"
 #include "two_grain.hpp"
 
 using namespace vibrochute;

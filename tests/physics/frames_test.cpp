@@ -1,6 +1,8 @@
 // Frames (io/frames.hpp, issue 22): a run with frames follows the same trajectory bit for bit as one
 // without; the frames hold every grain at the scheduled steps; a recorder resumed from a checkpoint,
 // after segments were written past it, writes the same frames as one never interrupted.
+#include "io/frames.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -9,12 +11,11 @@
 
 #include "app/make_simulation.hpp"
 #include "app/run.hpp"
-#include "setup/initial_packing.hpp"
 #include "io/checkpoint.hpp"
-#include "io/frames.hpp"
 #include "io/hdf5_file.hpp"
 #include "paper_runs.hpp"
 #include "scene/scene.hpp"
+#include "setup/initial_packing.hpp"
 
 using namespace vibrochute;
 namespace fs = std::filesystem;
@@ -26,9 +27,17 @@ const std::string kTmp = (fs::temp_directory_path() / ("vibrochute_frames_" + st
 // A small vibrated flow (A = 0.3 d, f = 3 f_g: the base moves), one time unit, frames every 0.05.
 std::vector<std::string> small_flow(const std::string& frames_interval, const std::string& frames_start = "0",
                                     const std::string& duration = "1") {
-  return {"box.length=5", "box.width=5", "grains.count=250", "base.bed_count=150", "vibration.amplitude=0.3",
-          "vibration.frequency=3", "run.duration=" + duration, "steady.mode=off", "run.progress=off",
-          "frames.interval=" + frames_interval, "frames.start=" + frames_start};
+  return {"box.length=5",
+          "box.width=5",
+          "grains.count=250",
+          "base.bed_count=150",
+          "vibration.amplitude=0.3",
+          "vibration.frequency=3",
+          "run.duration=" + duration,
+          "steady.mode=off",
+          "run.progress=off",
+          "frames.interval=" + frames_interval,
+          "frames.start=" + frames_start};
 }
 
 std::string run_small(const std::string& name, const std::vector<std::string>& sets) {
@@ -36,7 +45,8 @@ std::string run_small(const std::string& name, const std::vector<std::string>& s
   std::vector<std::string> all = sets;
   const Scene base = load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml", sets);
   const std::string base_file = kTmp + "/base.h5";
-  if (!fs::exists(base_file)) write_base_file(base_file, vibrochute::testing::paper_base(base), base, Provenance{"test", "base"});
+  if (!fs::exists(base_file))
+    write_base_file(base_file, vibrochute::testing::paper_base(base), base, Provenance{"test", "base"});
   all.push_back("base.file=" + base_file);
   const std::string out = kTmp + "/" + name + ".h5";
   run_scene(load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml", all), RunOptions{out, "test"});

@@ -12,8 +12,8 @@ using namespace vibrochute::testing;
 namespace {
 
 struct Impact {
-  double max_ratio = 0;       // max |F_t| / |F_n| over the contact
-  double sliding_steps = 0;   // fraction of contact steps with |F_t| = mu |F_n|
+  double max_ratio = 0;      // max |F_t| / |F_n| over the contact
+  double sliding_steps = 0;  // fraction of contact steps with |F_t| = mu |F_n|
   double tangential_impulse = 0, normal_impulse = 0;
 };
 

@@ -1,7 +1,8 @@
 // Planted faults: each guard stops on the fault it exists for, naming what crossed what.
+#include "observe/guards.hpp"
+
 #include <gtest/gtest.h>
 
-#include "observe/guards.hpp"
 #include "paper_runs.hpp"
 #include "scene/time_step.hpp"
 #include "two_grain.hpp"
@@ -113,9 +114,10 @@ TEST(Guards, EnergyFromNowhereTripsTheEnergyGuard) {
   EXPECT_NEAR(b->grain_kinetic, 4.5, 1e-9);
   EXPECT_NEAR(b->books.residual, -6.5, 1e-9);
   const std::string m = b->message();
-  for (const char* w : {"guard 'energy' tripped at step 0 (t = 0)", "off by 1 of their scale > guard.max_energy_error = 0.1",
-                        "6.5 m_d g d appeared from nowhere", "W_gravity 0 + W_base 0 - D_normal 0 - D_friction 0 = 0",
-                        "changed by 6.5", "grain 10 has the most kinetic energy, 4.5 m_d g d at 3 sqrt(g d)"})
+  for (const char* w :
+       {"guard 'energy' tripped at step 0 (t = 0)", "off by 1 of their scale > guard.max_energy_error = 0.1",
+        "6.5 m_d g d appeared from nowhere", "W_gravity 0 + W_base 0 - D_normal 0 - D_friction 0 = 0", "changed by 6.5",
+        "grain 10 has the most kinetic energy, 4.5 m_d g d at 3 sqrt(g d)"})
     EXPECT_NE(m.find(w), std::string::npos) << "missing '" << w << "' in: " << m;
   // The bound is the scene's: at 1.5 the same books pass.
   GuardLimits loose;
@@ -165,9 +167,10 @@ TEST(Guards, KineticEnergyJumpTripsTheKineticGuard) {
   EXPECT_NEAR(b->kinetic_before, 6.5, 1e-9);
   EXPECT_EQ(b->grain, 10);
   const std::string m = b->message();
-  for (const char* w : {"guard 'kinetic' tripped at step 300", "rose by 78 m_d g d per flowing grain since the check at step 200",
-                        "from 6.5 to 162.5 m_d g d over 2 grains", "> guard.max_energy_jump = 20",
-                        "grain 10 has the most, 112.5 m_d g d at 15 sqrt(g d)"})
+  for (const char* w :
+       {"guard 'kinetic' tripped at step 300", "rose by 78 m_d g d per flowing grain since the check at step 200",
+        "from 6.5 to 162.5 m_d g d over 2 grains", "> guard.max_energy_jump = 20",
+        "grain 10 has the most, 112.5 m_d g d at 15 sqrt(g d)"})
     EXPECT_NE(m.find(w), std::string::npos) << "missing '" << w << "' in: " << m;
   // The threshold is the scene's.
   GuardLimits loose;

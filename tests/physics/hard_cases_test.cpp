@@ -37,9 +37,8 @@ struct Case {
 
 const Case kHardest{
     "hardest paper case", {"gravity.angle=23", "vibration.amplitude=0.5", "vibration.frequency=5"}, 10.0};
-const Case kExtreme{"most extreme extra case",
-                    {"gravity.angle=23", "vibration.amplitude=0.9", "vibration.frequency=2.5"},
-                    10.0};
+const Case kExtreme{
+    "most extreme extra case", {"gravity.angle=23", "vibration.amplitude=0.9", "vibration.frequency=2.5"}, 10.0};
 const Case kDense{"fixed base", {"gravity.angle=23"}, 10.0};
 constexpr double kMaxOverlap = 0.07;  // d
 
@@ -61,8 +60,7 @@ void expect_stable_at_paper_dt(const Case& c) {
   std::printf(
       "%s at dt = %g for %g time units: max overlap %.4f d (estimate %.4f), worst ledger residual %.3g "
       "(bound %.3g)\n",
-      c.name, s.run.dt, c.cycles_duration, r.max_overlap, expected_overlap(s), r.worst_relative_residual,
-      bound);
+      c.name, s.run.dt, c.cycles_duration, r.max_overlap, expected_overlap(s), r.worst_relative_residual, bound);
 }
 
 // Runs a case at dt = factor x the stability bound; the ledger's bound is scaled to that dt.
@@ -73,8 +71,8 @@ PaperRun at_bound_factor(const Case& c, double factor, double duration, double* 
   s.run.dt = factor * a.stability_limit;  // past the scene's refusal: built here, not through validate()
   if (ledger_bound) *ledger_bound = advise_time_step(s).ledger_bound;
   PaperRun r = run_paper_scene(s, s.run.dt, duration, options);
-  std::printf("%s at %.2f x the bound (dt = %.4g): %s, max overlap %.4f d, ledger residual %.3g\n", c.name,
-              factor, s.run.dt, r.breach ? r.breach->message().c_str() : "no guard tripped", r.max_overlap,
+  std::printf("%s at %.2f x the bound (dt = %.4g): %s, max overlap %.4f d, ledger residual %.3g\n", c.name, factor,
+              s.run.dt, r.breach ? r.breach->message().c_str() : "no guard tripped", r.max_overlap,
               r.worst_relative_residual);
   return r;
 }
@@ -158,9 +156,7 @@ TEST(HardCases, AnUnbookedDragBreaksTheDtSquaredLaw) {
 }
 
 TEST(HardCases, HardestPaperCaseTripsAboveTheInstabilityLimit) { expect_trip_above_instability(kHardest); }
-TEST(HardCases, MostExtremeExtraCaseTripsAboveTheInstabilityLimit) {
-  expect_trip_above_instability(kExtreme);
-}
+TEST(HardCases, MostExtremeExtraCaseTripsAboveTheInstabilityLimit) { expect_trip_above_instability(kExtreme); }
 TEST(HardCases, FixedBaseTripsAboveTheInstabilityLimit) { expect_trip_above_instability(kDense); }
 
 // The advisor's numbers for the paper scene, computed by hand: m_eff of two 0.9 d grains 0.3645 m_d.
@@ -225,8 +221,10 @@ TEST(HardCases, InstabilityLimitMeasuredOnAChainOfTheSmallestGrains) {
   const Scene s = paper_scene();
   const double edge = advise_time_step(s).instability_limit / std::sqrt(2.0);
   const double below = chain_speed_growth(s, 0.97 * edge, 4000), above = chain_speed_growth(s, 1.03 * edge, 4000);
-  std::printf("chain of 0.9 d grains, top mode: largest speed / starting speed %.3g at 0.97 x and %.3g at 1.03 x "
-              "the predicted edge dt = %.6g\n", below, above, edge);
+  std::printf(
+      "chain of 0.9 d grains, top mode: largest speed / starting speed %.3g at 0.97 x and %.3g at 1.03 x "
+      "the predicted edge dt = %.6g\n",
+      below, above, edge);
   EXPECT_LT(below, 10.0) << "unstable below the advisor's limit";
   EXPECT_GT(above, 1e6) << "stable above the advisor's limit";
 }

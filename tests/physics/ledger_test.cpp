@@ -128,11 +128,9 @@ void expect_closes(const Closure& c, const std::string& what) {
   EXPECT_GT(b.dissipated_normal, 0.0);
   EXPECT_GT(b.dissipated_friction, 0.0);
   EXPECT_LT(c.run.worst_relative_residual, c.bound)
-      << what << ": worst |residual| / scale " << c.run.worst_relative_residual
-      << " at t = " << c.run.worst_time;
-  std::printf("%s: residual %.3g of %.4g m_d g d (relative %.3g, worst %.3g at t = %.2f; bound %.3g)\n",
-              what.c_str(), b.residual, b.scale, b.relative_residual(), c.run.worst_relative_residual,
-              c.run.worst_time, c.bound);
+      << what << ": worst |residual| / scale " << c.run.worst_relative_residual << " at t = " << c.run.worst_time;
+  std::printf("%s: residual %.3g of %.4g m_d g d (relative %.3g, worst %.3g at t = %.2f; bound %.3g)\n", what.c_str(),
+              b.residual, b.scale, b.relative_residual(), c.run.worst_relative_residual, c.run.worst_time, c.bound);
 }
 
 }  // namespace
@@ -145,8 +143,7 @@ TEST(Ledger, ClosesOnThePaperSceneWithAFixedBase) {
 }
 
 TEST(Ledger, ClosesOnThePaperSceneWithAVibratedBase) {
-  const Closure c =
-      paper_closure({"gravity.angle=23", "vibration.amplitude=0.5", "vibration.frequency=5"}, 5.0);
+  const Closure c = paper_closure({"gravity.angle=23", "vibration.amplitude=0.5", "vibration.frequency=5"}, 5.0);
   expect_closes(c, "vibrated base, A = 0.5 d, f = 5 f_g");
   EXPECT_GT(c.run.balance.work_base, 2 * c.run.balance.work_gravity) << "the base drives this flow";
   RecordProperty("relative_residual", std::to_string(c.run.balance.relative_residual()));
@@ -169,8 +166,7 @@ TEST(Ledger, ResidualShrinksAsDtSquared) {
 TEST(Ledger, UnbookedEnergyShowsAsAResidual) {
   const Closure c = paper_closure({"gravity.angle=26"}, 5.0);
   const LedgerBalance& b = c.run.balance;
-  EXPECT_GT((b.residual + b.dissipated_friction) / b.scale, 100 * c.bound)
-      << "friction dropped from the books";
+  EXPECT_GT((b.residual + b.dissipated_friction) / b.scale, 100 * c.bound) << "friction dropped from the books";
 
   Scene s = paper_scene({"gravity.angle=26"});
   Simulation sim = make_simulation(s, paper_base(s), {.ledger = true});
@@ -178,11 +174,9 @@ TEST(Ledger, UnbookedEnergyShowsAsAResidual) {
   for (int k = 0; k < 100000; ++k) {
     sim.step();
     Grains& g = sim.grains();
-    for (std::size_t i = 0; i < g.n_flowing; ++i)
-      g.vx[i] *= 1 - 1e-7, g.vy[i] *= 1 - 1e-7, g.vz[i] *= 1 - 1e-7;
+    for (std::size_t i = 0; i < g.n_flowing; ++i) g.vx[i] *= 1 - 1e-7, g.vy[i] *= 1 - 1e-7, g.vz[i] *= 1 - 1e-7;
   }
   const LedgerBalance leak = sim.ledger_balance();
-  std::printf("with the planted drag: relative residual %.3g (bound %.3g)\n", leak.relative_residual(),
-              c.bound);
+  std::printf("with the planted drag: relative residual %.3g (bound %.3g)\n", leak.relative_residual(), c.bound);
   EXPECT_GT(leak.relative_residual(), 5 * c.bound);
 }

@@ -8,9 +8,9 @@
 #include <new>
 
 #include "app/make_simulation.hpp"
+#include "scene/scene.hpp"
 #include "setup/bumpy_base.hpp"
 #include "setup/initial_packing.hpp"
-#include "scene/scene.hpp"
 #include "sim/simulation.hpp"
 
 namespace {

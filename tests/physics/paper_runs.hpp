@@ -13,12 +13,12 @@
 #include <vector>
 
 #include "app/make_simulation.hpp"
-#include "setup/bumpy_base.hpp"
-#include "setup/initial_packing.hpp"
 #include "campaign/plan.hpp"
 #include "io/base_file.hpp"
 #include "observe/guards.hpp"
 #include "scene/scene.hpp"
+#include "setup/bumpy_base.hpp"
+#include "setup/initial_packing.hpp"
 #include "sim/simulation.hpp"
 
 namespace vibrochute::testing {
@@ -51,8 +51,8 @@ struct PaperRun {
 };
 
 struct PaperRunOptions {
-  bool ledger = true;                          // `vibrochute run --no-ledger`: false
-  std::optional<GuardLimits> limits;           // the scene's when empty
+  bool ledger = true;                           // `vibrochute run --no-ledger`: false
+  std::optional<GuardLimits> limits;            // the scene's when empty
   std::function<void(Simulation&)> after_step;  // a planted fault, called after every step
 };
 

@@ -27,9 +27,9 @@ std::string temp(const std::string& name) {
 
 // A short, small run sampled from a fixed time (not yet steady: this tests the bookkeeping).
 std::string small_run(const std::string& name, const std::vector<std::string>& extra) {
-  std::vector<std::string> sets{"box.length=5", "box.width=5", "grains.count=250", "base.bed_count=150",
-                                "run.dt=8e-5", "run.duration=40", "steady.mode=fixed", "steady.start_time=6",
-                                "run.progress=off"};
+  std::vector<std::string> sets{"box.length=5",       "box.width=5",         "grains.count=250",
+                                "base.bed_count=150", "run.dt=8e-5",         "run.duration=40",
+                                "steady.mode=fixed",  "steady.start_time=6", "run.progress=off"};
   sets.insert(sets.end(), extra.begin(), extra.end());
   const std::string out = temp(name + ".h5");
   run_scene(load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml", sets), RunOptions{out, "test"});
@@ -108,8 +108,8 @@ TEST(ReduceRun, FixedBaseSnapshotsProfilesAndTables) {
 
 TEST(ReduceRun, VibratedSnapshotsSitAtEqualPhasesAndPairWithTheFixedBase) {
   const double A = 0.1, freq = 3.0;
-  const std::string vib = small_run("vibrated", {"vibration.amplitude=0.1", "vibration.frequency=3",
-                                                 "sampling.snapshots=400", "sampling.phases=40"});
+  const std::string vib = small_run(
+      "vibrated", {"vibration.amplitude=0.1", "vibration.frequency=3", "sampling.snapshots=400", "sampling.phases=40"});
   const std::string fixed = small_run("partner", {"sampling.snapshots=200", "sampling.interval_steps=250"});
   {
     auto f = H5File::open(vib);

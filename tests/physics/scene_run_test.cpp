@@ -6,11 +6,11 @@
 
 #include "app/make_simulation.hpp"
 #include "app/run.hpp"
-#include "setup/bumpy_base.hpp"
-#include "setup/initial_packing.hpp"
 #include "io/base_file.hpp"
 #include "io/hdf5_file.hpp"
 #include "scene/scene.hpp"
+#include "setup/bumpy_base.hpp"
+#include "setup/initial_packing.hpp"
 #include "sim/simulation.hpp"
 
 using namespace vibrochute;
@@ -128,9 +128,12 @@ TEST(FlowOnBase, LowestFlowingGrainsSitInTheBinCentredAt1p75) {
     for (std::size_t k = 0; k < g.n_flowing; ++k) {
       const double z = g.z[k];
       lowest = std::min(lowest, z);
-      if (z < 1.0) below += 1;
-      else if (z < 1.5) pocket += 1;
-      else if (z < 2.0) first += 1;
+      if (z < 1.0)
+        below += 1;
+      else if (z < 1.5)
+        pocket += 1;
+      else if (z < 2.0)
+        first += 1;
     }
   }
   below /= snapshots, pocket /= snapshots, first /= snapshots;
@@ -146,9 +149,8 @@ TEST(FlowOnBase, LowestFlowingGrainsSitInTheBinCentredAt1p75) {
 TEST(Determinism, SameSceneAndSeedBitForBitOtherSeedDiffers) {
   auto run = [](const std::string& name, const std::string& seed) {
     const std::string out = temp_path(name);
-    const Scene s = paper({"base.file=" + paper_base_file(), "grains.count=300", "run.duration=1.0",
-                           "run.progress=off", "seed=" + seed, "vibration.amplitude=0.2",
-                           "vibration.frequency=2"});
+    const Scene s = paper({"base.file=" + paper_base_file(), "grains.count=300", "run.duration=1.0", "run.progress=off",
+                           "seed=" + seed, "vibration.amplitude=0.2", "vibration.frequency=2"});
     run_scene(s, RunOptions{out, "test"});
     auto f = H5File::open(out);
     auto v = f.read_doubles("/final/position");

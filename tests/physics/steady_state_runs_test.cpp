@@ -30,10 +30,18 @@ Outcome run_at(double theta, const std::string& on_unsteady = "stop", double dur
                const std::vector<std::string>& extra = {}) {
   const std::string out =
       (std::filesystem::temp_directory_path() / ("vibrochute_steady_" + std::to_string(int(theta)) + ".h5")).string();
-  std::vector<std::string> sets{"box.length=5", "box.width=5", "grains.count=250", "base.bed_count=150", "run.dt=8e-5",
-                                "run.duration=" + std::to_string(duration), "sampling.snapshots=100",
-                                "sampling.interval_steps=100", "steady.on_unsteady=" + on_unsteady, "run.progress=off",
-                                "steady.drift_tolerance=0.05", "gravity.angle=" + std::to_string(theta)};
+  std::vector<std::string> sets{"box.length=5",
+                                "box.width=5",
+                                "grains.count=250",
+                                "base.bed_count=150",
+                                "run.dt=8e-5",
+                                "run.duration=" + std::to_string(duration),
+                                "sampling.snapshots=100",
+                                "sampling.interval_steps=100",
+                                "steady.on_unsteady=" + on_unsteady,
+                                "run.progress=off",
+                                "steady.drift_tolerance=0.05",
+                                "gravity.angle=" + std::to_string(theta)};
   sets.insert(sets.end(), extra.begin(), extra.end());
   const Scene s = load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml", sets);
   const RunSummary sum = run_scene(s, RunOptions{out, "test"});
@@ -117,10 +125,10 @@ TEST(SteadyStateRuns, BoundIsReportedAndTheSnapshotsStillFit) {
   // run.duration = 3 leaves no time to reach steady state: sampling starts at the bound, t = 3 minus
   // the sampling time (40 x 50 steps x 8e-5 = 0.16), flagged "bound", and all snapshots fit.
   const std::string out = (std::filesystem::temp_directory_path() / "vibrochute_steady_bound.h5").string();
-  const Scene s = load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml",
-                             {"box.length=5", "box.width=5", "grains.count=250", "base.bed_count=150", "run.dt=8e-5",
-                              "run.duration=3", "sampling.snapshots=40", "sampling.interval_steps=50",
-                              "run.progress=off"});
+  const Scene s =
+      load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml",
+                 {"box.length=5", "box.width=5", "grains.count=250", "base.bed_count=150", "run.dt=8e-5",
+                  "run.duration=3", "sampling.snapshots=40", "sampling.interval_steps=50", "run.progress=off"});
   const RunSummary sum = run_scene(s, RunOptions{out, "test"});
   EXPECT_EQ(sum.steady, "bound");
   EXPECT_EQ(sum.snapshots, 40u);

@@ -8,9 +8,9 @@
 #include <optional>
 
 #include "app/make_simulation.hpp"
+#include "scene/scene.hpp"
 #include "setup/bumpy_base.hpp"
 #include "setup/initial_packing.hpp"
-#include "scene/scene.hpp"
 #include "sim/simulation.hpp"
 
 using namespace vibrochute;
@@ -81,7 +81,8 @@ TEST(Threads, VibratedBaseIsBitIdenticalOnTwoAndThreeThreads) {
 }
 
 TEST(Threads, ACopyRunsOnAsManyThreads) {
-  const Scene s = load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml", {"grains.count=50", "base.bed_count=250"});
+  const Scene s =
+      load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml", {"grains.count=50", "base.bed_count=250"});
   const BumpyBase base = build_bumpy_base(s);
   Simulation a = make_simulation(s, base);
   a.set_threads(2);

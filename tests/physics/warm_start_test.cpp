@@ -2,6 +2,8 @@
 // base a run of T followed by a warm start of T ends bit for bit where one run of 2T ends, because
 // the springs, forces and neighbour list go over with the grains; from a vibrated predecessor the
 // grains start as they ended (shifted onto the base at rest), springs included.
+#include "io/warm_start.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -9,7 +11,6 @@
 
 #include "app/run.hpp"
 #include "io/hdf5_file.hpp"
-#include "io/warm_start.hpp"
 
 using namespace vibrochute;
 namespace fs = std::filesystem;
@@ -19,8 +20,8 @@ namespace {
 const std::string kDir = (fs::temp_directory_path() / ("vibrochute_warm_" + std::to_string(getpid()))).string();
 
 Scene scene(std::vector<std::string> sets) {
-  sets.insert(sets.begin(), {"grains.count=300", "base.file=" + kDir + "/base.h5", "steady.mode=off",
-                             "run.progress=off"});
+  sets.insert(sets.begin(),
+              {"grains.count=300", "base.file=" + kDir + "/base.h5", "steady.mode=off", "run.progress=off"});
   return load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml", sets);
 }
 
@@ -39,9 +40,9 @@ class WarmStartRun : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     fs::create_directories(kDir);
-    build_base_file(load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml", {"base.bed_count=250",
-                                                                                      "run.progress=off"}),
-                    kDir + "/base.h5", "test");
+    build_base_file(
+        load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml", {"base.bed_count=250", "run.progress=off"}),
+        kDir + "/base.h5", "test");
   }
   static void TearDownTestSuite() { fs::remove_all(kDir); }
 };
@@ -153,12 +154,13 @@ TEST_F(WarmStartRun, FromAVibratedRunTheGrainsStartAsTheyEnded) {
     f.remove("/final/contacts/spring");
     f.write("/final/contacts/spring", s, dims);
   }
-  const double u_without =
-      H5File::open(run("warm_no_springs", {"run.duration=0.5", "run.from=" + copy})).read_doubles("/timeseries/elastic_energy").front();
+  const double u_without = H5File::open(run("warm_no_springs", {"run.duration=0.5", "run.from=" + copy}))
+                               .read_doubles("/timeseries/elastic_energy")
+                               .front();
   EXPECT_LT(u_without, u_before - 1e-6 * u_before);
   // The vibrated successor of a vibrated run starts its own motion at phase 0.
   const auto next = H5File::open(run("warm_vibrated", {"run.duration=0.5", "vibration.amplitude=0.3",
-                                                      "vibration.frequency=2", "run.from=" + vibrated}));
+                                                       "vibration.frequency=2", "run.from=" + vibrated}));
   EXPECT_EQ(next.read_doubles("/timeseries/base_offset").front(), 0.0);
   EXPECT_EQ(next.read_doubles("/timeseries/mean_vx").front(), v.read_doubles("/timeseries/mean_vx").back());
 }

@@ -1,10 +1,11 @@
 // The Bagnold fits recover known parameters from synthetic profiles.
+#include "observe/bagnold_fit.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "core/rng.hpp"
-#include "observe/bagnold_fit.hpp"
 
 using namespace vibrochute;
 

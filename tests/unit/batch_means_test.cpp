@@ -1,13 +1,14 @@
 // Batch means and the integrated autocorrelation time on synthetic AR(1) series, whose answers are
 // known: x_t = a x_{t-1} + s e_t has var x = s^2 / (1 - a^2), rho(t) = a^t, tau_int = (1 + a)/(1 - a),
 // and var(mean) -> var(x) tau_int / n.
+#include "observe/batch_means.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
 #include "core/rng.hpp"
-#include "observe/batch_means.hpp"
 
 using namespace vibrochute;
 

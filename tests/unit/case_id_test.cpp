@@ -16,9 +16,9 @@ Scene paper(const std::vector<std::string>& sets = {}) {
 
 TEST(CaseId, GuardKeysAndProgressAreNotPartOfIt) {
   const std::string id = case_id(paper());
-  for (const char* set : {"guard.max_overlap=0.3", "guard.max_speed=50", "guard.max_height=100", "guard.min_height=-1",
-                          "guard.max_energy_error=0.5", "guard.max_energy_jump=100", "guard.check_interval=7",
-                          "run.progress=off"})
+  for (const char* set :
+       {"guard.max_overlap=0.3", "guard.max_speed=50", "guard.max_height=100", "guard.min_height=-1",
+        "guard.max_energy_error=0.5", "guard.max_energy_jump=100", "guard.check_interval=7", "run.progress=off"})
     EXPECT_EQ(case_id(paper({set})), id) << set;
   EXPECT_EQ(case_id(paper({"guard.max_energy_error=1e-3", "guard.max_energy_jump=1", "guard.check_interval=1000"})),
             id);

@@ -167,9 +167,10 @@ TEST(ChainPlan, ChainedIdsDoNotDependOnTheRoot) {
 }
 
 TEST(ChainPlan, TheManifestAndTheTierChooseAndTheCommandLineOverrides) {
-  const std::string m = manifest("fig-chain-opt.toml",
-                                 "chain = { start = \"fixed\", split = 3 }\n[[series]]\nname = \"f\"\nset = { "
-                                 "\"vibration.amplitude\" = 0.1 }\ngrid = { \"vibration.frequency\" = [1.0, 2.0, 3.0, 4.0] }\n");
+  const std::string m =
+      manifest("fig-chain-opt.toml",
+               "chain = { start = \"fixed\", split = 3 }\n[[series]]\nname = \"f\"\nset = { "
+               "\"vibration.amplitude\" = 0.1 }\ngrid = { \"vibration.frequency\" = [1.0, 2.0, 3.0, 4.0] }\n");
   const Plan p = make_plan(m, kTiers, "smoke");
   EXPECT_EQ(p.chain.start, "fixed");
   EXPECT_EQ(p.chain.split, 3);
@@ -181,8 +182,9 @@ TEST(ChainPlan, TheManifestAndTheTierChooseAndTheCommandLineOverrides) {
   EXPECT_EQ(one.chains.size(), 1u);
   for (const char* bad : {"chain = { start = \"warm\" }\n", "chain = { split = 0 }\n", "chain = { lanes = 2 }\n",
                           "chain = \"fixed\"\n"}) {
-    const std::string path = manifest("fig-chain-bad.toml", std::string(bad) + "[[series]]\nname = \"f\"\nset = { "
-                                                                              "\"vibration.amplitude\" = 0.1 }\n");
+    const std::string path = manifest("fig-chain-bad.toml", std::string(bad) +
+                                                                "[[series]]\nname = \"f\"\nset = { "
+                                                                "\"vibration.amplitude\" = 0.1 }\n");
     try {
       make_plan(path, kTiers, "smoke");
       ADD_FAILURE() << "accepted " << bad;

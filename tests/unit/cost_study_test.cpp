@@ -1,6 +1,8 @@
 // The accuracy-cost study (campaign/cost_study.hpp): the shipped manifest plans at every tier, its
 // knobs change exactly one setting of the reference (a dt case keeps the time between snapshots),
 // bad studies are refused naming the key, and the comparison's numbers on hand-made profiles.
+#include "campaign/cost_study.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +11,6 @@
 #include <functional>
 #include <map>
 
-#include "campaign/cost_study.hpp"
 #include "campaign/plan.hpp"
 
 using namespace vibrochute;
@@ -110,9 +111,10 @@ TEST(CostStudy, RefusesBadStudies) {
             std::string::npos);  // 500 x 5e-5 / 3e-4 is not whole
   EXPECT_NE(plan(std::string(kScenes) + "[study.full]\nfidelities = [\"paper\"]\n").find("exactly one of"),
             std::string::npos);
-  EXPECT_NE(plan(std::string(kScenes) + "[study.full]\nfidelities = [\"paper\"]\nreference_tier = \"paper\"\nwhat = 1\n")
-                .find("study.full.what"),
-            std::string::npos);
+  EXPECT_NE(
+      plan(std::string(kScenes) + "[study.full]\nfidelities = [\"paper\"]\nreference_tier = \"paper\"\nwhat = 1\n")
+          .find("study.full.what"),
+      std::string::npos);
   EXPECT_NE(plan(std::string(kScenes) + "[study.full]\nfidelities = [\"paper\"]\nreference_tier = \"paper\"\n", "smoke")
                 .find("no scale serves fidelity 'smoke'"),
             std::string::npos);
@@ -120,9 +122,11 @@ TEST(CostStudy, RefusesBadStudies) {
                                         "[study.b]\nfidelities = [\"paper\"]\nreference_tier = \"quick\"\n")
                 .find("also served"),
             std::string::npos);
-  EXPECT_NE(plan("[study]\nscenes = [ { name = \"a-b\" } ]\n[study.s]\nfidelities = [\"paper\"]\nreference_tier = \"paper\"\n")
-                .find("study.scenes[0].name"),
-            std::string::npos);
+  EXPECT_NE(
+      plan(
+          "[study]\nscenes = [ { name = \"a-b\" } ]\n[study.s]\nfidelities = [\"paper\"]\nreference_tier = \"paper\"\n")
+          .find("study.scenes[0].name"),
+      std::string::npos);
   // A knob value the scene refuses names the case and the key.
   EXPECT_NE(plan(std::string(kScenes) + "[study.full]\nfidelities = [\"paper\"]\nreference_tier = \"paper\"\n"
                                         "skin = [-1.0]\n")
@@ -151,8 +155,8 @@ TEST(CostStudy, ComparisonNumbers) {
   EXPECT_DOUBLE_EQ(r.Q.noise, 0.05);
   EXPECT_DOUBLE_EQ(r.Q.floor, 0.03);
   EXPECT_NEAR(r.v_s.err, 0.1, 1e-12);
-  EXPECT_NEAR(r.vx.err, 2.0 / 3.0, 1e-12);                        // |(0, 0, 2)| / |(1, 2, 2)|
-  EXPECT_NEAR(r.vx.noise, std::sqrt(3 * 0.05) / 3.0, 1e-12);      // sqrt(3 (0.2^2 + 0.1^2)) / 3
+  EXPECT_NEAR(r.vx.err, 2.0 / 3.0, 1e-12);                    // |(0, 0, 2)| / |(1, 2, 2)|
+  EXPECT_NEAR(r.vx.noise, std::sqrt(3 * 0.05) / 3.0, 1e-12);  // sqrt(3 (0.2^2 + 0.1^2)) / 3
   EXPECT_NEAR(r.vx.floor, std::sqrt(3 * 0.01) / 3.0, 1e-12);
   EXPECT_DOUBLE_EQ(r.phi.err, 0.0);
   // A case that lost a bin the reference has is not comparable: NaN, not a small error.

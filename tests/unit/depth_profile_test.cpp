@@ -1,11 +1,12 @@
 // Depth binning, volume fraction and the flow rate on hand-built configurations with known answers.
+#include "observe/depth_profile.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
 #include "core/rng.hpp"
-#include "observe/depth_profile.hpp"
 #include "observe/flow_rate.hpp"
 
 using namespace vibrochute;
@@ -138,7 +139,8 @@ TEST(DepthProfileFlowRate, QFromProfilesEqualsQFromGrainVelocities) {
   }
   const DepthProfile p = average_depth_profile(s, all_snapshots(s), 1, false);
   double q = 0, q_split = 0;
-  for (std::size_t b = 0; b < p.z.size(); ++b) q += p.Qx.value[b] * s.bins.width, q_split += p.Qx_split.value[b] * s.bins.width;
+  for (std::size_t b = 0; b < p.z.size(); ++b)
+    q += p.Qx.value[b] * s.bins.width, q_split += p.Qx_split.value[b] * s.bins.width;
   double mean_direct = 0;
   for (double d : direct) mean_direct += d / direct.size();
   EXPECT_NEAR(q, mean_direct, 1e-12 * std::abs(mean_direct));

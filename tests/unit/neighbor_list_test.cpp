@@ -1,5 +1,7 @@
 // The cell-column Verlet list equals the N^2 oracle (CabanaMD's tstNeighbor idea), across periodic
 // edges and at any height; contact history survives rebuilds.
+#include "neighbor/neighbor_list.hpp"
+
 #include <gtest/gtest.h>
 
 #include <map>
@@ -7,7 +9,6 @@
 #include <tuple>
 
 #include "core/rng.hpp"
-#include "neighbor/neighbor_list.hpp"
 
 using namespace vibrochute;
 
@@ -17,8 +18,8 @@ Grains random_grains(std::size_t n, std::size_t n_base, const Box& box, double h
   Rng rng(seed);
   Grains g;
   for (std::size_t k = 0; k < n + n_base; ++k)
-    g.add(rng.uniform(0, box.length), rng.uniform(0, box.width), rng.uniform(0, height), rng.uniform(0.45, 0.55),
-          1.0, static_cast<std::int64_t>(k));
+    g.add(rng.uniform(0, box.length), rng.uniform(0, box.width), rng.uniform(0, height), rng.uniform(0.45, 0.55), 1.0,
+          static_cast<std::int64_t>(k));
   g.n_flowing = n;
   return g;
 }
@@ -46,11 +47,11 @@ TEST(NeighborList, EqualsBruteForceOnRandomConfigurations) {
 TEST(NeighborList, FindsPairsAcrossPeriodicEdgesAndFarAboveTheBed) {
   const Box box{10, 10};
   Grains g;
-  g.add(0.1, 5.0, 100.0, 0.5, 1, 0);   // thrown 100 d high, next to the x edge
-  g.add(9.8, 5.0, 100.2, 0.5, 1, 1);   // its periodic neighbour
-  g.add(5.0, 0.05, 1e4, 0.5, 1, 2);    // far above everything, at the y edge
+  g.add(0.1, 5.0, 100.0, 0.5, 1, 0);  // thrown 100 d high, next to the x edge
+  g.add(9.8, 5.0, 100.2, 0.5, 1, 1);  // its periodic neighbour
+  g.add(5.0, 0.05, 1e4, 0.5, 1, 2);   // far above everything, at the y edge
   g.add(5.0, 9.9, 1e4 + 0.5, 0.5, 1, 3);
-  g.add(5.0, 5.0, -3.0, 0.5, 1, 4);    // below the base
+  g.add(5.0, 5.0, -3.0, 0.5, 1, 4);  // below the base
   g.n_flowing = 5;
   NeighborList nl(box, 1.0, 0.3);
   nl.build(g);

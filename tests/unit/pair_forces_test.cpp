@@ -2,12 +2,13 @@
 // reset) equals the one-pass reference loop bit for bit, over many calls in which contacts open,
 // close and the list is rebuilt, with the energy ledger's parts kept or not (they change no bit of a
 // force, and both loops hand the ledger the same powers); and it sees a planted change of the law.
+#include "contact/pair_forces.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstring>
 
 #include "contact/contact_power.hpp"
-#include "contact/pair_forces.hpp"
 #include "core/rng.hpp"
 #include "core/team.hpp"
 #include "neighbor/neighbor_list.hpp"
@@ -24,8 +25,8 @@ Grains dense_grains(std::uint64_t seed) {
   const std::size_t n = 260, n_base = 40;
   for (std::size_t k = 0; k < n + n_base; ++k) {
     const double z = k < n ? rng.uniform(0.5, 6.0) : rng.uniform(-0.5, 0.5);
-    const std::size_t s = g.add(rng.uniform(0, box.length), rng.uniform(0, box.width), z, rng.uniform(0.45, 0.55),
-                                1.0, static_cast<std::int64_t>(k));
+    const std::size_t s = g.add(rng.uniform(0, box.length), rng.uniform(0, box.width), z, rng.uniform(0.45, 0.55), 1.0,
+                                static_cast<std::int64_t>(k));
     g.vx[s] = rng.uniform(-1, 1), g.vy[s] = rng.uniform(-1, 1), g.vz[s] = rng.uniform(-1, 1);
     g.wx[s] = rng.uniform(-3, 3), g.wy[s] = rng.uniform(-3, 3), g.wz[s] = rng.uniform(-3, 3);
   }
@@ -58,7 +59,8 @@ void expect_identical_over_steps(std::uint64_t seed, const ContactParams& c, std
     const ContactStats sr = add_pair_forces_reference<Normal, Tangential>(a, ref, c, 5e-5, update);
     const ContactStats sp = add_pair_forces<Normal, Tangential>(b, nl.pairs(), c, 5e-5, update, ws);
     // The same two loops keeping the energy ledger's parts of the forces.
-    const ContactStats srl = add_pair_forces_reference<Normal, Tangential, true>(al, ref_ledger, c, 5e-5, update, &record);
+    const ContactStats srl =
+        add_pair_forces_reference<Normal, Tangential, true>(al, ref_ledger, c, 5e-5, update, &record);
     const ContactStats spl = add_pair_forces<Normal, Tangential, true>(bl, prod_ledger, c, 5e-5, update, ws_ledger);
     ASSERT_EQ(sr.contacts, sp.contacts) << "step " << step;
     ASSERT_EQ(sr.max_overlap, sp.max_overlap) << "step " << step;

@@ -1,6 +1,7 @@
+#include "scene/scene.hpp"
+
 #include <gtest/gtest.h>
 
-#include "scene/scene.hpp"
 #include "scene/time_step.hpp"
 
 using namespace vibrochute;
@@ -15,8 +16,9 @@ TEST(Scene, PaperSceneLoadsWithPaperValues) {
 }
 
 TEST(Scene, OverridesApplyInOrderAndRoundTrip) {
-  const Scene s = parse_scene("", "t.toml", {"gravity.angle=23", "vibration.amplitude=0.3", "vibration.frequency=3",
-                                              "run.duration=5", "grains.initial_packing=dense", "seed=7"});
+  const Scene s = parse_scene("", "t.toml",
+                              {"gravity.angle=23", "vibration.amplitude=0.3", "vibration.frequency=3", "run.duration=5",
+                               "grains.initial_packing=dense", "seed=7"});
   EXPECT_DOUBLE_EQ(s.gravity.angle, 23.0);
   EXPECT_DOUBLE_EQ(s.vibration.amplitude, 0.3);
   EXPECT_EQ(s.grains.initial_packing, "dense");

@@ -28,8 +28,8 @@ std::string refusal(const std::function<void()>& f) {
 // The Slurm test's three-case manifest at the smoke tier, under a fresh root.
 Plan test_plan(const std::string& root) {
   fs::remove_all(root);
-  return make_plan(VIBROCHUTE_SOURCE_DIR "/tests/slurm/campaign.toml",
-                   VIBROCHUTE_SOURCE_DIR "/campaigns/tiers.toml", "smoke", root);
+  return make_plan(VIBROCHUTE_SOURCE_DIR "/tests/slurm/campaign.toml", VIBROCHUTE_SOURCE_DIR "/campaigns/tiers.toml",
+                   "smoke", root);
 }
 
 SlurmOptions options() {
@@ -59,8 +59,8 @@ TEST(SlurmTime, ReadsEverySbatchForm) {
 }
 
 TEST(SlurmTime, RefusesWhatSbatchWouldNot) {
-  for (const char* bad : {"", "abc", "1:2:3:4", "-5", "1:", ":30", "1-", "0", "00:00:00", "1h", "2-1:2:3:4",
-                          " 5", "99999999999:00:00", "9999999999-00"}) {
+  for (const char* bad : {"", "abc", "1:2:3:4", "-5", "1:", ":30", "1-", "0", "00:00:00", "1h", "2-1:2:3:4", " 5",
+                          "99999999999:00:00", "9999999999-00"}) {
     const auto e = refusal([&] { parse_slurm_time(bad); });
     EXPECT_NE(e.find("--time"), std::string::npos) << "'" << bad << "' accepted";
   }
@@ -149,8 +149,7 @@ TEST(SlurmArray, BadOptionsNamed) {
     return refusal([&] { make_slurm_array({plan}, o); });
   };
   EXPECT_NE(refused([](SlurmOptions& o) { o.max_running = -1; }).find("--max-running"), std::string::npos);
-  EXPECT_NE(refused([](SlurmOptions& o) { o.partition = "two words"; }).find("--partition"),
-            std::string::npos);
+  EXPECT_NE(refused([](SlurmOptions& o) { o.partition = "two words"; }).find("--partition"), std::string::npos);
   EXPECT_NE(refused([](SlurmOptions& o) { o.account = "a\tb"; }).find("--account"), std::string::npos);
   EXPECT_NE(refused([](SlurmOptions& o) { o.stop_before = 0; }).find("--stop-before"), std::string::npos);
   EXPECT_NE(refused([](SlurmOptions& o) { o.stop_before = 70000; }).find("--stop-before"), std::string::npos);
@@ -159,8 +158,7 @@ TEST(SlurmArray, BadOptionsNamed) {
   EXPECT_NE(tight.find("--time"), std::string::npos);
   EXPECT_NE(tight.find("--stop-before"), std::string::npos);
   EXPECT_NE(refused([](SlurmOptions& o) { o.name = "a/b"; }).find("--name"), std::string::npos);
-  EXPECT_NE(refused([](SlurmOptions& o) { o.binary = "build/vibrochute"; }).find("--binary"),
-            std::string::npos);
+  EXPECT_NE(refused([](SlurmOptions& o) { o.binary = "build/vibrochute"; }).find("--binary"), std::string::npos);
 }
 
 namespace {

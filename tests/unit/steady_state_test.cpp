@@ -3,6 +3,8 @@
 // The noise is AR(1) on 1-time-unit blocks, with the two regimes measured on the paper's scene
 // (cycle-averaged v̄_x about a cubic trend, tests/data/steady/): the fixed base at 26 deg, 2.7 % of
 // v̄_x with tau_int = 6; vibrated bases, 0.33-0.37 % with tau_int = 1.4-6.4 (taken as 0.4 % and 6).
+#include "observe/steady_state.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +13,6 @@
 
 #include "core/rng.hpp"
 #include "observe/cycle_average.hpp"
-#include "observe/steady_state.hpp"
 
 using namespace vibrochute;
 
@@ -108,10 +109,11 @@ TEST(SteadyState, SlowCreepIsNeverSteady) {
   for (const Creep k : {Creep{1.3, 0.002, kFixed}, Creep{60.0, 0.02 * 60 / 100, kVibrated},
                         Creep{7.6, 0.02 * 7.6 / 100, kVibrated}, Creep{1.3, 0.02 * 1.3 / 100, kVibrated}}) {
     for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-      const auto s = make(1500, [=](double t) { return k.v0 + k.slope * t; }, k.noise, seed);
+      const auto s = make(
+          1500, [=](double t) { return k.v0 + k.slope * t; }, k.noise, seed);
       const auto v = first_verdict(s, c);
-      EXPECT_NE(v.state, FlowState::steady)
-          << "v0 = " << k.v0 << ", slope " << k.slope << " g, seed " << seed << ": " << v.reason << " at t = " << v.time;
+      EXPECT_NE(v.state, FlowState::steady) << "v0 = " << k.v0 << ", slope " << k.slope << " g, seed " << seed << ": "
+                                            << v.reason << " at t = " << v.time;
     }
   }
 }
@@ -123,15 +125,16 @@ TEST(SteadyState, ExponentialApproachIsNeverAccelerating) {
   for (double tau : {50.0, 150.0, 500.0}) {
     for (std::uint64_t seed = 1; seed <= 5; ++seed) {
       const double a = 60.0;
-      const auto s = make(4000, [=](double t) { return a * (1 - std::exp(-t / tau)); }, kVibrated, seed);
+      const auto s = make(
+          4000, [=](double t) { return a * (1 - std::exp(-t / tau)); }, kVibrated, seed);
       SteadyVerdict v;
       bool steady = false;
       for (double now = c.start_time; now <= 4000 && !steady; now += c.check_interval) {
         const auto n = static_cast<std::size_t>(std::llround(now));
         v = classify_flow(std::vector<double>(s.t.begin(), s.t.begin() + static_cast<std::ptrdiff_t>(n)),
                           std::vector<double>(s.v.begin(), s.v.begin() + static_cast<std::ptrdiff_t>(n)), c);
-        ASSERT_NE(v.state, FlowState::accelerating) << "tau = " << tau << " seed " << seed << " at t = " << now << ": "
-                                                    << v.reason;
+        ASSERT_NE(v.state, FlowState::accelerating)
+            << "tau = " << tau << " seed " << seed << " at t = " << now << ": " << v.reason;
         steady = v.state == FlowState::steady;
       }
       ASSERT_TRUE(steady) << "tau = " << tau << " seed " << seed << ": " << v.reason;
@@ -143,7 +146,8 @@ TEST(SteadyState, ExponentialApproachIsNeverAccelerating) {
 
 TEST(SteadyState, AcceleratingFlowIsAccelerating) {
   // Above the flow range (32 deg on the fixed base: dv/dt ~ 0.03 g).
-  const auto s = make(400, [](double t) { return 1.5 + 0.03 * t; }, kFixed, 3);
+  const auto s = make(
+      400, [](double t) { return 1.5 + 0.03 * t; }, kFixed, 3);
   const auto v = first_verdict(s);
   EXPECT_EQ(v.state, FlowState::accelerating) << v.reason;
   EXPECT_LE(v.time, 250.0);
@@ -151,7 +155,8 @@ TEST(SteadyState, AcceleratingFlowIsAccelerating) {
 }
 
 TEST(SteadyState, StoppingFlowIsStopping) {
-  const auto s = make(300, [](double t) { return 1.5 * std::exp(-t / 8); }, kFixed, 2);
+  const auto s = make(
+      300, [](double t) { return 1.5 * std::exp(-t / 8); }, kFixed, 2);
   const auto v = first_verdict(s);
   EXPECT_EQ(v.state, FlowState::stopping) << v.reason;
   EXPECT_LT(v.time, 90.0) << "the last window's mean falls below 0.01 at t ~ 75";
@@ -159,7 +164,8 @@ TEST(SteadyState, StoppingFlowIsStopping) {
 
 TEST(SteadyState, DeceleratingToRestIsStoppingNotSteady) {
   // A flow that runs down to rest at t = 35 (as at 20 deg): no steady verdict on the way down.
-  const auto s = make(200, [](double t) { return t < 35 ? 0.9 * std::pow(1 - t / 35, 2) : 0.0; }, kFixed, 6);
+  const auto s = make(
+      200, [](double t) { return t < 35 ? 0.9 * std::pow(1 - t / 35, 2) : 0.0; }, kFixed, 6);
   const auto v = first_verdict(s);
   EXPECT_EQ(v.state, FlowState::stopping) << v.reason << " at t = " << v.time;
   EXPECT_LT(v.time, 90.0);
@@ -167,14 +173,16 @@ TEST(SteadyState, DeceleratingToRestIsStoppingNotSteady) {
 
 TEST(SteadyState, RelaxingWhileStillApproaching) {
   // Half-way up an exponential approach the verdict is relaxing, not transient, steady or accelerating.
-  const auto s = make(300, [](double t) { return 10 * (1 - std::exp(-t / 150)); }, kVibrated, 7);
+  const auto s = make(
+      300, [](double t) { return 10 * (1 - std::exp(-t / 150)); }, kVibrated, 7);
   const auto v = classify_flow(s.t, s.v, SteadyCriteria{});
   EXPECT_EQ(v.state, FlowState::relaxing) << v.reason;
   EXPECT_GT(v.slope, 3 * v.slope_se);
 }
 
 TEST(SteadyState, NothingBeforeTwoWindows) {
-  const auto s = make(90, [](double) { return 1.0; }, kVibrated, 5);
+  const auto s = make(
+      90, [](double) { return 1.0; }, kVibrated, 5);
   EXPECT_EQ(classify_flow(s.t, s.v, SteadyCriteria{}).state, FlowState::transient)
       << "start_time 20 + two windows of 50 = 120 > 90";
 }
@@ -188,7 +196,8 @@ TEST(SteadyState, RecordErrorBarsRespectTheCorrelation) {
   double sum_se = 0, sum = 0, sum2 = 0, sum_sse = 0, ssum = 0, ssum2 = 0;
   const int runs = 400;
   for (int r = 0; r < runs; ++r) {
-    const auto s = make(600, [](double) { return 1.0; }, Noise{0.1, 10.0}, 1000 + static_cast<std::uint64_t>(r));
+    const auto s = make(
+        600, [](double) { return 1.0; }, Noise{0.1, 10.0}, 1000 + static_cast<std::uint64_t>(r));
     const double tau = reference_tau(s.v, 300);
     const RecordStats st = record_stats(s.v, 400, 1.0, tau, c);
     EXPECT_GE(st.batches, c.min_batches);

@@ -1,9 +1,9 @@
 // The clock of a run whose time step changes once (core/step_clock.hpp, the coarse-dt approach).
+#include "core/step_clock.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "core/step_clock.hpp"
 
 using vibrochute::StepClock;
 
@@ -25,9 +25,9 @@ TEST(StepClock, SwitchedKeepsTimeContinuousAndCountsInTheNewStep) {
   EXPECT_DOUBLE_EQ(c.switch_time, 10.0);
   EXPECT_EQ(c.time_at(49999), coarse.time_at(49999));  // before the switch, nothing changed
   EXPECT_EQ(c.time_at(50000), c.switch_time);
-  EXPECT_DOUBLE_EQ(c.time_at(50000 + 20000), 11.0);     // 20000 steps of 5e-5
-  EXPECT_EQ(c.step_at(9.0), 45000);                     // coarse steps before
-  EXPECT_EQ(c.step_at(11.0), 70000);                    // fine steps after
+  EXPECT_DOUBLE_EQ(c.time_at(50000 + 20000), 11.0);  // 20000 steps of 5e-5
+  EXPECT_EQ(c.step_at(9.0), 45000);                  // coarse steps before
+  EXPECT_EQ(c.step_at(11.0), 70000);                 // fine steps after
   EXPECT_EQ(c.dt_at(49999), 2e-4);
   EXPECT_EQ(c.dt_at(50000), 5e-5);
   EXPECT_EQ(c.segment_start(49999), 0);

@@ -1,12 +1,12 @@
 // The team runs every member once per run, its barrier holds the members together, an exception
 // of any member reaches the caller, and share() cuts a range into contiguous, covering pieces.
+#include "core/team.hpp"
+
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <stdexcept>
 #include <vector>
-
-#include "core/team.hpp"
 
 using namespace vibrochute;
 

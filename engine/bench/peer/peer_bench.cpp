@@ -71,9 +71,10 @@ struct PeerTiming {
 
 PeerTiming run_peer(const Peer& peer, const std::string& dir, const std::string& stem, std::int64_t steps) {
   const std::string log = stem + "." + peer.name + ".log";
-  const std::string cmd = "cd '" + dir + "' && OMP_NUM_THREADS=1 '" + peer.binary + "' -in " + peer.script + " -var steps " +
-                          std::to_string(steps) + " -var dump_every 0 -var series_every " + std::to_string(steps) +
-                          " -var out " + stem + "_" + peer.name + " -log " + log + " -screen none > /dev/null 2>&1";
+  const std::string cmd = "cd '" + dir + "' && OMP_NUM_THREADS=1 '" + peer.binary + "' -in " + peer.script +
+                          " -var steps " + std::to_string(steps) + " -var dump_every 0 -var series_every " +
+                          std::to_string(steps) + " -var out " + stem + "_" + peer.name + " -log " + log +
+                          " -screen none > /dev/null 2>&1";
   if (std::system(cmd.c_str()) != 0) throw std::runtime_error(peer.name + " failed: see " + dir + "/" + log);
   std::ifstream in(dir + "/" + log);
   PeerTiming t;
@@ -85,7 +86,8 @@ PeerTiming run_peer(const Peer& peer, const std::string& dir, const std::string&
   while (std::getline(in, line)) {
     if (std::regex_search(line, m, loop)) t.loop_seconds = std::stod(m[1]);
     if (std::regex_search(line, m, row)) t.percent[m[1]] = std::stod(m[2]);
-    if (std::regex_search(line, m, liggghts_row)) t.percent[m[1] == "Outpt" ? "Output" : std::string(m[1])] = std::stod(m[2]);
+    if (std::regex_search(line, m, liggghts_row))
+      t.percent[m[1] == "Outpt" ? "Output" : std::string(m[1])] = std::stod(m[2]);
   }
   if (t.loop_seconds <= 0) throw std::runtime_error(peer.name + ": no loop time in " + dir + "/" + log);
   return t;
@@ -225,8 +227,8 @@ Machine measure_machine() {
     }
     return 24.0 * static_cast<double>(n) * reps / seconds_since(t0) / 1e9;
   };
-  m.gbytes_l2 = triad(16384, 20000);    // 256 KiB: the size of one step's working set
-  m.gbytes_dram = triad(1 << 24, 10);   // 256 MiB
+  m.gbytes_l2 = triad(16384, 20000);   // 256 KiB: the size of one step's working set
+  m.gbytes_dram = triad(1 << 24, 10);  // 256 MiB
   return m;
 }
 
@@ -255,8 +257,9 @@ struct SceneCase {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"vibrochute against LAMMPS and LIGGGHTS on the identical state of the paper's scene, "
-               "in alternation, one thread each; the engine's breakdown, a roofline estimate, memory"};
+  CLI::App app{
+      "vibrochute against LAMMPS and LIGGGHTS on the identical state of the paper's scene, "
+      "in alternation, one thread each; the engine's breakdown, a roofline estimate, memory"};
   std::int64_t steps = 20000, long_steps = 1000000;
   int reps = 3;
   double settle = 20;
@@ -275,12 +278,16 @@ int main(int argc, char** argv) {
     return !b.empty() && std::system(("command -v '" + b + "' > /dev/null 2>&1").c_str()) == 0;
   };
   std::vector<Peer> peers;
-  if (on_path(lmp)) peers.push_back({"lammps", lmp, "state.in"});
-  else std::printf("LAMMPS (%s) not found: skipped\n", lmp.c_str());
+  if (on_path(lmp))
+    peers.push_back({"lammps", lmp, "state.in"});
+  else
+    std::printf("LAMMPS (%s) not found: skipped\n", lmp.c_str());
   // LIGGGHTS 3.8: its own dialect of the same run (pair gran model hooke/stiffness), the same data
   // files; the same physics up to two small tangential departures (tests/lammps/README.md).
-  if (on_path(liggghts)) peers.push_back({"liggghts", liggghts, "state_liggghts.in"});
-  else std::printf("LIGGGHTS (%s) not found: skipped\n", liggghts.c_str());
+  if (on_path(liggghts))
+    peers.push_back({"liggghts", liggghts, "state_liggghts.in"});
+  else
+    std::printf("LIGGGHTS (%s) not found: skipped\n", liggghts.c_str());
 
   const std::vector<SceneCase> cases = {
       {"fixed", {"gravity.angle=26"}},
@@ -296,8 +303,8 @@ int main(int argc, char** argv) {
     const std::string sdir = dir + "/" + sc.name;
     const std::string state = sdir + "/state.h5";
     if (!fs::exists(state)) {
-      std::printf("[%s] preparing the state: %g time units of flow from the scene's initial packing\n",
-                  sc.name.c_str(), settle);
+      std::printf("[%s] preparing the state: %g time units of flow from the scene's initial packing\n", sc.name.c_str(),
+                  settle);
       std::fflush(stdout);
       fs::create_directories(sdir);
       ExportLammpsRequest req;
@@ -320,7 +327,8 @@ int main(int argc, char** argv) {
       o.source = state;
       const LammpsFiles files = write_lammps_export(start.grains(), start.physics(), start.steps(), sdir, o);
       if (files.liggghts_input.empty() && std::erase_if(peers, [](const Peer& p) { return p.name == "liggghts"; }))
-        std::printf("[%s] no LIGGGHTS script (%s): LIGGGHTS skipped\n", sc.name.c_str(), files.liggghts_skipped.c_str());
+        std::printf("[%s] no LIGGGHTS script (%s): LIGGGHTS skipped\n", sc.name.c_str(),
+                    files.liggghts_skipped.c_str());
     }
     const double grains = static_cast<double>(start.grains().size());
     std::map<std::string, std::vector<double>> ns;  // engine -> ns per particle-step, per rep
@@ -350,16 +358,18 @@ int main(int argc, char** argv) {
       line << sc.name << " " << p.name << "/vibrochute " << median(ratio);
       summary.push_back(line.str());
       std::string parts;
-      for (const auto& [k, v] : last[p.name].percent) parts += " " + k + " " + std::to_string(static_cast<int>(v + 0.5)) + "%";
+      for (const auto& [k, v] : last[p.name].percent)
+        parts += " " + k + " " + std::to_string(static_cast<int>(v + 0.5)) + "%";
       std::printf("  %-11s its own breakdown:%s\n", p.name.c_str(), parts.c_str());
     }
     const Breakdown b = breakdown(start, scene, steps);
     const double build_per_step = b.build * b.rebuild_rate;
-    std::printf("  vibrochute breakdown (us per step, each part timed alone): step %.2f = forces %.2f + "
-                "neighbour build %.2f (%.0f us each, every %.0f steps) + integrate %.2f + rest %.2f; "
-                "observe (at the paper's rates) %.3f\n",
-                b.step, b.forces, build_per_step, b.build, b.rebuild_rate > 0 ? 1 / b.rebuild_rate : 0.0, b.integrate,
-                b.step - b.forces - build_per_step - b.integrate, b.observe);
+    std::printf(
+        "  vibrochute breakdown (us per step, each part timed alone): step %.2f = forces %.2f + "
+        "neighbour build %.2f (%.0f us each, every %.0f steps) + integrate %.2f + rest %.2f; "
+        "observe (at the paper's rates) %.3f\n",
+        b.step, b.forces, build_per_step, b.build, b.rebuild_rate > 0 ? 1 / b.rebuild_rate : 0.0, b.integrate,
+        b.step - b.forces - build_per_step - b.integrate, b.observe);
     std::printf("  candidates %zu, contacts %zu, peak RSS of the bench so far %.1f MiB\n", b.candidates, b.contacts,
                 peak_rss_mib());
     if (sc.name == "fixed") fixed_breakdown = b, fixed_grains = start.grains().size();
@@ -368,15 +378,17 @@ int main(int argc, char** argv) {
       std::vector<double> speedup, campaign;
       for (int r = 0; r < reps; ++r) {
         speedup.push_back(t.one[r] / t.two_threads[r]);
-        campaign.push_back(2 * t.two_threads[r] / t.side_by_side[r]);  // two cases: one after the other on 2 threads vs side by side
+        campaign.push_back(2 * t.two_threads[r] /
+                           t.side_by_side[r]);  // two cases: one after the other on 2 threads vs side by side
       }
       const auto [slo, shi] = std::minmax_element(speedup.begin(), speedup.end());
       const auto [clo, chi] = std::minmax_element(campaign.begin(), campaign.end());
-      std::printf("  threads: one case on 2 threads %.1f ns/p-step against %.1f on 1: speed-up %.2f [%.2f, %.2f] "
-                  "(the same bits); two cases side by side, one thread each, finish in %.1f ns/p-step: for a "
-                  "campaign one case per core is %.2fx [%.2f, %.2f] faster than each case on both cores\n\n",
-                  median(t.two_threads), median(t.one), median(speedup), *slo, *shi, median(t.side_by_side),
-                  median(campaign), *clo, *chi);
+      std::printf(
+          "  threads: one case on 2 threads %.1f ns/p-step against %.1f on 1: speed-up %.2f [%.2f, %.2f] "
+          "(the same bits); two cases side by side, one thread each, finish in %.1f ns/p-step: for a "
+          "campaign one case per core is %.2fx [%.2f, %.2f] faster than each case on both cores\n\n",
+          median(t.two_threads), median(t.one), median(speedup), *slo, *shi, median(t.side_by_side), median(campaign),
+          *clo, *chi);
       std::ostringstream line;
       line << sc.name << " threads-speedup " << median(speedup) << ";  " << sc.name << " one-case-per-core/threads "
            << median(campaign);
@@ -389,9 +401,10 @@ int main(int argc, char** argv) {
       const Machine m = measure_machine();
       const Work w = step_work(b, fixed_grains);
       const double t_flops = w.flops / (m.gflops * 1e3), t_bytes = w.bytes / (m.gbytes_l2 * 1e3);  // us
-      std::printf("[fixed] roofline: %.0f kflop and %.0f KiB per step (counted from the source); this core: %.1f Gflop/s, "
-                  "%.0f GB/s (L2-sized triad), %.0f GB/s (DRAM triad)\n",
-                  w.flops / 1e3, w.bytes / 1024, m.gflops, m.gbytes_l2, m.gbytes_dram);
+      std::printf(
+          "[fixed] roofline: %.0f kflop and %.0f KiB per step (counted from the source); this core: %.1f Gflop/s, "
+          "%.0f GB/s (L2-sized triad), %.0f GB/s (DRAM triad)\n",
+          w.flops / 1e3, w.bytes / 1024, m.gflops, m.gbytes_l2, m.gbytes_dram);
       std::printf("  bound: %.2f us per step (%s-bound); the engine takes %.2f: %.1fx the bound\n\n",
                   std::max(t_flops, t_bytes), t_flops > t_bytes ? "compute" : "bandwidth", b.step,
                   b.step / std::max(t_flops, t_bytes));
@@ -405,10 +418,11 @@ int main(int argc, char** argv) {
     const double rss_early = current_rss_mib();
     s.run(long_steps - long_steps / 10);
     const double rss_late = current_rss_mib();
-    std::printf("memory over %lld steps of the fixed scene: resident %.2f MiB after %lld steps, %.2f MiB at the end "
-                "(growth %.2f MiB)\n",
-                static_cast<long long>(long_steps), rss_early, static_cast<long long>(long_steps / 10), rss_late,
-                rss_late - rss_early);
+    std::printf(
+        "memory over %lld steps of the fixed scene: resident %.2f MiB after %lld steps, %.2f MiB at the end "
+        "(growth %.2f MiB)\n",
+        static_cast<long long>(long_steps), rss_early, static_cast<long long>(long_steps / 10), rss_late,
+        rss_late - rss_early);
   }
   std::printf("\nsummary:");
   for (const auto& s : summary) std::printf("  %s;", s.c_str());
