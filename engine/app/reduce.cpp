@@ -16,6 +16,7 @@
 #include "io/samples_file.hpp"
 #include "io/version.hpp"
 #include "observe/batch_means.hpp"
+#include "scene/fixed_partner.hpp"
 
 namespace vibrochute {
 namespace {
@@ -418,14 +419,6 @@ void write_reduced(const ReducedRun& r, const ReduceOptions& o) {
   write_fit_group(f, "/reduced/bagnold/generalised_free", r.general_free, r.fit_z);
 }
 
-std::string partner_key(const Scene& s) {
-  std::ostringstream k;
-  k << s.gravity.angle << "|" << s.gravity.magnitude << "|" << s.grains.count << "|" << s.grains.polydispersity << "|"
-    << s.box.length << "|" << s.box.width << "|" << s.contact.normal << "|" << s.contact.tangential << "|"
-    << s.contact.kn << "|" << s.contact.gamma_n << "|" << s.contact.friction << "|" << s.grains.initial_packing;
-  return k.str();
-}
-
 }  // namespace
 
 ReducedRun reduce_run(const std::string& path, const ReduceOptions& o) {
@@ -492,9 +485,9 @@ ReducedRun reduce_run(const std::string& path, const ReduceOptions& o) {
 void pair_with_fixed_base(std::vector<ReducedRun>& runs) {
   std::map<std::string, const ReducedRun*> fixed;
   for (const auto& r : runs)
-    if (!r.scene.vibrated() && r.has_samples && !fixed.count(partner_key(r.scene))) fixed[partner_key(r.scene)] = &r;
+    if (!r.scene.vibrated() && r.has_samples) fixed.emplace(fixed_partner_identity(r.scene), &r);  // the first one
   for (auto& r : runs) {
-    auto it = fixed.find(partner_key(r.scene));
+    auto it = fixed.find(fixed_partner_identity(r.scene));
     if (it == fixed.end() || !r.has_samples) continue;
     const ReducedRun& base = *it->second;
     r.fixed_label = base.label;

@@ -49,7 +49,8 @@ struct ReducedRun {
 
 // Reduces one run file (no output written).
 ReducedRun reduce_run(const std::string& path, const ReduceOptions& options);
-// Q_n for every vibrated run that has a fixed-base partner among `runs` (same theta, N, box, contact).
+// Q_n for every vibrated run that has a fixed-base partner among `runs` (scene/fixed_partner.hpp: the
+// same scene with the base at rest, however each was driven and observed).
 void pair_with_fixed_base(std::vector<ReducedRun>& runs);
 // The whole subcommand: reduce, pair, write /reduced and the tables. Returns the runs.
 std::vector<ReducedRun> reduce_runs(const std::vector<std::string>& paths, const ReduceOptions& options);
