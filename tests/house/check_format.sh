@@ -8,12 +8,12 @@ if ! command -v clang-format >/dev/null; then
   echo "clang-format is not installed (make deps installs it)"
   exit 1
 fi
-bad=()
-while IFS= read -r -d '' f; do
-  clang-format --dry-run -Werror "$f" >/dev/null 2>&1 || bad+=("$f")
-done < <(find engine tests \( -name '*.cpp' -o -name '*.hpp' \) -print0 | sort -z)
-if [ "${#bad[@]}" -gt 0 ]; then
-  printf 'not formatted (run make format): %s\n' "${bad[@]}"
+# One clang-format per core over all the files; its diagnostics name each file it would change.
+out=$(find engine tests \( -name '*.cpp' -o -name '*.hpp' \) -print0 |
+  xargs -0 -n 40 -P "$(nproc)" clang-format --dry-run -Werror 2>&1)
+if [ -n "$out" ]; then
+  echo "not formatted (run make format):"
+  grep -o '^[^:]*\.[ch]pp' <<<"$out" | sort -u
   exit 1
 fi
 echo "house.clang_format: every C++ source of engine/ and tests/ is formatted ($(clang-format --version))"
