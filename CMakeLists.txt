@@ -23,8 +23,11 @@ if(VIBROCHUTE_NATIVE)
   # GCC 12 reports maybe-uninitialized inside its own AVX-512 headers (a known false positive).
   add_compile_options(-march=native -Wno-maybe-uninitialized)
 endif()
-if(NOT VIBROCHUTE_SCALAR_INDEXED)
-  add_compile_definitions(VIBROCHUTE_VECTOR_INDEXED)
+# The option and the macro are one name (engine/core/scalar_loops.hpp reads it as 0 or 1).
+if(VIBROCHUTE_SCALAR_INDEXED)
+  add_compile_definitions(VIBROCHUTE_SCALAR_INDEXED=1)
+else()
+  add_compile_definitions(VIBROCHUTE_SCALAR_INDEXED=0)
 endif()
 if(VIBROCHUTE_WERROR)
   add_compile_options(-Werror)
