@@ -2,15 +2,14 @@
 // only in (A, f) is ordered by S and split into interleaved sub-chains; each link starts from its
 // predecessor's final state, and its id holds its predecessor's, so the cache stays exact.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
 
 #include "campaign/plan.hpp"
 #include "io/warm_start.hpp"
+#include "temp_manifest.hpp"
 
 using namespace vibrochute;
 namespace fs = std::filesystem;
@@ -37,15 +36,7 @@ std::map<std::string, const ResolvedCase*> by_dir(const Plan& p) {
 }
 
 // A manifest of its own (a temporary file next to a copy of the paper scene's path).
-std::string manifest(const std::string& name, const std::string& body) {
-  const auto dir = fs::temp_directory_path() / ("vibrochute_chain_" + std::to_string(getpid()));
-  fs::create_directories(dir / "scenes");
-  fs::copy_file(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml", dir / "scenes/paper.toml",
-                fs::copy_options::overwrite_existing);
-  const auto path = (dir / name).string();
-  std::ofstream(path) << "figure = \"" << name << "\"\nscene = \"scenes/paper.toml\"\n" << body;
-  return path;
-}
+std::string manifest(const std::string& name, const std::string& body) { return temp_manifest("chain", name, body); }
 
 }  // namespace
 

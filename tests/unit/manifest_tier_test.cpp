@@ -2,12 +2,11 @@
 // at one tier only, over the tier's own and under each case's; a tier table naming no tier of
 // tiers.toml is refused, naming the manifest and the key.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
 
 #include "campaign/plan.hpp"
+#include "temp_manifest.hpp"
 
 using namespace vibrochute;
 namespace fs = std::filesystem;
@@ -16,15 +15,7 @@ namespace {
 
 const std::string kTiers = VIBROCHUTE_SOURCE_DIR "/campaigns/tiers.toml";
 
-std::string manifest(const std::string& name, const std::string& body) {
-  const auto dir = fs::temp_directory_path() / ("vibrochute_tier_" + std::to_string(getpid()));
-  fs::create_directories(dir / "scenes");
-  fs::copy_file(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml", dir / "scenes/paper.toml",
-                fs::copy_options::overwrite_existing);
-  const auto path = (dir / name).string();
-  std::ofstream(path) << "figure = \"" << name << "\"\nscene = \"scenes/paper.toml\"\n" << body;
-  return path;
-}
+std::string manifest(const std::string& name, const std::string& body) { return temp_manifest("tier", name, body); }
 
 const char* kBody = R"(
 [[series]]

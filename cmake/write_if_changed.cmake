@@ -1,0 +1,11 @@
+# write_if_changed(PATH TEXT): writes TEXT to PATH only when it differs, so that make sees no churn.
+function(write_if_changed path text)
+  if(EXISTS ${path})
+    file(READ ${path} old)
+  else()
+    set(old "")
+  endif()
+  if(NOT old STREQUAL text)
+    file(WRITE ${path} "${text}")
+  endif()
+endfunction()
