@@ -249,15 +249,12 @@ bool holds(const Scene& scene, const std::string& assignment) {
 
 void select_cases(Plan& plan, const std::vector<std::string>& where) {
   if (where.empty()) return;
+  for (const auto& w : where)
+    if (w.find('=') == std::string::npos) throw SceneError("--where", w, "expected key=value, e.g. gravity.angle=23");
   std::vector<ResolvedCase> kept;
-  for (const auto& c : plan.cases) {
-    bool all = true;
-    for (const auto& w : where) {
-      if (w.find('=') == std::string::npos) throw SceneError("--where", w, "expected key=value, e.g. gravity.angle=23");
-      all = all && holds(c.scene, w);
-    }
-    if (all) kept.push_back(c);
-  }
+  for (const auto& c : plan.cases)
+    if (std::all_of(where.begin(), where.end(), [&](const std::string& w) { return holds(c.scene, w); }))
+      kept.push_back(c);
   std::string joined;
   for (const auto& w : where) joined += (joined.empty() ? "" : " ") + w;
   if (kept.empty())

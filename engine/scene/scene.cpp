@@ -261,11 +261,17 @@ void apply_override(const std::string& text, std::map<std::string, const Field*>
   assign(*it->second, *parsed.get("v"), "--set");
 }
 
-Scene parse_impl(const std::string& text, const std::string& file, const std::vector<std::string>& overrides) {
-  Scene scene;
-  auto schema = fields(scene);
+// The schema's fields by key (they point into the scene `schema` was made from).
+std::map<std::string, const Field*> by_key_of(const std::vector<Field>& schema) {
   std::map<std::string, const Field*> by_key;
   for (const auto& f : schema) by_key[f.key] = &f;
+  return by_key;
+}
+
+Scene parse_impl(const std::string& text, const std::string& file, const std::vector<std::string>& overrides) {
+  Scene scene;
+  const auto schema = fields(scene);
+  auto by_key = by_key_of(schema);
   toml::table table;
   try {
     table = toml::parse(text, file);
@@ -288,9 +294,8 @@ Scene parse_scene(const std::string& text, const std::string& file, const std::v
 
 Scene with_override(const Scene& scene, const std::string& assignment) {
   Scene copy = scene;
-  auto schema = fields(copy);
-  std::map<std::string, const Field*> by_key;
-  for (const auto& f : schema) by_key[f.key] = &f;
+  const auto schema = fields(copy);
+  auto by_key = by_key_of(schema);
   apply_override(assignment, by_key);
   return copy;
 }
