@@ -15,7 +15,8 @@ DEB_PACKAGES := cmake g++ make git pkg-config libeigen3-dev libhdf5-dev hdf5-too
 export VIBROCHUTE_NO_PARAVIEW := $(NO_PARAVIEW)
 
 FIDELITY ?= quick
-FIGS := fig-1 fig-2 fig-3 fig-4 fig-5 fig-6 fig-7 fig-8 fig-A1 fig-A2
+# Every figure manifest is a figure (a new figure: its manifest and its gnuplot script, README Architecture).
+FIGS := $(sort $(patsubst campaigns/%.toml,%,$(wildcard campaigns/fig-*.toml)))
 # Studies beyond the paper's figures (not part of `make figures`): the accuracy-cost study.
 STUDIES := fig-cost flow-range
 # A figure's manifest: campaigns/<figure>.toml, except the studies'.

@@ -113,6 +113,9 @@ set_tests_properties(campaign.concurrent_run_case PROPERTIES LABELS campaign TIM
 # The house: every C++ source as clang-format writes it (`make format`).
 add_test(NAME house.clang_format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/house/check_format.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(house.clang_format PROPERTIES LABELS cli)
+# The layers: no include points up (README, Architecture).
+add_test(NAME house.layers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/house/check_layers.py ${CMAKE_SOURCE_DIR})
+set_tests_properties(house.layers PROPERTIES LABELS cli)
 # The job-array script is shell: it and the task body it embeds pass shellcheck.
 add_test(NAME slurm.task_script_shellcheck
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/shellcheck_task_script.sh $<TARGET_FILE:vibrochute> ${CMAKE_SOURCE_DIR}

@@ -3,12 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <numbers>
 #include <stdexcept>
 
 #include "app/make_simulation.hpp"
+#include "core/hdf5_file.hpp"
 #include "io/base_file.hpp"
-#include "io/hdf5_file.hpp"
 #include "io/provenance.hpp"
 #include "setup/bumpy_base.hpp"
 #include "setup/initial_packing.hpp"
@@ -35,9 +34,8 @@ Simulation state_from_run_file(const Scene& scene, const std::string& run_file) 
   if (vel.size() != 3 * n || ang.size() != 3 * n || radius.size() != n || id.size() != n)
     throw std::runtime_error(run_file + ": the /final datasets disagree in length");
   const BumpyBase base = read_base_file(run_file);  // the run file's /base group
-  const double rho = scene.grains.density;
-  // Masses as make_initial_grains computes them, so the state is the run's bit for bit.
-  auto mass_of = [rho](double r) { return rho * 4.0 / 3.0 * std::numbers::pi * r * r * r; };
+  // Masses as every run computes them (Scene::grain_mass), so the state is the run's bit for bit.
+  auto mass_of = [&scene](double r) { return scene.grain_mass(r); };
   Grains g;
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t s = g.add(pos[3 * k], pos[3 * k + 1], pos[3 * k + 2], radius[k], mass_of(radius[k]), id[k]);

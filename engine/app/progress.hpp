@@ -1,5 +1,6 @@
 #pragma once
-// A one-line progress report on stderr (simulated time, speed, ETA), redrawn at most twice a second.
+// A one-line progress report on stderr (simulated time, speed, ETA), redrawn at most twice a second;
+// and what a run costs.
 #include <chrono>
 #include <string>
 
@@ -25,5 +26,12 @@ class ProgressLine {
 };
 
 std::string format_duration(double seconds);
+
+// CPU time of the process (every thread): the cost measure that other jobs on the machine do not inflate.
+double process_cpu_seconds();
+// What a run has cost so far, carried across its checkpoints.
+struct RunCosts {
+  double wall_seconds = 0, cpu_seconds = 0;
+};
 
 }  // namespace vibrochute

@@ -11,11 +11,11 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "io/hdf5_file.hpp"
+#include "core/hdf5_file.hpp"
 #include "io/provenance.hpp"
-#include "io/samples_file.hpp"
 #include "io/version.hpp"
 #include "observe/batch_means.hpp"
+#include "observe/samples_file.hpp"
 #include "scene/fixed_partner.hpp"
 
 namespace vibrochute {

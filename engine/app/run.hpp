@@ -33,7 +33,7 @@ struct RunSummary {
   double particle_steps_per_second = 0;
   std::size_t n_flowing = 0, n_base = 0;
   std::string kernel;
-  std::string steady;         // the sampler's verdict (app/flow_sampler.hpp)
+  std::string steady;         // the sampler's verdict (observe/flow_sampler.hpp)
   std::size_t snapshots = 0;  // depth-profile snapshots taken
 };
 

@@ -14,8 +14,8 @@
 #include "app/reduce.hpp"
 #include "campaign/cost_study.hpp"
 #include "campaign/status.hpp"
+#include "core/hdf5_file.hpp"
 #include "io/frames.hpp"
-#include "io/hdf5_file.hpp"
 #include "io/version.hpp"
 #include "sim/physics_version.hpp"
 

@@ -8,12 +8,9 @@
 
 #include "campaign/manifest.hpp"
 #include "scene/scene.hpp"
+#include "sim/case_id.hpp"  // hash_hex, case_id: a case's identity
 
 namespace vibrochute {
-
-// Part of every case's identity (sim/physics_version.hpp): a new physics version reruns every case,
-// so finished runs are not mistaken for current.
-std::string physics_tag();
 
 struct ResolvedCase {
   CaseSpec spec;
@@ -54,10 +51,6 @@ struct Plan {
 // Every case the plan runs, once each: the figure's cases, then the chain starts it does not show.
 std::vector<const ResolvedCase*> cases_to_run(const Plan& plan);
 
-// 64-bit FNV-1a of the text, as 16 hex digits.
-std::string hash_hex(const std::string& text);
-// The identity of a resolved scene: the hash of identity_toml (no [guard] keys, no run.progress).
-std::string case_id(const Scene& scene);
 // The scene that builds a case's base: only the keys the pour depends on.
 Scene base_scene(const Scene& scene);
 

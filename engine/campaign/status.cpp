@@ -8,7 +8,7 @@
 #include <fstream>
 #include <map>
 
-#include "io/hdf5_file.hpp"
+#include "core/hdf5_file.hpp"
 
 namespace vibrochute {
 namespace fs = std::filesystem;

@@ -12,13 +12,18 @@
 // with p = 1 (Hooke, L3) or p = sqrt(delta R_i R_j / (R_i + R_j)) (Hertz, H3), s_t the tangential
 // spring, kept per contact, and |F_t| <= mu |F_n|.
 #include <cmath>
+#include <limits>
 
 #include "contact/law_list.hpp"
 
 namespace vibrochute {
 
+// The laws' constants. Their values, and the paper's defaults, come from the scene's [contact]
+// (physics_from_scene, sim/simulation.hpp); unset they are NaN, so forces computed without a scene are
+// NaN, not quietly some other contact's.
 struct ContactParams {
-  double kn = 2e5, kt = 2e5 * 2.0 / 7.0, gamma_n = 50, gamma_t = 0, mu = 0.5;
+  static constexpr double unset = std::numeric_limits<double>::quiet_NaN();
+  double kn = unset, kt = unset, gamma_n = unset, gamma_t = unset, mu = unset;
 };
 
 // One touching pair as the laws read it, seen from i: del = x_i - x_j at the pair's periodic image.

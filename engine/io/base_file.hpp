@@ -2,7 +2,7 @@
 // The bumpy base in HDF5: /base/position (N x 3, at rest), /base/radius, with its build facts.
 #include <string>
 
-#include "io/hdf5_file.hpp"
+#include "core/hdf5_file.hpp"
 #include "io/provenance.hpp"
 #include "setup/bumpy_base.hpp"
 

@@ -6,7 +6,7 @@
 // positions, on the same schedule as an uninterrupted one, so a checkpoint may be taken at any step.
 #include <string>
 
-#include "io/hdf5_file.hpp"
+#include "core/hdf5_file.hpp"
 #include "sim/simulation.hpp"
 
 namespace vibrochute {

@@ -19,8 +19,8 @@
 
 #include "core/box.hpp"
 #include "core/grains.hpp"
+#include "core/hdf5_file.hpp"
 #include "core/step_clock.hpp"
-#include "io/hdf5_file.hpp"
 #include "scene/scene.hpp"
 #include "sim/simulation.hpp"
 

@@ -2,7 +2,7 @@
 // Provenance written into every output file: what made it, from what, when.
 #include <string>
 
-#include "io/hdf5_file.hpp"
+#include "core/hdf5_file.hpp"
 #include "scene/scene.hpp"
 
 namespace vibrochute {

@@ -4,8 +4,8 @@
 #include <cstring>
 #include <filesystem>
 
-#include "campaign/plan.hpp"
 #include "setup/initial_packing.hpp"
+#include "sim/case_id.hpp"
 
 namespace vibrochute {
 namespace {
@@ -162,13 +162,13 @@ WarmStart load_warm_start(const Scene& scene, const BumpyBase& base) {
     Grains& g = w.grains;
     for (std::size_t k = 0; k < n; ++k) {
       const std::size_t s = g.add(position[3 * k], position[3 * k + 1], position[3 * k + 2] - w.base_offset, radius[k],
-                                  grain_mass(scene, radius[k]), static_cast<std::int64_t>(k));
+                                  scene.grain_mass(radius[k]), static_cast<std::int64_t>(k));
       g.vx[s] = velocity[3 * k], g.vy[s] = velocity[3 * k + 1], g.vz[s] = velocity[3 * k + 2];
       g.wx[s] = spin[3 * k], g.wy[s] = spin[3 * k + 1], g.wz[s] = spin[3 * k + 2];
     }
     g.n_flowing = n;
     for (std::size_t k = 0; k < base.size(); ++k)
-      g.add(base.x[k], base.y[k], base.z[k], base.radius[k], grain_mass(scene, base.radius[k]),
+      g.add(base.x[k], base.y[k], base.z[k], base.radius[k], scene.grain_mass(base.radius[k]),
             static_cast<std::int64_t>(n + k));
 
     const auto cid = f.read_ints("/final/contacts/ids");

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "io/hdf5_file.hpp"
+#include "core/hdf5_file.hpp"
 #include "scene/scene.hpp"
 #include "setup/bumpy_base.hpp"
 #include "sim/simulation.hpp"

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "core/hdf5_file.hpp"
 #include "core/step_clock.hpp"
-#include "io/hdf5_file.hpp"
 
 namespace vibrochute {
 

@@ -23,7 +23,7 @@ namespace vibrochute {
 
 struct DepthBins {
   double z_lo = 0.0;   // bottom of the lowest bin (d)
-  double width = 0.5;  // dz (d)
+  double width = 0.0;  // dz (d): sampling.bin_width
   std::size_t count = 0;
 
   DepthBins() = default;

@@ -5,16 +5,7 @@
 
 namespace vibrochute {
 
-GuardLimits guard_limits(const Scene& scene) {
-  GuardLimits l;
-  l.max_overlap = scene.guard.max_overlap;
-  l.max_speed = scene.guard.max_speed;
-  l.max_height = scene.guard.max_height;
-  l.min_height = scene.guard.min_height;
-  l.max_energy_error = scene.guard.max_energy_error;
-  l.max_energy_jump = scene.guard.max_energy_jump;
-  return l;
-}
+GuardLimits guard_limits(const Scene& scene) { return scene.guard; }
 
 std::string GuardBreach::message() const {
   std::ostringstream s;

@@ -10,6 +10,19 @@
 
 namespace vibrochute {
 
+SteadyCriteria steady_criteria(const Scene& s) {
+  SteadyCriteria c;
+  c.start_time = s.steady.start_time;
+  c.check_interval = s.steady.check_interval;
+  c.window = s.steady.window;
+  c.stop_speed = s.steady.stop_speed;
+  c.accel_threshold = s.steady.accel_threshold;
+  c.accel_decay_time = s.steady.accel_decay_time;
+  c.drift_tolerance = s.steady.drift_tolerance;
+  c.drift_horizon = s.steady.drift_horizon;
+  return c;
+}
+
 const char* flow_state_name(FlowState s) {
   switch (s) {
     case FlowState::steady:

@@ -45,29 +45,38 @@
 //   transient    before start_time + two windows: too early to say.
 // The bound (the longest transient a scene allows) is applied by the sampler, not here.
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
+
+#include "scene/scene.hpp"
 
 namespace vibrochute {
 
 enum class FlowState { transient, steady, stopping, accelerating, relaxing };
 const char* flow_state_name(FlowState s);
 
+// The first eight are the scene's [steady] keys (their defaults are Scene::SteadySpec's: make these
+// with steady_criteria); the rest are the method's own.
 struct SteadyCriteria {
-  double start_time = 20.0;          // no verdict before (the loose column's fall takes ~7 time units)
-  double check_interval = 5.0;       // sqrt(d/g)
-  double window = 50.0;              // w, sqrt(d/g)
-  double stop_speed = 0.01;          // sqrt(g d)
-  double accel_threshold = 0.01;     // g
-  double accel_decay_time = 1000.0;  // sqrt(d/g): slower decay of the slope than this is acceleration
-  double drift_tolerance = 0.01;     // relative change allowed over the horizon
-  double drift_horizon = 100.0;      // the least H, sqrt(d/g) (the sampler raises it to the averaging window)
-  double confidence_z = 2.0;         // one-sided bound on |D| (97.7 %)
-  double batch_tau = 3.0;            // a record holds at least min_batches batches of batch_tau tau_int
+  static constexpr double unset = std::numeric_limits<double>::quiet_NaN();
+  double start_time = unset;        // no verdict before
+  double check_interval = unset;    // sqrt(d/g)
+  double window = unset;            // w, sqrt(d/g)
+  double stop_speed = unset;        // sqrt(g d)
+  double accel_threshold = unset;   // g
+  double accel_decay_time = unset;  // sqrt(d/g): slower decay of the slope than this is acceleration
+  double drift_tolerance = unset;   // relative change allowed over the horizon
+  double drift_horizon = unset;     // the least H, sqrt(d/g) (the sampler raises it to the averaging window)
+  double confidence_z = 2.0;        // one-sided bound on |D| (97.7 %)
+  double batch_tau = 3.0;           // a record holds at least min_batches batches of batch_tau tau_int
   std::size_t min_batches = 3;
   std::size_t max_record_windows = 12;
   std::size_t tau_record_windows = 6;  // tau_int is measured on this many windows (a cubic follows them)
 };
+
+// The scene's criteria ([steady]), the method's own constants at their defaults.
+SteadyCriteria steady_criteria(const Scene& scene);
 
 struct SlopeFit {
   double slope = 0, se = 0;  // per unit of t

@@ -1,5 +1,7 @@
 #include "observe/time_series.hpp"
 
+#include <type_traits>
+
 namespace vibrochute {
 
 double mean_vx(const Grains& g) {
@@ -34,6 +36,22 @@ void TimeSeries::record(double time, const Grains& g, const ContactStats& stats,
     ledger_residual.push_back(balance->residual);
     ledger_relative_residual.push_back(balance->relative_residual());
   }
+}
+
+void TimeSeries::write(H5File& f, const std::string& group) const {
+  for_each_column(*this, [&](const char* name, const auto& v, const char* unit) {
+    f.write(group + "/" + name, v, {v.size()}, unit);
+  });
+}
+
+void TimeSeries::read(const H5File& f, const std::string& group) {
+  for_each_column(*this, [&](const char* name, auto& v, const char*) {
+    using T = typename std::decay_t<decltype(v)>::value_type;
+    if constexpr (std::is_same_v<T, double>)
+      v = f.read_doubles(group + "/" + name);
+    else
+      v = f.read_ints(group + "/" + name);
+  });
 }
 
 }  // namespace vibrochute

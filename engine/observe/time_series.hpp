@@ -1,10 +1,12 @@
 #pragma once
 // The run's time series: one row per interval of the whole-system quantities.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "contact/pair_forces.hpp"
 #include "core/grains.hpp"
+#include "core/hdf5_file.hpp"
 #include "sim/energy_ledger.hpp"
 
 namespace vibrochute {
@@ -21,6 +23,10 @@ struct TimeSeries {
   void record(double time, const Grains& g, const ContactStats& stats, double base_z, std::int64_t builds,
               const LedgerBalance* balance = nullptr, double elastic = 0.0);
   std::size_t size() const { return t.size(); }
+  // Every column as a dataset of `group` (the run file's /timeseries, a checkpoint's); read needs
+  // `ledger` set as it was written.
+  void write(H5File& f, const std::string& group) const;
+  void read(const H5File& f, const std::string& group);
   // Every column by name and unit, for the run file and checkpoints (const or not).
   template <class Self, class F>
   static void for_each_column(Self& s, F&& f) {

@@ -31,6 +31,8 @@ double Scene::S() const {
   return aw * aw / (gravity.magnitude * grains.diameter);
 }
 
+double Scene::grain_mass(double r) const { return grains.density * 4.0 / 3.0 * std::numbers::pi * r * r * r; }
+
 double Scene::Gamma() const { return vibrated() ? vibration.amplitude * omega() * omega() / gravity.magnitude : 0.0; }
 
 namespace {

@@ -8,7 +8,7 @@ namespace vibrochute {
 TimeStepAdvice advise_time_step(const Scene& s) {
   TimeStepAdvice a;
   const double d_min = s.grains.diameter * (1.0 - s.grains.polydispersity);
-  const double m_min = s.grains.density * std::numbers::pi / 6.0 * d_min * d_min * d_min;
+  const double m_min = s.grain_mass(0.5 * d_min);
   a.m_eff_min = 0.5 * m_min;
   a.omega0 = std::sqrt(s.contact.kn / a.m_eff_min);
   const double w2 = s.contact.kn / a.m_eff_min - 0.25 * s.contact.gamma_n * s.contact.gamma_n;

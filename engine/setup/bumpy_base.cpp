@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
 
 #include "core/rng.hpp"
@@ -46,7 +45,7 @@ SettledBed pour_bed(const Scene& scene, const PourProgress& progress) {
     throw SceneError("base", "base.bed_count", "could not place the pour column without overlap");
 
   const double radius = 0.5 * b.diameter;
-  const double mass = scene.grains.density * std::numbers::pi / 6.0 * b.diameter * b.diameter * b.diameter;
+  const double mass = scene.grain_mass(radius);
   Grains g;
   for (std::size_t k = 0; k < diameters.size(); ++k)
     g.add(place.x[k], place.y[k], place.z[k], radius, mass, static_cast<std::int64_t>(k));

@@ -27,7 +27,7 @@ struct BumpyBase {
 // A settled bed of monodisperse grains (centres), before the slab is cut from it.
 struct SettledBed {
   std::vector<double> x, y, z;
-  double radius = 0.5;
+  double radius = 0.0;  // base.diameter / 2
   double pour_time = 0, max_speed = 0;
 };
 

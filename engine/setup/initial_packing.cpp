@@ -32,10 +32,6 @@ std::vector<double> draw_diameters(const Scene& scene, Rng& rng) {
 }
 }  // namespace
 
-double grain_mass(const Scene& scene, double r) {
-  return scene.grains.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
-}
-
 std::vector<double> initial_radii(const Scene& scene) {
   Rng rng = placement_rng(scene);
   std::vector<double> r = draw_diameters(scene, rng);
@@ -61,12 +57,12 @@ Grains make_initial_grains(const Scene& scene, const BumpyBase& base,
   Grains g;
   for (std::size_t k = 0; k < n; ++k) {
     const double r = 0.5 * diameters[k];
-    g.add(place.x[k], place.y[k], place.z[k], r, grain_mass(scene, r), static_cast<std::int64_t>(k));
+    g.add(place.x[k], place.y[k], place.z[k], r, scene.grain_mass(r), static_cast<std::int64_t>(k));
   }
   g.n_flowing = n;
   for (std::size_t k = 0; k < base.size(); ++k) {
     const double r = base.radius[k];
-    g.add(base.x[k], base.y[k], base.z[k], r, grain_mass(scene, r), static_cast<std::int64_t>(n + k));
+    g.add(base.x[k], base.y[k], base.z[k], r, scene.grain_mass(r), static_cast<std::int64_t>(n + k));
   }
   if (scene.grains.initial_packing == "dense") {
     Physics physics = physics_from_scene(scene);

@@ -17,8 +17,6 @@ Grains make_initial_grains(const Scene& scene, const BumpyBase& base,
 
 // The radii make_initial_grains gives slots [0, N), without placing them (warm starts check them).
 std::vector<double> initial_radii(const Scene& scene);
-// A grain's mass, rho 4/3 pi r^3, as every grain of a run gets it.
-double grain_mass(const Scene& scene, double r);
 
 // Volume fraction of the flowing grains between the base top and the highest grain top.
 double bulk_fraction(const Grains& g, const Box& box, double z_bottom);

@@ -70,10 +70,18 @@ void add_body_forces(Grains& g, double gx, double gz, bool floor, const ContactP
   add_weight(g.fz.data() + b, g.mass.data() + b, gz, e - b);
   if (floor) add_floor(g, c, b, e);
 }
+// Physics has no defaults of its own (they are the scene's): a time step or skin never set is refused.
+const Physics& checked(const Physics& p) {
+  if (!(p.dt > 0) || !(p.skin >= 0))
+    throw std::invalid_argument("Physics: dt and skin are unset or impossible (start from physics_from_scene)");
+  return p;
+}
 }  // namespace
 
 Simulation::Simulation(Grains grains, const Physics& physics)
-    : grains_(std::move(grains)), physics_(physics), neighbors_(physics.box, largest_reach(grains_), physics.skin) {
+    : grains_(std::move(grains)),
+      physics_(checked(physics)),
+      neighbors_(physics.box, largest_reach(grains_), physics.skin) {
   const double theta = physics.gravity_angle * std::numbers::pi / 180.0;
   gx_ = physics.gravity * std::sin(theta);
   gz_ = -physics.gravity * std::cos(theta);

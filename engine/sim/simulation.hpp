@@ -21,16 +21,18 @@
 
 namespace vibrochute {
 
+// What a Simulation integrates. The scene's values and defaults come from physics_from_scene (the
+// defaults live only in Scene): start from physics_from_scene(Scene{}) for the paper's physics.
 struct Physics {
   Box box;
   ContactParams contact;
-  std::string normal = "hooke";        // a NormalLaws name (contact/contact_laws.hpp)
-  std::string tangential = "history";  // a TangentialLaws name; "none": frictionless, no history, no rotation
-  double gravity_angle = 0;            // degrees
-  double gravity = 1;                  // g
+  std::string normal;        // a NormalLaws name (contact/contact_laws.hpp)
+  std::string tangential;    // a TangentialLaws name; "none": frictionless, no history, no rotation
+  double gravity_angle = 0;  // degrees
+  double gravity = 1;        // g
   BaseMotion motion;
-  double dt = 5e-5;
-  double skin = 0.3;
+  double dt = ContactParams::unset;
+  double skin = ContactParams::unset;
   bool frozen_base = true;  // base m_eff rule: m_eff = m_flowing
   bool floor = false;       // a flat frictionless wall at z = 0 (used by the base pour)
   bool ledger = false;      // keep the energy ledger (sim/energy_ledger.hpp); runs turn it on

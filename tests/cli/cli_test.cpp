@@ -12,8 +12,8 @@
 #include <fstream>
 #include <thread>
 
+#include "core/hdf5_file.hpp"
 #include "io/base_file.hpp"
-#include "io/hdf5_file.hpp"
 #include "run_command.hpp"
 #include "scene/scene.hpp"
 

@@ -15,7 +15,7 @@
 #include <string>
 #include <thread>
 
-#include "io/hdf5_file.hpp"
+#include "core/hdf5_file.hpp"
 #include "run_command.hpp"
 
 extern char** environ;

@@ -14,7 +14,7 @@
 #include <sstream>
 #include <string>
 
-#include "io/hdf5_file.hpp"
+#include "core/hdf5_file.hpp"
 #include "run_command.hpp"
 
 namespace fs = std::filesystem;

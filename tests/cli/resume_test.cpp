@@ -12,7 +12,7 @@
 #include <string>
 #include <thread>
 
-#include "io/hdf5_file.hpp"
+#include "core/hdf5_file.hpp"
 
 extern char** environ;
 namespace fs = std::filesystem;
@@ -157,6 +157,22 @@ TEST_F(Resume, ACheckpointOfAnotherSceneIsNotUsed) {
   fs::copy_file(kTmp + "/straight.h5", out + ".checkpoint", fs::copy_options::overwrite_existing);  // not a checkpoint
   EXPECT_EQ(wait_exit(spawn(run_args(out, 0))), 0) << "an unreadable checkpoint must not stop the run";
   expect_same_run(kTmp + "/straight.h5", out);
+}
+
+// A checkpoint of this scene that fails half-read (the grains restored, the time series missing) is
+// refused, not started over from a simulation that is no longer the start, and is left in place.
+TEST_F(Resume, ADamagedCheckpointOfTheSceneIsRefusedAndKept) {
+  const std::string out = kTmp + "/damaged.h5";
+  fs::remove(out);
+  fs::remove(out + ".checkpoint");
+  const pid_t pid = spawn(run_args(out, 1000));
+  ASSERT_TRUE(wait_for_term_handler(pid, 60)) << "the run never installed its stop-signal handler";
+  kill(pid, SIGTERM);
+  ASSERT_EQ(wait_exit(pid), 75);
+  H5File::open_rw(out + ".checkpoint").remove("/timeseries/t");  // read after /state
+  EXPECT_NE(wait_exit(spawn(run_args(out, 1000))), 0) << "a half-read checkpoint must stop the run";
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_TRUE(fs::exists(out + ".checkpoint")) << "the damaged checkpoint is the user's to look at or remove";
 }
 
 // A warm-started run (`--from`, io/warm_start.hpp) killed midway resumes from its own checkpoint and

@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "io/hdf5_file.hpp"
+#include "core/hdf5_file.hpp"
 #include "run_command.hpp"
 
 namespace fs = std::filesystem;

@@ -13,7 +13,7 @@ out=$(find engine tests \( -name '*.cpp' -o -name '*.hpp' \) -print0 |
   xargs -0 -n 40 -P "$(nproc)" clang-format --dry-run -Werror 2>&1)
 if [ -n "$out" ]; then
   echo "not formatted (run make format):"
-  grep -o '^[^:]*\.[ch]pp' <<<"$out" | sort -u
+  grep -oP '^[^:\s]+\.[ch]pp(?=:\d+:\d+: )' <<<"$out" | sort -u
   exit 1
 fi
 echo "house.clang_format: every C++ source of engine/ and tests/ is formatted ($(clang-format --version))"

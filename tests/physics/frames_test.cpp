@@ -11,8 +11,8 @@
 
 #include "app/make_simulation.hpp"
 #include "app/run.hpp"
+#include "core/hdf5_file.hpp"
 #include "io/checkpoint.hpp"
-#include "io/hdf5_file.hpp"
 #include "paper_runs.hpp"
 #include "scene/scene.hpp"
 #include "setup/initial_packing.hpp"

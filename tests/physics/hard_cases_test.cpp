@@ -178,11 +178,12 @@ namespace {
 double chain_speed_growth(const Scene& s, double dt, std::int64_t steps) {
   const auto a = advise_time_step(s);
   const double d = s.grains.diameter * (1 - s.grains.polydispersity);
-  const double m = s.grains.density * std::numbers::pi / 6 * d * d * d;
+  const double m = s.grain_mass(0.5 * d);
   const int n = 8;
   const double spacing = d * (1 - 2e-3);
-  Physics p;
+  Physics p = physics_from_scene(s);
   p.box = Box{n * spacing, 4.0};
+  p.motion = BaseMotion{};
   p.contact = ContactParams{s.contact.kn, 0.0, 0.0, 0.0, 0.0};
   p.tangential = "none";
   p.gravity = 0;

@@ -6,8 +6,8 @@
 
 #include "app/make_simulation.hpp"
 #include "app/run.hpp"
+#include "core/hdf5_file.hpp"
 #include "io/base_file.hpp"
-#include "io/hdf5_file.hpp"
 #include "scene/scene.hpp"
 #include "setup/bumpy_base.hpp"
 #include "setup/initial_packing.hpp"

@@ -12,7 +12,7 @@
 #include <filesystem>
 
 #include "app/run.hpp"
-#include "io/hdf5_file.hpp"
+#include "core/hdf5_file.hpp"
 #include "scene/scene.hpp"
 
 using namespace vibrochute;

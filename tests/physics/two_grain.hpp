@@ -7,18 +7,14 @@
 
 namespace vibrochute::testing {
 
-inline double sphere_mass(double diameter, double density = 6.0 / std::numbers::pi) {
-  return density * std::numbers::pi / 6.0 * diameter * diameter * diameter;
-}
+// A grain of this diameter at the paper's density (Scene::grain_mass).
+inline double sphere_mass(double diameter) { return Scene{}.grain_mass(0.5 * diameter); }
 
-// Paper contact parameters, no gravity, a box big enough for any grain used here.
+// The paper's physics (the default scene's), no gravity, a box big enough for any grain used here.
 inline Physics paper_physics(double box = 20.0) {
-  Physics p;
+  Physics p = physics_from_scene(Scene{});
   p.box = Box{box, box};
-  p.contact = ContactParams{2e5, 2e5 * 2.0 / 7.0, 50.0, 0.0, 0.5};
   p.gravity = 0.0;
-  p.dt = 5e-5;
-  p.skin = 0.3;
   return p;
 }
 

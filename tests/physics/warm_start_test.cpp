@@ -10,7 +10,7 @@
 #include <filesystem>
 
 #include "app/run.hpp"
-#include "io/hdf5_file.hpp"
+#include "core/hdf5_file.hpp"
 
 using namespace vibrochute;
 namespace fs = std::filesystem;

@@ -12,10 +12,13 @@
 #include "core/rng.hpp"
 #include "core/team.hpp"
 #include "neighbor/neighbor_list.hpp"
+#include "sim/simulation.hpp"
 
 using namespace vibrochute;
 
 namespace {
+// The paper's contact constants: the default scene's (physics_from_scene).
+ContactParams paper_contact() { return physics_from_scene(Scene{}).contact; }
 
 // A dense random packing with overlaps, random velocities and spins, some base grains.
 Grains dense_grains(std::uint64_t seed) {
@@ -101,12 +104,12 @@ void expect_identical_over_steps(std::uint64_t seed, const ContactParams& c, std
 TEST(PairForces, ProductionEqualsReferenceBitForBitWithFriction) {
   std::size_t contacts = 0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed)
-    expect_identical_over_steps<HookeNormal, HistoryTangential>(seed, ContactParams{}, &contacts);
+    expect_identical_over_steps<HookeNormal, HistoryTangential>(seed, paper_contact(), &contacts);
   EXPECT_GT(contacts, 1000u);
 }
 
 TEST(PairForces, ProductionEqualsReferenceWithTangentialDampingAndHertz) {
-  ContactParams c;
+  ContactParams c = paper_contact();
   c.gamma_t = 25;
   c.mu = 0.2;  // more sliding contacts
   std::size_t contacts = 0;
@@ -123,7 +126,7 @@ TEST(PairForces, APlantedChangeOfTheLawIsSeen) {
   NeighborList na(box, 1.1, 0.2), nb(box, 1.1, 0.2);
   na.build(a);
   nb.build(b);
-  ContactParams c, c2;
+  ContactParams c = paper_contact(), c2 = c;
   c2.kn *= 1 + 1e-12;
   ContactWorkspace ws;
   a.zero_forces();
@@ -144,10 +147,10 @@ TEST(PairForces, SpringOfAPairThatStopsTouchingIsReset) {
   NeighborList nl(box, 1.0, 0.3);
   nl.build(g);
   ContactWorkspace ws;
-  add_pair_forces<HookeNormal, HistoryTangential>(g, nl.pairs(), ContactParams{}, 5e-5, true, ws);
+  add_pair_forces<HookeNormal, HistoryTangential>(g, nl.pairs(), paper_contact(), 5e-5, true, ws);
   ASSERT_NE(nl.pairs().hx[0], 0.0);
   g.z[1] = 4.1;  // apart, same list
-  add_pair_forces<HookeNormal, HistoryTangential>(g, nl.pairs(), ContactParams{}, 5e-5, true, ws);
+  add_pair_forces<HookeNormal, HistoryTangential>(g, nl.pairs(), paper_contact(), 5e-5, true, ws);
   EXPECT_EQ(nl.pairs().hx[0], 0.0);
   EXPECT_EQ(nl.pairs().hy[0], 0.0);
   EXPECT_EQ(nl.pairs().hz[0], 0.0);
@@ -197,7 +200,7 @@ TEST(PairForces, OwnedAccumulationSplitEqualsOneMemberAndAPlantedReorderingIsCau
   ContactWorkspace ws;
   Grains one = g;
   one.zero_forces();
-  add_pair_forces<HookeNormal, HistoryTangential>(one, nl.pairs(), ContactParams{}, 5e-5, true, ws);
+  add_pair_forces<HookeNormal, HistoryTangential>(one, nl.pairs(), paper_contact(), 5e-5, true, ws);
   ASSERT_GT(ws.count, 500u);
   for (int members : {2, 3, 5}) {
     Grains split = g, reordered = g;

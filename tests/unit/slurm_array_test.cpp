@@ -9,7 +9,7 @@
 
 #include "campaign/slurm.hpp"
 #include "campaign/status.hpp"
-#include "io/hdf5_file.hpp"
+#include "core/hdf5_file.hpp"
 
 using namespace vibrochute;
 namespace fs = std::filesystem;

@@ -38,7 +38,7 @@ Series load(const std::string& name) {
 
 // The first verdict that would end the wait (steady, stopping, accelerating), or the last check's.
 SteadyVerdict replay(const Series& s, double frequency) {
-  SteadyCriteria c;
+  SteadyCriteria c = steady_criteria(Scene{});
   // As FlowSampler sets it: 4000 snapshots = 100 cycles (+1 waiting for phase 0), or 4000 x 500 steps.
   c.drift_horizon = std::max(c.drift_horizon, frequency > 0 ? 101.0 / frequency : 100.0);
   const double spacing = s.t[1] - s.t[0];
@@ -78,7 +78,7 @@ void check(const Expect& e) {
     const std::size_t first = static_cast<std::size_t>(std::max(0.0, s.t.back() - 100.0));
     std::size_t i0 = 0;
     while (i0 < s.t.size() && s.t[i0] < static_cast<double>(first)) ++i0;
-    const RecordStats tail = record_stats(s.v, i0, s.t[1] - s.t[0], 1.0, SteadyCriteria{});
+    const RecordStats tail = record_stats(s.v, i0, s.t[1] - s.t[0], 1.0, steady_criteria(Scene{}));
     const double se = std::hypot(v.se, tail.se);
     std::printf("  the last 100 units: %.4g +- %.2g (%+.2f %% from the verdict's)\n", tail.mean, tail.se,
                 100 * (tail.mean / v.mean - 1));

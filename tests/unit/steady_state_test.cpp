@@ -47,7 +47,7 @@ Series make(double t_end, const std::function<double(double)>& shape, Noise nois
 }
 
 // The first verdict a run would take (not transient, not relaxing), checking every 5 time units.
-SteadyVerdict first_verdict(const Series& s, const SteadyCriteria& c = {}) {
+SteadyVerdict first_verdict(const Series& s, const SteadyCriteria& c = steady_criteria(Scene{})) {
   SteadyVerdict v;
   for (double now = c.start_time; now <= s.t.back() + 0.5 + 1e-9; now += c.check_interval) {
     const auto n = static_cast<std::size_t>(std::llround(now));
@@ -67,7 +67,7 @@ std::function<double(double)> landing(double p, double a, double T) {
 // A plateau reached at T (landing from half its value): steady within T + `windows` windows, only once
 // within the tolerance of the plateau, its mean right within 3 standard errors.
 void expect_confirmed(double plateau, Noise noise, double windows) {
-  const SteadyCriteria c;
+  const SteadyCriteria c = steady_criteria(Scene{});
   for (double T : {100.0, 300.0, 600.0}) {
     for (std::uint64_t seed = 1; seed <= 10; ++seed) {
       const auto shape = landing(plateau, 0.5 * plateau, T);
@@ -101,7 +101,7 @@ TEST(SteadyState, SlowCreepIsNeverSteady) {
   // The example: a constant 0.002 g on the fixed base at 26 deg (v̄_x ~ 1.3): 15 % over the
   // 100-unit averaging window. And creeps of twice the tolerance (2 % of v0 per 100 time units) at
   // any speed, with the vibrated bases' noise.
-  const SteadyCriteria c;
+  const SteadyCriteria c = steady_criteria(Scene{});
   struct Creep {
     double v0, slope;
     Noise noise;
@@ -121,7 +121,7 @@ TEST(SteadyState, SlowCreepIsNeverSteady) {
 TEST(SteadyState, ExponentialApproachIsNeverAccelerating) {
   // v = a (1 - exp(-t / tau)): for tau up to 500 (the largest-S flows relax over several hundred time
   // units) never accelerating; steady only within about 1 % of the plateau, whatever tau.
-  const SteadyCriteria c;
+  const SteadyCriteria c = steady_criteria(Scene{});
   for (double tau : {50.0, 150.0, 500.0}) {
     for (std::uint64_t seed = 1; seed <= 5; ++seed) {
       const double a = 60.0;
@@ -175,7 +175,7 @@ TEST(SteadyState, RelaxingWhileStillApproaching) {
   // Half-way up an exponential approach the verdict is relaxing, not transient, steady or accelerating.
   const auto s = make(
       300, [](double t) { return 10 * (1 - std::exp(-t / 150)); }, kVibrated, 7);
-  const auto v = classify_flow(s.t, s.v, SteadyCriteria{});
+  const auto v = classify_flow(s.t, s.v, steady_criteria(Scene{}));
   EXPECT_EQ(v.state, FlowState::relaxing) << v.reason;
   EXPECT_GT(v.slope, 3 * v.slope_se);
 }
@@ -183,7 +183,7 @@ TEST(SteadyState, RelaxingWhileStillApproaching) {
 TEST(SteadyState, NothingBeforeTwoWindows) {
   const auto s = make(
       90, [](double) { return 1.0; }, kVibrated, 5);
-  EXPECT_EQ(classify_flow(s.t, s.v, SteadyCriteria{}).state, FlowState::transient)
+  EXPECT_EQ(classify_flow(s.t, s.v, steady_criteria(Scene{})).state, FlowState::transient)
       << "start_time 20 + two windows of 50 = 120 > 90";
 }
 
@@ -192,7 +192,7 @@ TEST(SteadyState, RecordErrorBarsRespectTheCorrelation) {
   // slope, with tau_int from a 300-block record as the detector takes it, match the spread of those
   // estimates over realisations (within 25 %), where the naive ones would be sqrt(10) = 3.2 times
   // too small.
-  const SteadyCriteria c;
+  const SteadyCriteria c = steady_criteria(Scene{});
   double sum_se = 0, sum = 0, sum2 = 0, sum_sse = 0, ssum = 0, ssum2 = 0;
   const int runs = 400;
   for (int r = 0; r < runs; ++r) {

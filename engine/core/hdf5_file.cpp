@@ -1,4 +1,4 @@
-#include "io/hdf5_file.hpp"
+#include "core/hdf5_file.hpp"
 
 #include <algorithm>
 #include <stdexcept>

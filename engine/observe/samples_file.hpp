@@ -3,7 +3,7 @@
 // `vibrochute reduce` can recompute every profile without rerunning.
 #include <string>
 
-#include "io/hdf5_file.hpp"
+#include "core/hdf5_file.hpp"
 #include "observe/depth_profile.hpp"
 
 namespace vibrochute {

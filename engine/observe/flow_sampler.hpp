@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "io/hdf5_file.hpp"
+#include "core/hdf5_file.hpp"
 #include "observe/cycle_average.hpp"
 #include "observe/depth_profile.hpp"
 #include "observe/steady_state.hpp"
@@ -67,6 +67,29 @@ class FlowSampler {
   void verdict_reached(const Simulation& sim);
   void take(const Simulation& sim);
   std::int64_t sample_step(std::size_t k) const;
+  // The progress a checkpoint holds (save, load), one list: attr(name, field) for <group>'s
+  // attributes, column(name, vector, unit) for its datasets (the detector's checks, which the run
+  // file's /steady/checks holds too). The names are the checkpoints' and the run files': keep them.
+  template <class Self, class Attr, class Column>
+  static void for_each_field(Self& s, Attr&& attr, Column&& column) {
+    attr("stage", s.stage_);
+    attr("next_event", s.next_event_);
+    attr("verdict", s.verdict_);
+    attr("have_verdict", s.have_verdict_);
+    attr("verdict_time", s.verdict_time_);
+    attr("first_step", s.first_step_);
+    attr("first_cycle", s.first_cycle_);
+    attr("last_state", s.last_.state);
+    attr("last_reason", s.last_.reason);
+    column("checks/t", s.check_t_, "sqrt(d/g)");
+    column("checks/state", s.check_state_, "0 transient, 1 steady, 2 stopping, 3 accelerating, 4 relaxing");
+    column("checks/record_start", s.check_record_start_, "sqrt(d/g)");
+    column("checks/mean_vx", s.check_mean_, "sqrt(g d)");
+    column("checks/drift", s.check_drift_, "sqrt(g d)");
+    column("checks/drift_bound", s.check_drift_bound_, "sqrt(g d)");
+    column("checks/tolerance", s.check_tolerance_, "sqrt(g d)");
+    column("checks/slope", s.check_slope_, "g");
+  }
 
   // Scene
   std::string mode_, on_unsteady_;

@@ -1,12 +1,13 @@
-#include "app/flow_sampler.hpp"
+#include "observe/flow_sampler.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <iterator>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
-#include "io/samples_file.hpp"
+#include "observe/samples_file.hpp"
 
 namespace vibrochute {
 namespace {
@@ -19,6 +20,7 @@ constexpr double kBlockTime = 1.0;
 FlowSampler::FlowSampler(const Scene& s)
     : mode_(s.steady.mode),
       on_unsteady_(s.steady.on_unsteady),
+      criteria_(steady_criteria(s)),
       dt_(s.run.dt),
       duration_(s.run.duration),
       vibrated_(s.vibrated()),
@@ -31,13 +33,6 @@ FlowSampler::FlowSampler(const Scene& s)
       settle_(s.approach.on() ? s.approach.settle : 0.0),
       clock_(s.start_dt()),
       cycles_(s.vibrated() ? s.vibration.frequency : 0.0, kBlockTime, s.start_dt()) {
-  criteria_.start_time = s.steady.start_time;
-  criteria_.check_interval = s.steady.check_interval;
-  criteria_.window = s.steady.window;
-  criteria_.stop_speed = s.steady.stop_speed;
-  criteria_.accel_threshold = s.steady.accel_threshold;
-  criteria_.accel_decay_time = s.steady.accel_decay_time;
-  criteria_.drift_tolerance = s.steady.drift_tolerance;
   if (vibrated_) {
     frequency_ = s.vibration.frequency;
     amplitude_ = s.vibration.amplitude;
@@ -48,7 +43,7 @@ FlowSampler::FlowSampler(const Scene& s)
   }
   bound_time_ = std::max(0.0, duration_ - sampling_time_ - settle_);
   // A drift is judged over the averaging window at least: the sampled mean must not creep.
-  criteria_.drift_horizon = std::max(s.steady.drift_horizon, sampling_time_);
+  criteria_.drift_horizon = std::max(criteria_.drift_horizon, sampling_time_);
   // The wait runs at the first time step (approach.dt with a coarse-dt approach).
   check_every_ = std::max<std::int64_t>(1, steps_of(criteria_.check_interval, approach_dt_));
   bound_step_ = steps_of(bound_time_, approach_dt_);
@@ -259,15 +254,11 @@ void FlowSampler::write(H5File& f) const {
     f.attr("/steady", "slope", last_.slope);
     f.attr("/steady", "slope_se", last_.slope_se);
   }
-  const std::size_t nc = check_t_.size();
-  f.write("/steady/checks/t", check_t_, {nc}, "sqrt(d/g)");
-  f.write("/steady/checks/state", check_state_, {nc}, "0 transient, 1 steady, 2 stopping, 3 accelerating, 4 relaxing");
-  f.write("/steady/checks/record_start", check_record_start_, {nc}, "sqrt(d/g)");
-  f.write("/steady/checks/mean_vx", check_mean_, {nc}, "sqrt(g d)");
-  f.write("/steady/checks/drift", check_drift_, {nc}, "sqrt(g d)");
-  f.write("/steady/checks/drift_bound", check_drift_bound_, {nc}, "sqrt(g d)");
-  f.write("/steady/checks/tolerance", check_tolerance_, {nc}, "sqrt(g d)");
-  f.write("/steady/checks/slope", check_slope_, {nc}, "g");
+  for_each_field(
+      *this, [](const char*, const auto&) {},
+      [&](const char* name, const auto& v, const char* unit) {
+        f.write(std::string("/steady/") + name, v, {v.size()}, unit);
+      });
   const std::size_t nb = cycles_.t().size();
   f.write("/steady/blocks/t", cycles_.t(), {nb}, "sqrt(d/g)");
   f.write("/steady/blocks/mean_vx", cycles_.mean_vx(), {nb}, "sqrt(g d)");
@@ -281,62 +272,56 @@ void FlowSampler::write(H5File& f) const {
   f.attr("/samples", "verdict", verdict_);
 }
 
-}  // namespace vibrochute
-
-namespace vibrochute {
+namespace {
+// The last verdict's numbers, in the order of a checkpoint's <group>/last.
+constexpr double SteadyVerdict::*kVerdictNumbers[] = {
+    &SteadyVerdict::time,      &SteadyVerdict::record_start, &SteadyVerdict::mean,     &SteadyVerdict::se,
+    &SteadyVerdict::tau,       &SteadyVerdict::drift,        &SteadyVerdict::drift_se, &SteadyVerdict::drift_bound,
+    &SteadyVerdict::tolerance, &SteadyVerdict::slope,        &SteadyVerdict::slope_se};
+}  // namespace
 
 void FlowSampler::save(H5File& f, const std::string& g) const {
   f.group(g);
-  f.attr(g, "stage", static_cast<std::int64_t>(stage_));
-  f.attr(g, "next_event", next_event_);
-  f.attr(g, "verdict", verdict_);
-  f.attr(g, "have_verdict", static_cast<std::int64_t>(have_verdict_));
-  f.attr(g, "verdict_time", verdict_time_);
-  f.attr(g, "first_step", first_step_);
-  f.attr(g, "first_cycle", first_cycle_);
-  f.attr(g, "last_state", static_cast<std::int64_t>(last_.state));
-  f.attr(g, "last_reason", last_.reason);
-  const std::vector<double> last{last_.time,      last_.record_start, last_.mean,     last_.se,
-                                 last_.tau,       last_.drift,        last_.drift_se, last_.drift_bound,
-                                 last_.tolerance, last_.slope,        last_.slope_se};
+  for_each_field(
+      *this,
+      [&](const char* name, const auto& v) {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_enum_v<T> || std::is_same_v<T, bool>)
+          f.attr(g, name, static_cast<std::int64_t>(v));
+        else
+          f.attr(g, name, v);
+      },
+      [&](const char* name, const auto& v, const char*) { f.write(g + "/" + name, v, {v.size()}); });
+  std::vector<double> last;
+  for (auto field : kVerdictNumbers) last.push_back(last_.*field);
   f.write(g + "/last", last, {last.size()});
-  const std::size_t nc = check_t_.size();
-  f.write(g + "/checks/t", check_t_, {nc});
-  f.write(g + "/checks/state", check_state_, {nc});
-  f.write(g + "/checks/record_start", check_record_start_, {nc});
-  f.write(g + "/checks/mean_vx", check_mean_, {nc});
-  f.write(g + "/checks/drift", check_drift_, {nc});
-  f.write(g + "/checks/drift_bound", check_drift_bound_, {nc});
-  f.write(g + "/checks/tolerance", check_tolerance_, {nc});
-  f.write(g + "/checks/slope", check_slope_, {nc});
   cycles_.save(f, g + "/cycles");
   write_samples(f, samples_, g + "/samples");
 }
 
 void FlowSampler::load(const H5File& f, const std::string& g) {
-  stage_ = static_cast<Stage>(f.read_int_attr(g, "stage"));
-  next_event_ = f.read_int_attr(g, "next_event");
-  verdict_ = f.read_string_attr(g, "verdict");
-  have_verdict_ = f.read_int_attr(g, "have_verdict") != 0;
-  verdict_time_ = f.read_double_attr(g, "verdict_time");
-  first_step_ = f.read_int_attr(g, "first_step");
-  first_cycle_ = f.read_int_attr(g, "first_cycle");
-  last_.state = static_cast<FlowState>(f.read_int_attr(g, "last_state"));
-  last_.reason = f.read_string_attr(g, "last_reason");
+  for_each_field(
+      *this,
+      [&](const char* name, auto& v) {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, std::string>)
+          v = f.read_string_attr(g, name);
+        else if constexpr (std::is_same_v<T, double>)
+          v = f.read_double_attr(g, name);
+        else
+          v = static_cast<T>(f.read_int_attr(g, name));  // enums and bools are stored as integers
+      },
+      [&](const char* name, auto& v, const char*) {
+        using T = typename std::decay_t<decltype(v)>::value_type;
+        if constexpr (std::is_same_v<T, double>)
+          v = f.read_doubles(g + "/" + name);
+        else
+          v = f.read_ints(g + "/" + name);
+      });
   const auto last = f.read_doubles(g + "/last");
-  double* fields[] = {&last_.time,      &last_.record_start, &last_.mean,     &last_.se,
-                      &last_.tau,       &last_.drift,        &last_.drift_se, &last_.drift_bound,
-                      &last_.tolerance, &last_.slope,        &last_.slope_se};
-  if (last.size() != std::size(fields)) throw std::runtime_error("checkpoint: " + g + "/last has the wrong size");
-  for (std::size_t i = 0; i < last.size(); ++i) *fields[i] = last[i];
-  check_t_ = f.read_doubles(g + "/checks/t");
-  check_state_ = f.read_ints(g + "/checks/state");
-  check_record_start_ = f.read_doubles(g + "/checks/record_start");
-  check_mean_ = f.read_doubles(g + "/checks/mean_vx");
-  check_drift_ = f.read_doubles(g + "/checks/drift");
-  check_drift_bound_ = f.read_doubles(g + "/checks/drift_bound");
-  check_tolerance_ = f.read_doubles(g + "/checks/tolerance");
-  check_slope_ = f.read_doubles(g + "/checks/slope");
+  if (last.size() != std::size(kVerdictNumbers))
+    throw std::runtime_error("checkpoint: " + g + "/last has the wrong size");
+  for (std::size_t i = 0; i < last.size(); ++i) last_.*kVerdictNumbers[i] = last[i];
   cycles_.load(f, g + "/cycles");
   const auto bins = samples_.bins;
   samples_ = read_samples(f, g + "/samples");

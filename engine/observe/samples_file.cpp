@@ -1,4 +1,4 @@
-#include "io/samples_file.hpp"
+#include "observe/samples_file.hpp"
 
 #include <stdexcept>
 

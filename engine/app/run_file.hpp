@@ -1,0 +1,31 @@
+#pragma once
+// The files a run leaves (docs/hdf5-layout.md): the run file OUT, and OUT.breach.h5 when a guard stops it.
+#include <cstdint>
+#include <string>
+
+#include "app/progress.hpp"
+#include "app/run.hpp"
+#include "app/run_observers.hpp"
+#include "io/warm_start.hpp"
+#include "setup/bumpy_base.hpp"
+#include "sim/simulation.hpp"
+
+namespace vibrochute {
+
+// What the run file records about the run itself, beside the scene and what was observed.
+struct RunRecord {
+  const RunSummary& summary;
+  RunCosts costs;         // the whole run's, across its restarts
+  double collision_time;  // t_c (scene/time_step.hpp)
+  const WarmStart* warm;  // the predecessor of a warm start, or null
+};
+
+// Writes OUT.partial, its XDMF sidecar when it holds frames, then renames it to OUT: a present OUT
+// is complete. A failure removes OUT.partial and throws.
+void write_run_file(const Scene& scene, const RunOptions& options, const RunRecord& record, const Simulation& sim,
+                    const BumpyBase& base, RunObservers& observers);
+// OUT.breach.h5: the state at the last good guard check (`good`, at `good_step`) and at the breach.
+void write_breach_file(const std::string& path, const Scene& scene, const RunOptions& options, const Grains& good,
+                       std::int64_t good_step, const Simulation& sim, const std::string& breach);
+
+}  // namespace vibrochute
