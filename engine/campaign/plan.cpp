@@ -225,16 +225,24 @@ bool holds(const Scene& scene, const std::string& assignment) {
   }
 }
 
+bool holds_all(const Scene& scene, const std::vector<std::string>& where) {
+  for (const auto& w : where)
+    if (w.find('=') == std::string::npos) throw SceneError("--where", w, "expected key=value, e.g. gravity.angle=23");
+  return std::all_of(where.begin(), where.end(), [&](const std::string& w) { return holds(scene, w); });
+}
+
 }  // namespace
+
+bool has_part(const Plan& plan, const std::vector<std::string>& where) {
+  return where.empty() || std::any_of(plan.cases.begin(), plan.cases.end(),
+                                      [&](const ResolvedCase& c) { return holds_all(c.scene, where); });
+}
 
 void select_cases(Plan& plan, const std::vector<std::string>& where) {
   if (where.empty()) return;
-  for (const auto& w : where)
-    if (w.find('=') == std::string::npos) throw SceneError("--where", w, "expected key=value, e.g. gravity.angle=23");
   std::vector<ResolvedCase> kept;
   for (const auto& c : plan.cases)
-    if (std::all_of(where.begin(), where.end(), [&](const std::string& w) { return holds(c.scene, w); }))
-      kept.push_back(c);
+    if (holds_all(c.scene, where)) kept.push_back(c);
   std::string joined;
   for (const auto& w : where) joined += (joined.empty() ? "" : " ") + w;
   if (kept.empty())

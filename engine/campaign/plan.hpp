@@ -64,6 +64,9 @@ Plan make_plan(const std::string& manifest_path, const std::string& tiers_path, 
 // whole figure's. Refused (SceneError on "--where"): a malformed or unknown key, a value no case has,
 // or a part that splits a chain (a kept link whose predecessor is dropped).
 void select_cases(Plan& plan, const std::vector<std::string>& where);
+// Whether some case holds every `key=value` of `where` (true when empty); refuses a malformed or unknown
+// key as select_cases does. `campaign status` over several figures skips those without the part.
+bool has_part(const Plan& plan, const std::vector<std::string>& where);
 
 // Writes each case's case.toml (and label.txt) and each base's base.toml, only when their text
 // changed, so Make does not see churn.

@@ -51,9 +51,13 @@ ChainOptions chain_options(const std::string& start, const std::string& split) {
 }
 
 // The manifest is checked first, so that a missing or mistyped one is named (exit 2).
-Plan plan_of(const Args& a, const std::string& manifest) {
+Plan whole_plan_of(const Args& a, const std::string& manifest) {
   require_file(manifest, "a campaign manifest");
-  Plan p = make_plan(manifest, a.tiers, a.tier, a.root, chain_options(a.chain, a.chain_split));
+  return make_plan(manifest, a.tiers, a.tier, a.root, chain_options(a.chain, a.chain_split));
+}
+// The plan's part that --where selects (all of it without one).
+Plan plan_of(const Args& a, const std::string& manifest) {
+  Plan p = whole_plan_of(a, manifest);
   select_cases(p, a.where);
   return p;
 }
@@ -341,8 +345,15 @@ void add_campaign_command(CLI::App& app) {
     guarded([&] {
       std::printf("%-10s %-6s %5s %6s %7s %6s %7s %5s %7s %10s %10s %s\n", "figure", "tier", "done", "steady",
                   "running", "failed", "missing", "stale", "waiting", "cost", "left", "chains");
+      std::string without;  // figures with no case in the part (--where), over several figures
       for (const auto& m : args->manifests) {
-        const auto st = campaign_status(plan_of(*args, m));
+        Plan plan = whole_plan_of(*args, m);
+        if (args->manifests.size() > 1 && !has_part(plan, args->where)) {
+          without += (without.empty() ? "" : " ") + plan.manifest.figure;
+          continue;
+        }
+        select_cases(plan, args->where);
+        const auto st = campaign_status(plan);
         // With chains, the longest one's work left: no number of cores finishes sooner.
         const std::string chains =
             st.chains == 0 ? "-"
@@ -353,6 +364,7 @@ void add_campaign_command(CLI::App& app) {
                     format_duration(st.wall_seconds_done).c_str(),
                     st.seconds_left < 0 ? "unknown" : format_duration(st.seconds_left).c_str(), chains.c_str());
       }
+      if (!without.empty()) std::printf("not in this part (--where): %s\n", without.c_str());
       std::printf(
           "steady: done cases sampled after a steady verdict (the others: cases.dat's steady = 0); left: "
           "each open case as long as the finished cases of its kind ran\n");

@@ -65,3 +65,16 @@ TEST(PlanPart, AMalformedUnknownOrUnmatchedSelectionIsRefused) {
     EXPECT_EQ(e.file, "--where") << e.what();
   }
 }
+
+// `campaign status` over every figure with a part: the figures without it are skipped (has_part), a
+// malformed or unknown key is still refused.
+TEST(PlanPart, HasPartSaysWhichFiguresHoldThePart) {
+  const Plan fig8 = make_plan(kFig8, kTiers, "smoke");
+  const Plan fig1 = make_plan(VIBROCHUTE_SOURCE_DIR "/campaigns/fig-1.toml", kTiers, "smoke");
+  EXPECT_TRUE(has_part(fig8, {"gravity.angle=29"}));
+  EXPECT_TRUE(has_part(fig1, {}));
+  EXPECT_FALSE(has_part(fig1, {"gravity.angle=29"}));  // fig-1 is one case at 26°
+  EXPECT_FALSE(has_part(fig8, {"gravity.angle=29", "vibration.amplitude=0.35"}));
+  EXPECT_THROW(has_part(fig1, {"gravity.angel=29"}), SceneError);
+  EXPECT_THROW(has_part(fig1, {"gravity.angle"}), SceneError);
+}
