@@ -31,10 +31,6 @@ std::string num(double v) {
   return buf;
 }
 
-bool shown(double value, double se, double rule) {
-  return std::isfinite(value) && std::isfinite(se) && se <= rule * std::abs(value);
-}
-
 std::string label_of(const std::string& path) {
   const std::filesystem::path p(path);
   const std::string stem = p.stem().string();
@@ -443,42 +439,17 @@ ReducedRun reduce_run(const std::string& path, const ReduceOptions& o) {
   if (s.phases > 1) r.phases = phase_resolved_profiles(s, all, std::max<std::size_t>(1, r.flow.batch_size / s.phases));
 
   // Drift of the sampled record: a check that it was steady while it was sampled.
-  if (s.size() >= 4) {
-    const std::size_t half = s.size() / 2;
-    const std::vector<double> a(s.mean_vx.begin(), s.mean_vx.begin() + static_cast<std::ptrdiff_t>(half));
-    const std::vector<double> b(s.mean_vx.begin() + static_cast<std::ptrdiff_t>(half), s.mean_vx.end());
-    const std::size_t bs = std::max<std::size_t>(1, std::min(r.flow.batch_size, half / 2));
-    const auto ba = batch_means(a, bs), bb = batch_means(b, bs);
-    r.sampled_drift = bb.mean - ba.mean;
-    r.sampled_drift_se = std::sqrt(ba.se * ba.se + bb.se * bb.se);
-  }
-
+  const HalvesDrift drift = drift_between_halves(s.mean_vx, r.flow.batch_size);
+  r.sampled_drift = drift.value;
+  r.sampled_drift_se = drift.se;
   // Bagnold fits on the shown v_x points between z_min and the free surface.
-  std::vector<double> zr, v;
-  const double height = r.flow.H - o.z_min;
-  for (std::size_t b = 0; b < r.profile.z.size(); ++b) {
-    const double z = r.profile.z[b];
-    if (z < o.z_min - 1e-9 || z > r.flow.H) continue;
-    if (!shown(r.profile.vx.value[b], r.profile.vx.se[b], o.se_rule)) continue;
-    r.fit_z.push_back(z);
-    zr.push_back(z - o.z_min);
-    v.push_back(r.profile.vx.value[b]);
-  }
-  if (zr.size() >= 3 && height > 0) {
-    BagnoldOptions fixed;
-    fixed.fit_height = false;
-    fixed.height = height;
-    r.plain = fit_bagnold(zr, v, fixed);
-    fixed.slip = true;
-    r.general = fit_bagnold(zr, v, fixed);
-    BagnoldOptions free;
-    free.fit_height = true;
-    free.height_min = std::max(*std::max_element(zr.begin(), zr.end()), 0.5);
-    free.height_max = 4 * std::max(height, free.height_min);
-    r.plain_free = fit_bagnold(zr, v, free);
-    free.slip = true;
-    r.general_free = fit_bagnold(zr, v, free);
-  }
+  BagnoldFits fits =
+      fit_bagnold_profile(r.profile.z, r.profile.vx.value, r.profile.vx.se, o.z_min, r.flow.H, o.se_rule);
+  r.plain = std::move(fits.plain);
+  r.general = std::move(fits.general);
+  r.plain_free = std::move(fits.plain_free);
+  r.general_free = std::move(fits.general_free);
+  r.fit_z = std::move(fits.z);
   return r;
 }
 

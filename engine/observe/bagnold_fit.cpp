@@ -107,4 +107,37 @@ BagnoldFit fit_bagnold(const std::vector<double>& z, const std::vector<double>& 
   return fit;
 }
 
+bool shown(double value, double se, double rule) {
+  return std::isfinite(value) && std::isfinite(se) && se <= rule * std::abs(value);
+}
+
+BagnoldFits fit_bagnold_profile(const std::vector<double>& z, const std::vector<double>& v,
+                                const std::vector<double>& se, double z_min, double surface, double se_rule) {
+  BagnoldFits fits;
+  std::vector<double> zr, vr;
+  const double height = surface - z_min;
+  for (std::size_t b = 0; b < z.size(); ++b) {
+    if (z[b] < z_min - 1e-9 || z[b] > surface) continue;
+    if (!shown(v[b], se[b], se_rule)) continue;
+    fits.z.push_back(z[b]);
+    zr.push_back(z[b] - z_min);
+    vr.push_back(v[b]);
+  }
+  if (zr.size() < 3 || !(height > 0)) return fits;
+  BagnoldOptions fixed;
+  fixed.fit_height = false;
+  fixed.height = height;
+  fits.plain = fit_bagnold(zr, vr, fixed);
+  fixed.slip = true;
+  fits.general = fit_bagnold(zr, vr, fixed);
+  BagnoldOptions free;
+  free.fit_height = true;
+  free.height_min = std::max(*std::max_element(zr.begin(), zr.end()), 0.5);
+  free.height_max = 4 * std::max(height, free.height_min);
+  fits.plain_free = fit_bagnold(zr, vr, free);
+  free.slip = true;
+  fits.general_free = fit_bagnold(zr, vr, free);
+  return fits;
+}
+
 }  // namespace vibrochute

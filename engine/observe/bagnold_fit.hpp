@@ -37,4 +37,18 @@ double bagnold_velocity(double z, double v0, double Ab, double H);
 
 BagnoldFit fit_bagnold(const std::vector<double>& z, const std::vector<double>& v, const BagnoldOptions& options);
 
+// The paper's display rule (Sec. II): a profile point is shown when se <= rule |value|.
+bool shown(double value, double se, double rule);
+
+// The four fits of one steady profile v(z) +- se (appendix B): plain and generalised, each with H the
+// measured thickness (surface - z_min) and with H fitted, on the points between z_min and the free
+// surface that pass the display rule; z of the fits is height above z_min. None (ok = false) with fewer
+// than 3 such points.
+struct BagnoldFits {
+  BagnoldFit plain, general, plain_free, general_free;
+  std::vector<double> z;  // heights of the points used (lab frame)
+};
+BagnoldFits fit_bagnold_profile(const std::vector<double>& z, const std::vector<double>& v,
+                                const std::vector<double>& se, double z_min, double surface, double se_rule);
+
 }  // namespace vibrochute

@@ -83,4 +83,14 @@ double batch_standard_error(const std::vector<double>& v) {
   return std::sqrt(ss / (static_cast<double>(b) * static_cast<double>(b - 1)));
 }
 
+HalvesDrift drift_between_halves(const std::vector<double>& x, std::size_t batch_size) {
+  if (x.size() < 4) return {};
+  const std::size_t half = x.size() / 2;
+  const std::vector<double> a(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(half));
+  const std::vector<double> b(x.begin() + static_cast<std::ptrdiff_t>(half), x.end());
+  const std::size_t bs = std::max<std::size_t>(1, std::min(batch_size, half / 2));
+  const auto ba = batch_means(a, bs), bb = batch_means(b, bs);
+  return {bb.mean - ba.mean, std::sqrt(ba.se * ba.se + bb.se * bb.se)};
+}
+
 }  // namespace vibrochute

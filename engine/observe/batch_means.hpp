@@ -32,6 +32,13 @@ struct BatchMeans {
 // out of se only).
 BatchMeans batch_means(const std::vector<double>& x, std::size_t batch_size);
 
+// Whether a record drifted while it was sampled: the second half's mean minus the first half's, each
+// with its batch-means error (batches of batch_size, at most half / 2). Zero with fewer than 4 values.
+struct HalvesDrift {
+  double value = 0, se = 0;
+};
+HalvesDrift drift_between_halves(const std::vector<double>& x, std::size_t batch_size);
+
 // The batch size used throughout: at least 10 tau_int (so batch means are nearly independent),
 // at least n / max_batches, and at most n / min_batches (so se has enough batches to be estimated).
 std::size_t choose_batch_size(std::size_t n, double tau_int, std::size_t min_batches = 10,

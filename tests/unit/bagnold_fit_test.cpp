@@ -77,3 +77,23 @@ TEST(BagnoldFit, NoisyProfileWithinItsErrorBars) {
   }
   EXPECT_GE(inside, 15);  // ~95 % expected within 2 se
 }
+
+// The four fits of a profile use only the points between z_min and the surface that pass the display
+// rule: an exact Bagnold profile with one noisy point and points above the surface is fitted exactly.
+TEST(BagnoldFit, ProfileFitsUseTheShownPointsBetweenZMinAndTheSurface) {
+  const double z_min = 1.75, surface = 11.75, Ab = 0.8;
+  std::vector<double> z, v, se;
+  for (double zz = 0.25; zz < 15; zz += 0.5) {
+    z.push_back(zz);
+    v.push_back(zz < z_min ? 0.01 : bagnold_velocity(zz - z_min, 0.0, Ab, surface - z_min));
+    se.push_back(0.001 * std::abs(v.back()));
+  }
+  se[10] = 0.5 * v[10];  // not shown: left out, or the exact fit would not be exact
+  v[10] *= 1.5;
+  const BagnoldFits f = fit_bagnold_profile(z, v, se, z_min, surface, 0.02);
+  ASSERT_TRUE(f.plain.ok);
+  EXPECT_NEAR(f.plain.Ab, Ab, 1e-9);
+  EXPECT_NEAR(f.general.v0, 0.0, 1e-9);
+  for (double zz : f.z) EXPECT_TRUE(zz >= z_min && zz <= surface && zz != z[10]) << zz;
+  EXPECT_FALSE(fit_bagnold_profile(z, v, se, z_min, z_min, 0.02).plain.ok);  // no layer above z_min
+}

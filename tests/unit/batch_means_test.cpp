@@ -79,3 +79,18 @@ TEST(BatchMeans, BatchSizeRules) {
   EXPECT_TRUE(std::isnan(batch_standard_error({1.0, std::nan("")})));
   EXPECT_NEAR(batch_standard_error({1.0, 3.0}), 1.0, 1e-15);
 }
+
+// The sampled record's drift (reduce's check that a case stayed steady while it was sampled): a step
+// between the halves is found, with an error bar; a flat record has none beyond its noise.
+TEST(BatchMeans, DriftBetweenHalvesFindsAStepAndNotNoise) {
+  std::vector<double> step(400, 1.0);
+  for (std::size_t k = 200; k < step.size(); ++k) step[k] = 3.0;
+  for (std::size_t k = 0; k < step.size(); ++k) step[k] += (k % 2 ? 0.01 : -0.01);
+  const HalvesDrift d = drift_between_halves(step, 10);
+  EXPECT_NEAR(d.value, 2.0, 1e-12);
+  EXPECT_LT(d.se, 0.01);
+  std::vector<double> flat(step.size());
+  for (std::size_t k = 0; k < flat.size(); ++k) flat[k] = 1.0 + (k % 2 ? 0.01 : -0.01);
+  EXPECT_NEAR(drift_between_halves(flat, 10).value, 0.0, 1e-12);
+  EXPECT_EQ(drift_between_halves({1.0, 2.0, 3.0}, 10).value, 0.0);  // too short to say
+}
