@@ -132,7 +132,8 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     line.finish(s.str());
   }
   for (const auto& message : observers.sampler().report()) std::fprintf(stderr, "%s\n", message.c_str());
-  write_run_file(scene, options, RunRecord{sum, costs(), advice.collision_time, warm ? &*warm : nullptr}, sim, base,
+  const RunCosts total{before->wall_seconds + sum.wall_seconds, costs().cpu_seconds};  // the wall time the summary says
+  write_run_file(scene, options, RunRecord{sum, total, advice.collision_time, warm ? &*warm : nullptr}, sim, base,
                  observers);
   std::filesystem::remove(checkpoint);  // the run file now holds everything
   observers.remove_segments();

@@ -45,17 +45,17 @@ std::optional<RunCosts> resume_run(const std::string& path, const std::string& s
     return std::nullopt;
   }
   // From here on sim and observers change: a checkpoint that fails half-read cannot be started over from.
+  RunCosts before;
   try {
     read_simulation_state(*f, "/state", sim);
     observers.load(*f);
+    before.wall_seconds = f->read_double_attr("/", "wall_seconds");
+    before.cpu_seconds = f->has_attr("/", "cpu_seconds") ? f->read_double_attr("/", "cpu_seconds") : 0.0;
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": a damaged checkpoint of this scene (" + e.what() +
                              "): remove it to start the run over");
   }
   observers.retime(sim);
-  RunCosts before;
-  before.wall_seconds = f->read_double_attr("/", "wall_seconds");
-  before.cpu_seconds = f->has_attr("/", "cpu_seconds") ? f->read_double_attr("/", "cpu_seconds") : 0.0;
   return before;
 }
 

@@ -100,9 +100,9 @@ void forces(benchmark::State& state, const std::vector<std::string>& sets) {
     ContactStats st;
     // Springs advanced, as in a step.
     if constexpr (Reference)
-      st = add_pair_forces_reference<Normal, Tangential>(g, sim->neighbors().pairs(), c, 5e-5, true);
+      st = add_pair_forces_reference<Normal, Tangential>(g, sim->neighbors().pairs(), c, sim->physics().dt, true);
     else
-      st = add_pair_forces<Normal, Tangential>(g, sim->neighbors().pairs(), c, 5e-5, true, ws);
+      st = add_pair_forces<Normal, Tangential>(g, sim->neighbors().pairs(), c, sim->physics().dt, true, ws);
     benchmark::DoNotOptimize(st);
   }
   report(state, *sim);

@@ -225,21 +225,26 @@ bool holds(const Scene& scene, const std::string& assignment) {
   }
 }
 
-bool holds_all(const Scene& scene, const std::vector<std::string>& where) {
+void require_assignments(const std::vector<std::string>& where) {
   for (const auto& w : where)
     if (w.find('=') == std::string::npos) throw SceneError("--where", w, "expected key=value, e.g. gravity.angle=23");
+}
+
+bool holds_all(const Scene& scene, const std::vector<std::string>& where) {
   return std::all_of(where.begin(), where.end(), [&](const std::string& w) { return holds(scene, w); });
 }
 
 }  // namespace
 
 bool has_part(const Plan& plan, const std::vector<std::string>& where) {
+  require_assignments(where);
   return where.empty() || std::any_of(plan.cases.begin(), plan.cases.end(),
                                       [&](const ResolvedCase& c) { return holds_all(c.scene, where); });
 }
 
 void select_cases(Plan& plan, const std::vector<std::string>& where) {
   if (where.empty()) return;
+  require_assignments(where);
   std::vector<ResolvedCase> kept;
   for (const auto& c : plan.cases)
     if (holds_all(c.scene, where)) kept.push_back(c);

@@ -1,8 +1,8 @@
 #pragma once
 // Steps <-> time for a run whose time step changes once: the coarse-dt approach (scene [approach],
-// app/run.cpp) steps the transient at approach.dt and the rest at run.dt. Up to switch_step the
-// step is dt0, from it dt1. Without a switch step_at(t) = llround(t / dt0) and time_at(s) = s dt0
-// exactly, so a run that never switches keeps every bit it had before clocks existed.
+// app/run_observers.cpp makes the switch) steps the transient at approach.dt and the rest at run.dt. Up to switch_step
+// the step is dt0, from it dt1. Without a switch step_at(t) = llround(t / dt0) and time_at(s) = s dt0 exactly, so a run
+// that never switches keeps every bit it had before clocks existed.
 #include <cmath>
 #include <cstdint>
 #include <limits>

@@ -52,7 +52,7 @@ void start_warm(Simulation& sim, const WarmStart& w);
 // from_base_offset, from_start ("exact" or "evaluated: <reason>").
 void write_warm_provenance(H5File& f, const WarmStart& w);
 
-// The identity of what a run computes: the hash of its scene (campaign/plan.hpp case_id) with run.from
+// The identity of what a run computes: the hash of its scene (sim/case_id.hpp) with run.from
 // replaced by its predecessor's identity, so that the identity of a chain holds every link before it.
 std::string run_identity(const Scene& scene, const std::string& predecessor_identity);
 // The text run.from takes in an identity: "identity:<id>".

@@ -67,9 +67,10 @@ class FlowSampler {
   void verdict_reached(const Simulation& sim);
   void take(const Simulation& sim);
   std::int64_t sample_step(std::size_t k) const;
-  // The progress a checkpoint holds (save, load), one list: attr(name, field) for <group>'s
-  // attributes, column(name, vector, unit) for its datasets (the detector's checks, which the run
-  // file's /steady/checks holds too). The names are the checkpoints' and the run files': keep them.
+  // The progress a checkpoint holds (save, load) but for the last verdict's numbers (<group>/last), the
+  // cycle averages and the samples, which save themselves: attr(name, field) for <group>'s attributes,
+  // column(name, vector, unit) for its datasets (the detector's checks, which the run file's
+  // /steady/checks holds too). The names are the checkpoints' and the run files': keep them.
   template <class Self, class Attr, class Column>
   static void for_each_field(Self& s, Attr&& attr, Column&& column) {
     attr("stage", s.stage_);

@@ -70,7 +70,7 @@ struct Scene {
     // empty: the initial packing. Written into a scene's text only when set.
     std::string from;
   } run;
-  struct ApproachSpec {    // the coarse-dt approach (app/run.cpp, issue 16)
+  struct ApproachSpec {    // the coarse-dt approach (app/run_observers.cpp, issue 16)
     double dt = 0.0;       // 0: off; else the transient runs at this dt until the
                            // sampler's verdict, then run.dt from there to the end
     double settle = 50.0;  // time at run.dt between the switch and the first snapshot

@@ -72,8 +72,13 @@ void add_body_forces(Grains& g, double gx, double gz, bool floor, const ContactP
 }
 // Physics has no defaults of its own (they are the scene's): a time step or skin never set is refused.
 const Physics& checked(const Physics& p) {
-  if (!(p.dt > 0) || !(p.skin >= 0))
-    throw std::invalid_argument("Physics: dt and skin are unset or impossible (start from physics_from_scene)");
+  const ContactParams& c = p.contact;
+  const bool contact_set = std::isfinite(c.kn) && std::isfinite(c.kt) && std::isfinite(c.gamma_n) &&
+                           std::isfinite(c.gamma_t) && std::isfinite(c.mu);
+  if (!(p.dt > 0) || !(p.skin >= 0) || !contact_set || p.normal.empty() || p.tangential.empty())
+    throw std::invalid_argument(
+        "Physics: dt, skin, the contact constants or the laws are unset or impossible (start from "
+        "physics_from_scene)");
   return p;
 }
 }  // namespace

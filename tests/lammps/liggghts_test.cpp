@@ -134,8 +134,7 @@ TEST(LiggghtsParity, FrictionlessVibratedBaseOffPhase) {
 // Each grain: x, y, z, r.
 Simulation few_grains(const Scene& scene, const std::vector<std::array<double, 4>>& flowing,
                       const std::vector<std::array<double, 4>>& base) {
-  const double rho = scene.grains.density;
-  auto mass = [rho](double r) { return rho * 4.0 / 3.0 * std::numbers::pi * r * r * r; };
+  auto mass = [&scene](double r) { return scene.grain_mass(r); };
   Grains g;
   std::int64_t id = 0;
   for (const auto& [x, y, z, r] : flowing) g.add(x, y, z, r, mass(r), id++);

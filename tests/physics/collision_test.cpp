@@ -6,6 +6,8 @@
 //   m m_b/(m + m_b) (pair rule).
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+
 #include "two_grain.hpp"
 
 using namespace vibrochute;
@@ -138,4 +140,20 @@ TEST(Collision, HertzRestitutionDependsOnImpactSpeed) {
   EXPECT_GT(slow, 0.0);
   EXPECT_LT(fast, 1.0);
   EXPECT_GT(std::abs(slow - fast), 0.01);
+}
+
+// Physics holds no defaults of its own (they are the scene's): a Physics never given a scene's values
+// is refused, not run with NaN forces; one from physics_from_scene is accepted.
+TEST(Simulation, RefusesPhysicsNotMadeFromAScene) {
+  Grains g;
+  g.add(5.0, 5.0, 5.0, 0.5, sphere_mass(1.0), 0);
+  g.n_flowing = 1;
+  EXPECT_THROW(Simulation(g, Physics{}), std::invalid_argument);
+  Physics no_laws = paper_physics();
+  no_laws.normal.clear();
+  EXPECT_THROW(Simulation(g, no_laws), std::invalid_argument);
+  Physics no_kn = paper_physics();
+  no_kn.contact.kn = ContactParams::unset;
+  EXPECT_THROW(Simulation(g, no_kn), std::invalid_argument);
+  EXPECT_NO_THROW(Simulation(g, paper_physics()));
 }
