@@ -5,6 +5,7 @@
 
 #include "app/progress.hpp"
 #include "io/base_file.hpp"
+#include "setup/base_holes.hpp"
 #include "setup/initial_packing.hpp"
 
 namespace vibrochute {
@@ -19,6 +20,7 @@ BumpyBase scene_base(const Scene& scene, bool progress) {
 }
 
 Simulation make_simulation(const Scene& scene, const BumpyBase& base, const SimulationOptions& options) {
+  require_base_holds_grains(scene, base);  // before a grain is placed: a leaking base is refused, not run
   if (!options.progress) return make_simulation(scene, make_initial_grains(scene, base), options);
   ProgressLine line("dense settle", scene.grains.dense_settle_time, scene.run.progress);
   return make_simulation(scene, make_initial_grains(scene, base, [&](double t) { line.update(t, 0); }), options);

@@ -76,6 +76,9 @@ std::vector<Field> fields(Scene& s) {
       {"base.pour_dt", &s.base.pour_dt, "time step of the pour"},
       {"base.rest_speed", &s.base.rest_speed, "bed at rest when every grain is slower (sqrt(g d))"},
       {"base.max_pour_time", &s.base.max_pour_time, "longest pour before giving up (sqrt(d/g))"},
+      {"base.tiles", &s.base.tiles,
+       "the base poured on an (L / tiles) x (W / tiles) box, repeated tiles x tiles times (1: poured on the whole "
+       "box)"},
       {"vibration.amplitude", &s.vibration.amplitude, "A (d); z_b = A sin(omega t)"},
       {"vibration.frequency", &s.vibration.frequency, "f (f_g); omega = 2 pi f"},
       {"run.dt", &s.run.dt, "time step (sqrt(d/g))"},
@@ -323,6 +326,7 @@ std::string toml_text(const Scene& scene, bool identity_only) {
     if (identity_only && f.key.rfind("frames.", 0) == 0 && scene.frames.interval == 0) continue;
     // Absent unless set, so that the text (and every case id) of a scene without it is unchanged.
     if (f.key == "run.from" && copy.run.from.empty()) continue;
+    if (f.key == "base.tiles" && copy.base.tiles == 1) continue;
     if (f.key.rfind("approach.", 0) == 0 && !copy.approach.on()) continue;
     const auto dot = f.key.rfind('.');
     const std::string sec = dot == std::string::npos ? "" : f.key.substr(0, dot);
@@ -398,6 +402,7 @@ void validate(const Scene& s, const std::string& file) {
   require(s.base.pour_dt > 0, file, "base.pour_dt", "must be > 0");
   require(s.base.rest_speed > 0, file, "base.rest_speed", "must be > 0");
   require(s.base.max_pour_time > 0, file, "base.max_pour_time", "must be > 0");
+  require(s.base.tiles >= 1, file, "base.tiles", "must be >= 1");
   require(s.vibration.amplitude >= 0, file, "vibration.amplitude", "must be >= 0");
   require(s.vibration.frequency >= 0, file, "vibration.frequency", "must be >= 0");
   // One of the two alone would silently run a fixed base (vibrated() needs both).

@@ -54,6 +54,9 @@ struct Scene {
     double pour_dt = 1.0e-4;
     double rest_speed = 1.0e-2;  // at rest when every grain is slower than this (sqrt(g d))
     double max_pour_time = 200.0;
+    // The base poured on a (L / tiles) x (W / tiles) box and repeated tiles x tiles times: a wide
+    // chute on the paper's 10 d x 10 d base, without the holes a wider slab cut may have.
+    std::int64_t tiles = 1;
   } base;
   struct VibrationSpec {
     double amplitude = 0.0;  // A, units of d

@@ -87,9 +87,29 @@ SettledBed pour_bed(const Scene& scene, const PourProgress& progress) {
   return bed;
 }
 
+BumpyBase tile_base(const BumpyBase& tile, const Box& tile_box, std::int64_t tiles) {
+  BumpyBase base = tile;
+  base.x.clear(), base.y.clear(), base.z.clear(), base.radius.clear();
+  for (std::int64_t ty = 0; ty < tiles; ++ty)
+    for (std::int64_t tx = 0; tx < tiles; ++tx)
+      for (std::size_t k = 0; k < tile.size(); ++k) {
+        base.x.push_back(tile.x[k] + static_cast<double>(tx) * tile_box.length);
+        base.y.push_back(tile.y[k] + static_cast<double>(ty) * tile_box.width);
+        base.z.push_back(tile.z[k]);
+        base.radius.push_back(tile.radius[k]);
+      }
+  return base;
+}
+
 BumpyBase build_bumpy_base(const Scene& scene, const PourProgress& progress) {
-  const SettledBed bed = pour_bed(scene, progress);
+  // Tiles: the pour on one tile's box, the slab repeated (every tile's bed the same, so the base is
+  // periodic on the tile and on the whole box alike).
+  Scene tile = scene;
+  tile.box.length = scene.box.length / static_cast<double>(scene.base.tiles);
+  tile.box.width = scene.box.width / static_cast<double>(scene.base.tiles);
+  const SettledBed bed = pour_bed(tile, progress);
   BumpyBase base = slice_bed(bed.x, bed.y, bed.z, bed.radius, scene.base.slab_thickness, scene.base.keep);
+  if (scene.base.tiles > 1) base = tile_base(base, tile.box, scene.base.tiles);
   base.bed_count = scene.base.bed_count;
   base.pour_time = bed.pour_time;
   base.max_speed_at_rest = bed.max_speed;

@@ -34,10 +34,14 @@ struct SettledBed {
 // Progress callback: simulated time of the pour so far.
 using PourProgress = std::function<void(double t, double max_speed)>;
 
-// Pours, settles and slices. Rest criterion: every grain slower than base.rest_speed, checked every
-// 0.25 time units once the column has had time to fall (t >= sqrt(2 h / g)). Same scene, same base.
+// Pours, settles and slices (on one tile's box when base.tiles > 1, then repeated). Rest criterion: every grain slower
+// than base.rest_speed, checked every 0.25 time units once the column has had time to fall (t >= sqrt(2 h / g)). Same
+// scene, same base.
 BumpyBase build_bumpy_base(const Scene& scene, const PourProgress& progress = {});
 SettledBed pour_bed(const Scene& scene, const PourProgress& progress = {});
+
+// The base repeated tiles x tiles times over a box tiles times the tile's in x and y.
+BumpyBase tile_base(const BumpyBase& tile, const Box& tile_box, std::int64_t tiles);
 
 // Keeps the grains of a settled bed that the slab rule selects, shifted to z = 0 at the bottom.
 BumpyBase slice_bed(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z,

@@ -1,0 +1,37 @@
+#pragma once
+// The engine's step split into its parts, each timed alone on copies of one state, and the
+// roofline bound of that step: its work counted from the source against this core's peak rates.
+#include <cstddef>
+#include <cstdint>
+
+#include "scene/scene.hpp"
+#include "sim/simulation.hpp"
+
+namespace vibrochute::bench {
+
+struct Breakdown {
+  double step = 0, forces = 0, build = 0, rebuild_rate = 0, integrate = 0, observe = 0;  // us per step
+  std::size_t candidates = 0, contacts = 0;
+};
+Breakdown breakdown(const Simulation& start, const Scene& scene, std::int64_t steps);
+
+struct Machine {
+  double gflops = 0, gbytes_l2 = 0, gbytes_l3 = 0, gbytes_dram = 0;
+};
+Machine measure_machine();
+
+struct Work {
+  double flops = 0, bytes = 0;  // per step
+  double resident = 0;          // bytes the step touches: where they live sets the bandwidth
+};
+Work step_work(const Breakdown& b, std::size_t grains);
+
+// The bound of a step (us) and what bounds it, on `m`: the bandwidth of the level the step's
+// resident bytes fit in (L2 up to 512 KiB, an L3-sized triad up to 16 MiB, DRAM beyond).
+struct Bound {
+  double us = 0;
+  const char* by = "";
+};
+Bound roofline_bound(const Work& w, const Machine& m);
+
+}  // namespace vibrochute::bench
