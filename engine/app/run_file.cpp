@@ -48,7 +48,9 @@ void write_breach_file(const std::string& path, const Scene& scene, const RunOpt
   auto f = H5File::create(path);
   write_provenance(f, scene, Provenance{options.command_line, "breach"});
   f.attr("/", "breach", breach);
-  auto columns = [&](const std::string& g, const Grains& s, std::int64_t step) {
+  auto columns = [&](const std::string& g, const Grains& slots, std::int64_t step) {
+    Grains copy;
+    const Grains& s = in_id_order(slots, copy);  // in id order, whatever the slots (run.reorder)
     const std::size_t n = s.size();
     std::vector<double> pos(3 * n), vel(3 * n);
     for (std::size_t k = 0; k < n; ++k) {

@@ -10,7 +10,9 @@ std::int64_t steps_for(double interval, double dt) { return std::max<std::int64_
 
 void RawSnapshots::record(double time, const Grains& g) {
   t.push_back(time);
-  for (std::size_t k = 0; k < g.n_flowing; ++k) {
+  const auto by_id = slots_by_id(g);  // grain by grain in id order, whatever the slots (run.reorder)
+  for (std::size_t q = 0; q < g.n_flowing; ++q) {
+    const std::size_t k = slot_at(by_id, q);
     position.insert(position.end(), {g.x[k], g.y[k], g.z[k]});
     velocity.insert(velocity.end(), {g.vx[k], g.vy[k], g.vz[k]});
   }

@@ -1,6 +1,8 @@
 #include "core/grains.hpp"
 
 #include <algorithm>
+#include <numeric>
+#include <stdexcept>
 
 namespace vibrochute {
 
@@ -44,6 +46,55 @@ std::size_t Grains::add(double px, double py, double pz, double r, double m, std
   inv_inertia[i] = 1.0 / (0.4 * m * r * r);
   id[i] = grain_id;
   return i;
+}
+
+void Grains::permute(const std::vector<std::uint32_t>& from) {
+  const std::size_t n = size();
+  if (from.size() != n) throw std::invalid_argument("Grains::permute: a permutation of another size");
+  std::vector<double> tmp(n);
+  for (auto* v : {&x,
+                  &y,
+                  &z,
+                  &vx,
+                  &vy,
+                  &vz,
+                  &wx,
+                  &wy,
+                  &wz,
+                  &fx,
+                  &fy,
+                  &fz,
+                  &tx,
+                  &ty,
+                  &tz,
+                  &radius,
+                  &mass,
+                  &inv_mass,
+                  &pair_inv_mass,
+                  &inv_inertia,
+                  &z_rest}) {
+    for (std::size_t q = 0; q < n; ++q) tmp[q] = (*v)[from[q]];
+    v->swap(tmp);
+  }
+  std::vector<std::int64_t> ids(n);
+  for (std::size_t q = 0; q < n; ++q) ids[q] = id[from[q]];
+  id.swap(ids);
+}
+
+std::vector<std::uint32_t> slots_by_id(const Grains& g) {
+  if (std::is_sorted(g.id.begin(), g.id.end())) return {};
+  std::vector<std::uint32_t> order(g.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return g.id[a] < g.id[b]; });
+  return order;
+}
+
+const Grains& in_id_order(const Grains& g, Grains& copy) {
+  const auto order = slots_by_id(g);
+  if (order.empty()) return g;
+  copy = g;
+  copy.permute(order);
+  return copy;
 }
 
 void Grains::zero_forces(std::size_t begin, std::size_t end) {

@@ -29,8 +29,22 @@ struct Grains {
   void resize(std::size_t n);
   // Appends one grain at rest; returns its slot.
   std::size_t add(double px, double py, double pz, double r, double m, std::int64_t grain_id);
+  // Renumbers the slots: slot q takes what slot from[q] held (every column, ids included). `from` is
+  // a permutation that keeps flowing grains in [0, n_flowing).
+  void permute(const std::vector<std::uint32_t>& from);
   // Forces and torques of slots [begin, end) to zero (a team member zeroes its own share).
   void zero_forces(std::size_t begin = 0, std::size_t end = SIZE_MAX);
 };
+
+// The slots in ascending grain id: outputs write grains in this order, so a file lists them alike
+// whether or not the run renumbered its slots (run.reorder). Empty when slot k holds the k-th
+// smallest id already (every run without renumbering).
+std::vector<std::uint32_t> slots_by_id(const Grains& g);
+// The slot of the q-th grain in id order, from slots_by_id's answer.
+inline std::size_t slot_at(const std::vector<std::uint32_t>& by_id, std::size_t q) {
+  return by_id.empty() ? q : by_id[q];
+}
+// The grains in id order: `g` itself when already so, else a renumbered copy kept in `copy`.
+const Grains& in_id_order(const Grains& g, Grains& copy);
 
 }  // namespace vibrochute

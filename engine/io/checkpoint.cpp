@@ -1,6 +1,7 @@
 #include "io/checkpoint.hpp"
 
 #include <stdexcept>
+#include <unordered_map>
 
 namespace vibrochute {
 namespace {
@@ -68,8 +69,22 @@ void write_simulation_state(H5File& f, const std::string& group, const Simulatio
 void read_simulation_state(const H5File& f, const std::string& group, Simulation& sim, bool ledger) {
   Grains& g = sim.grains();
   const auto ids = f.read_ints(group + "/grains/id");
-  if (ids.size() != g.size() || ids != g.id)
-    throw std::runtime_error(f.path() + ": checkpoint grains do not match the scene's");
+  if (ids.size() != g.size()) throw std::runtime_error(f.path() + ": checkpoint grains do not match the scene's");
+  if (ids != g.id) {
+    // A run that renumbers its slots (run.reorder) saved them in its order: the scene's grains are
+    // put in it, flowing grains staying flowing, before the saved columns are read over them.
+    std::unordered_map<std::int64_t, std::uint32_t> slot_of;
+    for (std::size_t k = 0; k < g.size(); ++k) slot_of.emplace(g.id[k], static_cast<std::uint32_t>(k));
+    std::vector<std::uint32_t> from(g.size());
+    for (std::size_t q = 0; q < g.size(); ++q) {
+      const auto it = slot_of.find(ids[q]);
+      if (it == slot_of.end() || (q < g.n_flowing) != (it->second < g.n_flowing))
+        throw std::runtime_error(f.path() + ": checkpoint grains do not match the scene's");
+      from[q] = it->second;
+      slot_of.erase(it);  // each id once
+    }
+    g.permute(from);
+  }
   for (const auto& [name, col] : kColumns) {
     auto v = f.read_doubles(group + "/grains/" + name);
     if (v.size() != g.size())

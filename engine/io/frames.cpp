@@ -69,7 +69,9 @@ void FrameRecorder::record(const Simulation& sim) {
   t_.push_back(sim.time());
   step_.push_back(sim.steps());
   offset_.push_back(sim.physics().motion.offset(sim.time()));
-  for (std::size_t k = 0; k < g.size(); ++k) {
+  const auto by_id = slots_by_id(g);  // grain by grain in id order, whatever the slots (run.reorder)
+  for (std::size_t q = 0; q < g.size(); ++q) {
+    const std::size_t k = slot_at(by_id, q);
     if (k < g.n_flowing) {
       flowing_position_.insert(flowing_position_.end(), {box_.wrap_x(g.x[k]), box_.wrap_y(g.y[k]), g.z[k]});
       flowing_velocity_.insert(flowing_velocity_.end(), {g.vx[k], g.vy[k], g.vz[k]});
@@ -144,8 +146,10 @@ void FrameRecorder::load(const H5File& f, const std::string& group) {
   next_step_ = step_of(committed_);
 }
 
-void FrameRecorder::write(H5File& f, const Grains& g) {
+void FrameRecorder::write(H5File& f, const Grains& slots) {
   if (!on()) return;
+  Grains copy;
+  const Grains& g = in_id_order(slots, copy);  // as the frames list them
   const std::size_t n = count();
   const std::string G = "/frames";
   f.group(G);

@@ -64,14 +64,21 @@ std::string number(double v) {
 }  // namespace
 
 std::string write_final_state(H5File& f, const Simulation& sim) {
-  const Grains& g = sim.grains();
+  Grains copy;
+  const Grains& g = in_id_order(sim.grains(), copy);  // in id order, whatever the slots (run.reorder)
+  const auto by_id = slots_by_id(sim.grains());
+  const auto reference = [&](const std::vector<double>& v) {
+    std::vector<double> out(v.size());
+    for (std::size_t q = 0; q < v.size(); ++q) out[q] = v[slot_at(by_id, q)];
+    return out;
+  };
   const std::size_t n = g.n_flowing;
   const auto position = xyz(g, &Grains::x, &Grains::y, &Grains::z);
   const auto velocity = xyz(g, &Grains::vx, &Grains::vy, &Grains::vz);
   const auto spin = xyz(g, &Grains::wx, &Grains::wy, &Grains::wz);
   const auto force = xyz(g, &Grains::fx, &Grains::fy, &Grains::fz);
   const auto torque = xyz(g, &Grains::tx, &Grains::ty, &Grains::tz);
-  const auto open = sim.neighbors().open_contacts(g);
+  const auto open = sim.neighbors().open_contacts(sim.grains());
   std::vector<std::int64_t> ids;
   std::vector<double> springs;
   for (const auto& c : open) {
@@ -88,16 +95,16 @@ std::string write_final_state(H5File& f, const Simulation& sim) {
   f.write("/final/id", std::vector<std::int64_t>(g.id.begin(), g.id.begin() + n), {n}, "1");
   f.write("/final/contacts/ids", ids, {open.size(), 2}, "1");
   f.write("/final/contacts/spring", springs, {open.size(), 3}, "d");
-  f.write("/final/neighbor/x0", nl.reference_x(), {g.size()}, "d");
-  f.write("/final/neighbor/y0", nl.reference_y(), {g.size()}, "d");
-  f.write("/final/neighbor/z0", nl.reference_z(), {g.size()}, "d");
+  const auto x0 = reference(nl.reference_x()), y0 = reference(nl.reference_y()), z0 = reference(nl.reference_z());
+  f.write("/final/neighbor/x0", x0, {g.size()}, "d");
+  f.write("/final/neighbor/y0", y0, {g.size()}, "d");
+  f.write("/final/neighbor/z0", z0, {g.size()}, "d");
   f.attr("/final", "time", sim.time());
   f.attr("/final", "step", sim.steps());
   f.attr("/final", "base_offset", sim.physics().motion.offset(sim.time()));
   Digest d;
-  for (const std::vector<double>* v :
-       std::initializer_list<const std::vector<double>*>{&position, &velocity, &spin, &force, &torque, &springs,
-                                                         &nl.reference_x(), &nl.reference_y(), &nl.reference_z()})
+  for (const std::vector<double>* v : std::initializer_list<const std::vector<double>*>{
+           &position, &velocity, &spin, &force, &torque, &springs, &x0, &y0, &z0})
     d.add(*v);
   d.add(ids);
   const std::string digest = d.hex();
@@ -186,6 +193,8 @@ WarmStart load_warm_start(const Scene& scene, const BumpyBase& base) {
       w.exact_reason = "this run's base is vibrated";
     else if (force_text(before) != force_text(scene))
       w.exact_reason = "another contact law, gravity, density or skin";
+    else if (before.run.reorder != "off" || scene.run.reorder != "off")
+      w.exact_reason = "run.reorder renumbers the grains, so the continuation sums in another order";
     w.exact = w.exact_reason.empty();
     if (w.exact) {
       w.x0 = f.read_doubles("/final/neighbor/x0");

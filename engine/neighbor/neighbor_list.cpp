@@ -23,16 +23,13 @@ bool NeighborList::needs_rebuild(const Grains& g) const {
          0.25 * skin_ * skin_;
 }
 
-void NeighborList::build(Grains& g) {
+bool NeighborList::build(Grains& g, bool renumber) {
   const std::size_t n = g.size();
   for (std::size_t k = 0; k < n; ++k) {
     g.x[k] = box_.wrap_x(g.x[k]);
     g.y[k] = box_.wrap_y(g.y[k]);
     if (!std::isfinite(g.z[k])) throw std::runtime_error("neighbour list: non-finite position");
   }
-  x0_.assign(g.x.begin(), g.x.end());
-  y0_.assign(g.y.begin(), g.y.end());
-  z0_.assign(g.z.begin(), g.z.end());
 
   // Counting sort of grains into columns, then by z within each column. Every buffer is a member,
   // so a rebuild allocates nothing once the lists have grown to size.
@@ -52,6 +49,11 @@ void NeighborList::build(Grains& g) {
   for (int c = 0; c < ncol; ++c)
     std::sort(order_.begin() + start_[c], order_.begin() + start_[c + 1],
               [&](std::uint32_t a, std::uint32_t b) { return g.z[a] < g.z[b] || (g.z[a] == g.z[b] && a < b); });
+  const bool renumbered = renumber && renumber_in_column_order(g);
+  x0_.assign(g.x.begin(), g.x.end());
+  y0_.assign(g.y.begin(), g.y.end());
+  z0_.assign(g.z.begin(), g.z.end());
+
   // The columns' grains side by side in (column, z) order, so the scans below read contiguous memory.
   zsorted_.resize(n);
   sorted_xyr_.resize(3 * n);
@@ -154,6 +156,51 @@ void NeighborList::build(Grains& g) {
   if (carried != open)
     throw std::logic_error("neighbour list: an open contact was lost at rebuild (grain moved more than skin/2?)");
   ++builds_;
+  return renumbered;
+}
+
+bool NeighborList::renumber_in_column_order(Grains& g) {
+  const std::size_t n = g.size();
+  // Slot q takes grain from_[q]: the flowing grains in (column, z) order, then the base grains so.
+  from_.clear();
+  for (const std::uint32_t k : order_)
+    if (!g.is_base(k)) from_.push_back(k);
+  for (const std::uint32_t k : order_)
+    if (g.is_base(k)) from_.push_back(k);
+  bool identity = true;
+  for (std::size_t q = 0; q < n && identity; ++q) identity = from_[q] == q;
+  if (identity) return false;
+  to_.resize(n);
+  for (std::size_t q = 0; q < n; ++q) to_[from_[q]] = static_cast<std::uint32_t>(q);
+  g.permute(from_);
+  // The column sort in the new numbering (the sort by (z, slot) within a column is unchanged: the
+  // new slots follow it).
+  for (auto& k : order_) k = to_[k];
+  std::vector<int> column(n);
+  for (std::size_t q = 0; q < n; ++q) column[q] = column_[from_[q]];
+  column_.swap(column);
+  // The open contacts of the last list in the new numbering, each as (a < b, spring of a relative
+  // to b), ordered by (a, b) as the carry below merges them.
+  struct Open {
+    std::uint32_t a, b;
+    double hx, hy, hz;
+  };
+  std::vector<Open> open;
+  for (std::size_t q = 0; q < pairs_.size(); ++q) {
+    if (pairs_.hx[q] == 0.0 && pairs_.hy[q] == 0.0 && pairs_.hz[q] == 0.0) continue;
+    const std::uint32_t a = to_[pairs_.i[q]], b = to_[pairs_.j[q]];
+    if (a < b)
+      open.push_back({a, b, pairs_.hx[q], pairs_.hy[q], pairs_.hz[q]});
+    else
+      open.push_back({b, a, -pairs_.hx[q], -pairs_.hy[q], -pairs_.hz[q]});
+  }
+  std::sort(open.begin(), open.end(), [](const Open& u, const Open& v) { return u.a != v.a ? u.a < v.a : u.b < v.b; });
+  pairs_.clear();
+  for (const Open& o : open) {
+    pairs_.add(o.a, o.b, 0.0, 0.0);
+    pairs_.hx.back() = o.hx, pairs_.hy.back() = o.hy, pairs_.hz.back() = o.hz;
+  }
+  return true;
 }
 
 void NeighborList::rebuild_from_reference(Grains& g, const std::vector<double>& x0, const std::vector<double>& y0,

@@ -17,9 +17,12 @@ class NeighborList {
   NeighborList(const Box& box, double reach, double skin);
 
   bool needs_rebuild(const Grains& g) const;
-  // Wraps positions into the box, rebuilds the pairs, carries every open contact's spring over (slots are
-  // grain identities within a simulation; checkpoints go through ids, below).
-  void build(Grains& g);
+  // Wraps positions into the box, rebuilds the pairs, carries every open contact's spring over
+  // (checkpoints go through ids, below). With `renumber` (run.reorder = "cells") the grains are first
+  // renumbered in (column, z) order, flowing grains before base grains, so that memory follows
+  // space and a big scene's force loop reads neighbours' data from nearby addresses; returns
+  // whether it renumbered them (the caller's per-slot data must follow: Simulation does).
+  bool build(Grains& g, bool renumber = false);
 
   // Open contacts by grain id (a < b, spring of a relative to b): to checkpoint and restore them.
   struct OpenContact {
@@ -47,6 +50,8 @@ class NeighborList {
   double skin() const { return skin_; }
 
  private:
+  bool renumber_in_column_order(Grains& g);
+
   Box box_;
   double reach_, skin_;
   int nx_, ny_;
@@ -55,10 +60,11 @@ class NeighborList {
   std::vector<std::uint32_t> order_;  // grains sorted by (column, z)
   std::vector<std::uint32_t> start_;  // column c holds order_[start_[c] .. start_[c+1])
   std::vector<double> zsorted_;
-  std::vector<double> sorted_xyr_;     // x, y, radius in (column, z) order
-  std::vector<std::uint32_t> window_;  // per grain and stencil column: first index of its z window
-  std::vector<int> column_;            // column of each grain
-  std::vector<std::uint32_t> fill_;    // counting-sort cursor per column
+  std::vector<double> sorted_xyr_;        // x, y, radius in (column, z) order
+  std::vector<std::uint32_t> window_;     // per grain and stencil column: first index of its z window
+  std::vector<int> column_;               // column of each grain
+  std::vector<std::uint32_t> fill_;       // counting-sort cursor per column
+  std::vector<std::uint32_t> from_, to_;  // renumbering: new slot -> old slot, old slot -> new
   struct Partner {
     std::uint32_t j;
     double sx, sy;

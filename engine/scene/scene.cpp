@@ -87,6 +87,9 @@ std::vector<Field> fields(Scene& s) {
       {"run.timeseries_interval", &s.run.timeseries_interval, "time between time-series rows"},
       {"run.snapshot_interval", &s.run.snapshot_interval, "time between snapshots (0: none)"},
       {"run.progress", &s.run.progress, "auto | on | off | lines: progress on stderr"},
+      {"run.reorder", &s.run.reorder,
+       "off (slots in the order the grains were made) | cells (renumbered in cell order at each neighbour rebuild: "
+       "big scenes run at small ones' per-grain speed; other bits than off)"},
       {"run.from", &s.run.from,
        "warm start: a finished run file (same base, grains, N and box) whose final state the flowing grains "
        "start from, springs included; time and base motion start afresh (empty: the initial packing)"},
@@ -327,6 +330,7 @@ std::string toml_text(const Scene& scene, bool identity_only) {
     // Absent unless set, so that the text (and every case id) of a scene without it is unchanged.
     if (f.key == "run.from" && copy.run.from.empty()) continue;
     if (f.key == "base.tiles" && copy.base.tiles == 1) continue;
+    if (f.key == "run.reorder" && copy.run.reorder == "off") continue;
     if (f.key.rfind("approach.", 0) == 0 && !copy.approach.on()) continue;
     const auto dot = f.key.rfind('.');
     const std::string sec = dot == std::string::npos ? "" : f.key.substr(0, dot);
@@ -418,6 +422,8 @@ void validate(const Scene& s, const std::string& file) {
   require(s.run.dt > 0, file, "run.dt", "must be > 0");
   require(s.run.duration >= 0, file, "run.duration", "must be >= 0");
   require(s.run.skin > 0, file, "run.skin", "must be > 0");
+  require(one_of(s.run.reorder, {"off", "cells"}), file, "run.reorder",
+          "must be \"off\" or \"cells\", got \"" + s.run.reorder + "\"");
   require(s.run.timeseries_interval > 0, file, "run.timeseries_interval", "must be > 0");
   require(s.run.snapshot_interval >= 0, file, "run.snapshot_interval", "must be >= 0");
   require(s.frames.interval >= 0, file, "frames.interval", "must be >= 0 (0: no frames)");

@@ -69,6 +69,10 @@ struct Scene {
     double timeseries_interval = 0.1;  // sqrt(d/g)
     double snapshot_interval = 0.0;    // 0: no snapshots
     std::string progress = "auto";     // auto (when stderr is a terminal) | on | off | lines
+    // off: slots keep the order the grains were made in | cells: renumbered in cell order at every
+    // neighbour rebuild (big scenes: memory follows space). Another summation order, so other bits;
+    // written into a scene's text only when set.
+    std::string reorder = "off";
     // A finished run file whose final state the flowing grains start from (io/warm_start.hpp);
     // empty: the initial packing. Written into a scene's text only when set.
     std::string from;

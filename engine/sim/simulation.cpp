@@ -31,6 +31,7 @@ Physics physics_from_scene(const Scene& s) {
   p.dt = s.run.dt;
   p.skin = s.run.skin;
   p.frozen_base = s.contact.base_mass == "frozen";
+  p.reorder = s.run.reorder == "cells";
   return p;
 }
 
@@ -207,7 +208,7 @@ void Simulation::step_impl(Simulation& s) {
   if (s.neighbors_.needs_rebuild(g)) {
     // The rebuild wraps positions into the box: gravity's reference moves with them.
     if constexpr (Ledger) s.ledger_.mass_x0 -= mass_moment(g, g.x);
-    s.neighbors_.build(g);
+    if (s.neighbors_.build(g, s.physics_.reorder)) s.refresh_integration_factors();  // slots renumbered
     if constexpr (Ledger) s.ledger_.mass_x0 += mass_moment(g, g.x);
   }
   // The contact forces; then, per member, as soon as its grains' contact forces are summed (no
@@ -264,7 +265,7 @@ void Simulation::add_elastic_energy(const Simulation& s, MechanicalEnergy& e) {
 
 void Simulation::setup() {
   if (physics_.motion.moving()) physics_.motion.apply(grains_, time());
-  neighbors_.build(grains_);
+  if (neighbors_.build(grains_, physics_.reorder)) refresh_integration_factors();
   setup_keeping_list();
 }
 

@@ -36,6 +36,7 @@ struct Physics {
   bool frozen_base = true;  // base m_eff rule: m_eff = m_flowing
   bool floor = false;       // a flat frictionless wall at z = 0 (used by the base pour)
   bool ledger = false;      // keep the energy ledger (sim/energy_ledger.hpp); runs turn it on
+  bool reorder = false;     // renumber the grains in cell order at every rebuild (run.reorder = "cells")
 };
 
 // The physics a scene asks for.

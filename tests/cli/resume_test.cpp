@@ -227,3 +227,30 @@ TEST_F(Resume, CoarseApproachRunResumesAfterItsSwitchBitForBit) {
   expect_same_run(straight, out);
   EXPECT_EQ(H5File::open(out).read_double_attr("/steady", "switch_time"), 0.5);
 }
+
+// run.reorder = "cells" renumbers the slots at every rebuild: a killed run still resumes bit for
+// bit (the checkpoint keeps the slot order), and the run file lists the grains by id.
+TEST_F(Resume, ARenumberingRunResumesBitForBitAndListsGrainsById) {
+  auto with_reorder = [](std::vector<std::string> args) {
+    args.insert(args.end(), {"--set", "run.reorder=cells"});
+    return args;
+  };
+  const std::string straight = kTmp + "/cells_straight.h5", out = kTmp + "/cells_killed.h5";
+  fs::remove(straight);
+  ASSERT_EQ(wait_exit(spawn(with_reorder(run_args(straight, 0)))), 0);
+  fs::remove(out);
+  fs::remove(out + ".checkpoint");
+  const pid_t pid = spawn(with_reorder(run_args(out, 0.3)));
+  ASSERT_TRUE(wait_for(out + ".checkpoint", 60)) << "no checkpoint appeared";
+  kill(pid, SIGKILL);
+  wait_exit(pid);
+  ASSERT_FALSE(fs::exists(out)) << "the run finished before it could be killed: make it longer";
+  EXPECT_EQ(wait_exit(spawn(with_reorder(run_args(out, 0.3)))), 0);
+  expect_same_run(straight, out);
+  const auto ids = H5File::open(out).read_ints("/final/id");
+  ASSERT_EQ(ids.size(), 300u);
+  for (std::size_t k = 0; k < ids.size(); ++k) ASSERT_EQ(ids[k], static_cast<std::int64_t>(k));
+  // Another summation order than creation order: the same flow, not the same bits.
+  EXPECT_FALSE(H5File::open(straight).read_doubles("/final/position") ==
+               H5File::open(kTmp + "/straight.h5").read_doubles("/final/position"));
+}

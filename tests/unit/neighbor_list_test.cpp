@@ -104,3 +104,54 @@ TEST(NeighborList, HistoryIsCarriedByIdAcrossRebuilds) {
   }
   EXPECT_EQ(found, spring.size());
 }
+
+// run.reorder = "cells": a renumbering build puts the grains in (column, z) order, flowing before
+// base, lists the same pairs as the oracle on the renumbered grains, and carries every spring by
+// grain id (negated where the pair's orientation turned); a second build of the same positions
+// renumbers nothing.
+TEST(NeighborList, RenumberingBuildKeepsEveryGrainAndSpring) {
+  const Box box{10, 8};
+  Grains g = random_grains(400, 60, box, 10.0, 11);
+  NeighborList nl(box, 1.1, 0.3);
+  nl.build(g);
+  auto& p = nl.pairs();
+  std::map<std::pair<std::int64_t, std::int64_t>, std::tuple<double, double, double>> spring;
+  for (std::size_t k = 0; k < p.size(); k += 2) {  // every other pair open
+    p.hx[k] = 1.0 + static_cast<double>(k), p.hy[k] = -0.5 * static_cast<double>(k), p.hz[k] = 0.25;
+    spring[{g.id[p.i[k]], g.id[p.j[k]]}] = {p.hx[k], p.hy[k], p.hz[k]};
+  }
+  for (std::size_t k = 0; k < g.size(); ++k) g.x[k] += 0.01;
+  std::map<std::int64_t, std::tuple<double, double, double, double>> grain;  // id -> x, y, z, radius
+  for (std::size_t k = 0; k < g.size(); ++k) grain[g.id[k]] = {box.wrap_x(g.x[k]), g.y[k], g.z[k], g.radius[k]};
+
+  ASSERT_TRUE(nl.build(g, true)) << "random slots are not in column order";
+  for (std::size_t k = 0; k < g.size(); ++k) {
+    EXPECT_EQ(g.id[k] < 400, k < g.n_flowing) << "a grain changed sides";
+    EXPECT_EQ(grain.at(g.id[k]), std::make_tuple(g.x[k], g.y[k], g.z[k], g.radius[k])) << "grain " << g.id[k];
+  }
+  // (column, z) ascending over the flowing slots; the list's columns: 7 x 5 of >= 1.4 d.
+  const auto column_z = [&](std::size_t k) {
+    const int cx = std::min(6, static_cast<int>(g.x[k] / box.length * 7));
+    const int cy = std::min(4, static_cast<int>(g.y[k] / box.width * 5));
+    return std::make_pair(cx + 7 * cy, g.z[k]);
+  };
+  for (std::size_t k = 1; k < g.n_flowing; ++k) EXPECT_LE(column_z(k - 1), column_z(k)) << "slot " << k;
+  EXPECT_EQ(as_set(nl.pairs()), as_set(brute_force_pairs(g, box, 0.3)));
+  std::size_t found = 0;
+  for (std::size_t k = 0; k < nl.pairs().size(); ++k) {
+    const std::int64_t a = g.id[nl.pairs().i[k]], b = g.id[nl.pairs().j[k]];
+    const auto h = std::make_tuple(nl.pairs().hx[k], nl.pairs().hy[k], nl.pairs().hz[k]);
+    if (auto it = spring.find({a, b}); it != spring.end()) {
+      EXPECT_EQ(h, it->second);
+      ++found;
+    } else if (auto jt = spring.find({b, a}); jt != spring.end()) {
+      const auto [x, y, z] = jt->second;
+      EXPECT_EQ(h, std::make_tuple(-x, -y, -z));
+      ++found;
+    } else {
+      EXPECT_EQ(h, std::make_tuple(0.0, 0.0, 0.0)) << "a spring appeared";
+    }
+  }
+  EXPECT_EQ(found, spring.size());
+  EXPECT_FALSE(nl.build(g, true)) << "the same positions renumbered again";
+}

@@ -120,24 +120,26 @@ Simulation peer_state(const Scene& scene, const std::string& dir, double settle,
   return start;
 }
 
-Spread Alternation::ratio(const std::string& peer) const {
+Spread Alternation::ratio(const std::string& name) const {
   const auto& own = ns.at("vibrochute");
-  const auto& theirs = ns.at(peer);
+  const auto& theirs = ns.at(name);
   std::vector<double> r;
   for (std::size_t k = 0; k < own.size(); ++k) r.push_back(theirs[k] / own[k]);
   return spread(r);
 }
 
 Alternation alternate(const Simulation& start, const std::vector<Peer>& peers, const std::string& dir,
-                      std::int64_t steps, int reps) {
+                      std::int64_t steps, int reps, const std::vector<EngineRun>& variants) {
   Alternation a;
   const double work = static_cast<double>(steps) * static_cast<double>(start.grains().size());
+  std::vector<EngineRun> engines{{"vibrochute", &start}};
+  engines.insert(engines.end(), variants.begin(), variants.end());
   for (int r = 0; r < reps; ++r) {
-    {
-      Simulation s = start;
+    for (const EngineRun& e : engines) {
+      Simulation s = *e.start;
       const auto t0 = Clock::now();
       s.run(steps);
-      a.ns["vibrochute"].push_back(1e9 * seconds_since(t0) / work);
+      a.ns[e.name].push_back(1e9 * seconds_since(t0) / work);
     }
     for (const auto& p : peers) {
       a.last[p.name] = run_peer(p, dir, "state", steps);

@@ -53,14 +53,19 @@ PeerTiming run_peer(const Peer& peer, const std::string& dir, const std::string&
 Simulation peer_state(const Scene& scene, const std::string& dir, double settle, std::vector<Peer>& peers,
                       const std::string& label);
 
-// ns per particle-step of the engine ("vibrochute") and of each peer, `reps` times in alternation.
+// ns per particle-step of the engine ("vibrochute"), of its variants and of each peer, `reps`
+// times in alternation.
 struct Alternation {
   std::map<std::string, std::vector<double>> ns;
   std::map<std::string, PeerTiming> last;  // each peer's last run
-  // peer / vibrochute, repetition by repetition
-  Spread ratio(const std::string& peer) const;
+  // name / vibrochute, repetition by repetition
+  Spread ratio(const std::string& name) const;
+};
+struct EngineRun {
+  std::string name;
+  const Simulation* start;
 };
 Alternation alternate(const Simulation& start, const std::vector<Peer>& peers, const std::string& dir,
-                      std::int64_t steps, int reps);
+                      std::int64_t steps, int reps, const std::vector<EngineRun>& variants = {});
 
 }  // namespace vibrochute::bench

@@ -15,7 +15,7 @@ void scaling_table(const std::string& source, const std::string& dir, const std:
       "each row's peers and engine in alternation, %d repetitions of %.0e particle-steps (at least %lld steps)\n",
       o.sets.empty() ? "as it is" : o.sets.front().c_str(), o.reps, o.particle_steps,
       static_cast<long long>(o.min_steps));
-  std::printf("  %7s %9s %7s %11s", "N", "box", "steps", "vibrochute");
+  std::printf("  %7s %9s %7s %11s %22s", "N", "box", "steps", "vibrochute", "creation order/cells");
   for (const auto& p : all_peers) std::printf(" %11s %22s", p.name.c_str(), ("ratio " + p.name + "/engine").c_str());
   std::printf(" %10s %9s %12s %10s\n", "per grain", "B/grain", "bound us", "engine/bound");
   double first_ns = 0;
@@ -40,16 +40,25 @@ void scaling_table(const std::string& source, const std::string& dir, const std:
       s.run(100);
       per_grain_bytes = (heap_bytes_in_use() - before) / n;
     }
-    const Alternation a = alternate(start, peers, dir + "/scale-" + std::to_string(t), steps, o.reps);
+    // The state in cell order (run.reorder = "cells"), and as made (creation order, "off").
+    Physics cells_physics = start.physics();
+    cells_physics.reorder = true;
+    Simulation cells(start.grains(), cells_physics);
+    cells.setup();
+    const Alternation a =
+        alternate(cells, peers, dir + "/scale-" + std::to_string(t), steps, o.reps, {{"creation order", &start}});
     const double own = median(a.ns.at("vibrochute"));
     if (first_ns == 0) first_ns = own;
     const Breakdown b = breakdown(start, scene, std::max<std::int64_t>(100, steps / 4));
     const Bound bound = roofline_bound(step_work(b, start.grains().size()), machine);
 
-    std::printf("  %7.0f %9s %7lld %11.1f", n, (std::to_string(10 * t) + "x" + std::to_string(10 * t)).c_str(),
-                static_cast<long long>(steps), own);
+    const Spread creation = a.ratio("creation order");
+    char slow[64];
+    std::snprintf(slow, sizeof slow, "%.2f [%.2f, %.2f]", creation.median, creation.lo, creation.hi);
+    std::printf("  %7.0f %9s %7lld %11.1f %22s", n, (std::to_string(10 * t) + "x" + std::to_string(10 * t)).c_str(),
+                static_cast<long long>(steps), own, slow);
     std::ostringstream line;
-    line << "N " << n << " vibrochute " << own << " ns";
+    line << "N " << n << " vibrochute " << own << " ns, creation-order/cells " << creation.median;
     for (const auto& p : all_peers) {
       if (!a.ns.count(p.name)) {
         std::printf(" %11s %22s", "-", "-");
@@ -68,8 +77,11 @@ void scaling_table(const std::string& source, const std::string& dir, const std:
     summary.push_back("scaling " + line.str());
   }
   std::printf(
-      "  per grain: the engine's ns per particle-step against the first row's; B/grain: the heap one more "
-      "simulation of the state holds after 100 steps, per grain (mallinfo2); bound: the roofline of one step, counted from the source "
+      "  vibrochute: run.reorder = cells; creation order/cells: the engine in the order the grains were made (the "
+      "paper's runs) against it; per grain: the engine's ns per particle-step against the first row's; B/grain: the "
+      "heap one more "
+      "simulation of the state holds after 100 steps, per grain (mallinfo2); bound: the roofline of one step, counted "
+      "from the source "
       "(%.1f Gflop/s; %.0f / %.0f / %.0f GB/s L2 / L3 / DRAM triads), engine/bound from its breakdown's step\n\n",
       machine.gflops, machine.gbytes_l2, machine.gbytes_l3, machine.gbytes_dram);
 }

@@ -2,8 +2,9 @@
 // The scaling table of `make bench`: the paper's scene widened to tiles x tiles copies of its
 // 10 d x 10 d cell (base.tiles repeats its base; N = 1000 tiles^2 grains at the paper's depth), so
 // every row has the same flow per grain and a per-grain cost that grows is the code's, not the
-// physics'. The engine and the peers in alternation on each row's state; memory per grain; the
-// roofline bound at each N.
+// physics'. The engine (its slots renumbered in cell order at each rebuild, run.reorder = "cells",
+// as a big scene should run), the engine in creation order (the paper's runs) and the peers in
+// alternation on each row's state; memory per grain; the roofline bound at each N.
 #include <string>
 #include <vector>
 
