@@ -6,29 +6,32 @@
 
 namespace vibrochute {
 
+std::array<std::vector<double>*, 21> Grains::columns() {
+  return {&x,
+          &y,
+          &z,
+          &vx,
+          &vy,
+          &vz,
+          &wx,
+          &wy,
+          &wz,
+          &fx,
+          &fy,
+          &fz,
+          &tx,
+          &ty,
+          &tz,
+          &radius,
+          &mass,
+          &inv_mass,
+          &pair_inv_mass,
+          &inv_inertia,
+          &z_rest};
+}
+
 void Grains::resize(std::size_t n) {
-  for (auto* v : {&x,
-                  &y,
-                  &z,
-                  &vx,
-                  &vy,
-                  &vz,
-                  &wx,
-                  &wy,
-                  &wz,
-                  &fx,
-                  &fy,
-                  &fz,
-                  &tx,
-                  &ty,
-                  &tz,
-                  &radius,
-                  &mass,
-                  &inv_mass,
-                  &pair_inv_mass,
-                  &inv_inertia,
-                  &z_rest})
-    v->resize(n, 0.0);
+  for (auto* v : columns()) v->resize(n, 0.0);
   id.resize(n, 0);
 }
 
@@ -52,27 +55,7 @@ void Grains::permute(const std::vector<std::uint32_t>& from) {
   const std::size_t n = size();
   if (from.size() != n) throw std::invalid_argument("Grains::permute: a permutation of another size");
   std::vector<double> tmp(n);
-  for (auto* v : {&x,
-                  &y,
-                  &z,
-                  &vx,
-                  &vy,
-                  &vz,
-                  &wx,
-                  &wy,
-                  &wz,
-                  &fx,
-                  &fy,
-                  &fz,
-                  &tx,
-                  &ty,
-                  &tz,
-                  &radius,
-                  &mass,
-                  &inv_mass,
-                  &pair_inv_mass,
-                  &inv_inertia,
-                  &z_rest}) {
+  for (auto* v : columns()) {
     for (std::size_t q = 0; q < n; ++q) tmp[q] = (*v)[from[q]];
     v->swap(tmp);
   }

@@ -1,6 +1,7 @@
 #pragma once
 // Grains in structure-of-arrays form. Flowing grains occupy slots [0, n_flowing), base grains
 // [n_flowing, size()). Base grains are rigid: never integrated, moved by the base kinematics.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -26,6 +27,8 @@ struct Grains {
   std::size_t n_base() const { return size() - n_flowing; }
   bool is_base(std::size_t i) const { return i >= n_flowing; }
 
+  // Every per-grain column of doubles (id aside), for what is done to them all alike.
+  std::array<std::vector<double>*, 21> columns();
   void resize(std::size_t n);
   // Appends one grain at rest; returns its slot.
   std::size_t add(double px, double py, double pz, double r, double m, std::int64_t grain_id);

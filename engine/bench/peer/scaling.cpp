@@ -15,7 +15,8 @@ void scaling_table(const std::string& source, const std::string& dir, const std:
       "each row's peers and engine in alternation, %d repetitions of %.0e particle-steps (at least %lld steps)\n",
       o.sets.empty() ? "as it is" : o.sets.front().c_str(), o.reps, o.particle_steps,
       static_cast<long long>(o.min_steps));
-  std::printf("  %7s %9s %7s %11s %22s", "N", "box", "steps", "vibrochute", "creation order/cells");
+  std::printf("  %7s %9s %7s %11s %22s %22s", "N", "box", "steps", "vibrochute", "creation order/cells",
+              "speed-up on 2 threads");
   for (const auto& p : all_peers) std::printf(" %11s %22s", p.name.c_str(), ("ratio " + p.name + "/engine").c_str());
   std::printf(" %10s %9s %12s %10s\n", "per grain", "B/grain", "bound us", "engine/bound");
   double first_ns = 0;
@@ -45,8 +46,10 @@ void scaling_table(const std::string& source, const std::string& dir, const std:
     cells_physics.reorder = true;
     Simulation cells(start.grains(), cells_physics);
     cells.setup();
-    const Alternation a =
-        alternate(cells, peers, dir + "/scale-" + std::to_string(t), steps, o.reps, {{"creation order", &start}});
+    Simulation cells_two = cells;
+    cells_two.set_threads(2);  // the same bits; cell order gives each member a slab of the box
+    const Alternation a = alternate(cells, peers, dir + "/scale-" + std::to_string(t), steps, o.reps,
+                                    {{"creation order", &start}, {"2 threads", &cells_two}});
     const double own = median(a.ns.at("vibrochute"));
     if (first_ns == 0) first_ns = own;
     const Breakdown b = breakdown(start, scene, std::max<std::int64_t>(100, steps / 4));
@@ -55,10 +58,18 @@ void scaling_table(const std::string& source, const std::string& dir, const std:
     const Spread creation = a.ratio("creation order");
     char slow[64];
     std::snprintf(slow, sizeof slow, "%.2f [%.2f, %.2f]", creation.median, creation.lo, creation.hi);
-    std::printf("  %7.0f %9s %7lld %11.1f %22s", n, (std::to_string(10 * t) + "x" + std::to_string(10 * t)).c_str(),
-                static_cast<long long>(steps), own, slow);
+    std::vector<double> speedup;
+    for (std::size_t r = 0; r < a.ns.at("2 threads").size(); ++r)
+      speedup.push_back(a.ns.at("vibrochute")[r] / a.ns.at("2 threads")[r]);
+    const Spread two = spread(speedup);
+    char faster[64];
+    std::snprintf(faster, sizeof faster, "%.2f [%.2f, %.2f]", two.median, two.lo, two.hi);
+    std::printf("  %7.0f %9s %7lld %11.1f %22s %22s", n,
+                (std::to_string(10 * t) + "x" + std::to_string(10 * t)).c_str(), static_cast<long long>(steps), own,
+                slow, faster);
     std::ostringstream line;
-    line << "N " << n << " vibrochute " << own << " ns, creation-order/cells " << creation.median;
+    line << "N " << n << " vibrochute " << own << " ns, creation-order/cells " << creation.median
+         << ", 2-thread speed-up " << two.median;
     for (const auto& p : all_peers) {
       if (!a.ns.count(p.name)) {
         std::printf(" %11s %22s", "-", "-");
@@ -78,7 +89,8 @@ void scaling_table(const std::string& source, const std::string& dir, const std:
   }
   std::printf(
       "  vibrochute: run.reorder = cells; creation order/cells: the engine in the order the grains were made (the "
-      "paper's runs) against it; per grain: the engine's ns per particle-step against the first row's; B/grain: the "
+      "paper's runs) against it; speed-up on 2 threads: the cells engine on one thread against two (the same bits); "
+      "per grain: the engine's ns per particle-step against the first row's; B/grain: the "
       "heap one more "
       "simulation of the state holds after 100 steps, per grain (mallinfo2); bound: the roofline of one step, counted "
       "from the source "
