@@ -69,7 +69,8 @@ Simulation without_history(const Simulation& sim) {
 
 void write_state_file(const std::string& path, const Simulation& sim, const Scene& scene,
                       const std::string& command_line) {
-  const Grains& g = sim.grains();
+  Grains copy;
+  const Grains& g = in_id_order(sim.grains(), copy);  // as a run file lists them (run.reorder)
   const std::size_t n = g.n_flowing;
   std::vector<double> pos(3 * n), vel(3 * n), ang(3 * n), radius(n);
   std::vector<std::int64_t> id(n);

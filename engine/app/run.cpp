@@ -16,6 +16,7 @@
 #include "io/warm_start.hpp"
 #include "observe/guards.hpp"
 #include "scene/time_step.hpp"
+#include "setup/base_holes.hpp"
 #include "setup/bumpy_base.hpp"
 #include "sim/simulation.hpp"
 
@@ -35,7 +36,10 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   const BumpyBase base = scene_base(scene, /*progress=*/true);
   // A warm start (io/warm_start.hpp) takes the flowing grains from a finished run instead.
   std::optional<WarmStart> warm;
-  if (!scene.run.from.empty()) warm = load_warm_start(scene, base);
+  if (!scene.run.from.empty()) {
+    warm = load_warm_start(scene, base);     // its refusals (another box, base, N) name the predecessor first
+    require_base_holds_grains(scene, base);  // a cold start's make_simulation checks it
+  }
   // The energy ledger: columns of /timeseries. The coarse-dt approach: the transient at approach.dt,
   // run.dt from the sampler's verdict on (RunObservers makes the switch).
   const SimulationOptions how{

@@ -52,16 +52,23 @@ std::size_t Grains::add(double px, double py, double pz, double r, double m, std
 }
 
 void Grains::permute(const std::vector<std::uint32_t>& from) {
+  std::vector<double> scratch;
+  std::vector<std::int64_t> id_scratch;
+  permute(from, scratch, id_scratch);
+}
+
+void Grains::permute(const std::vector<std::uint32_t>& from, std::vector<double>& scratch,
+                     std::vector<std::int64_t>& id_scratch) {
   const std::size_t n = size();
   if (from.size() != n) throw std::invalid_argument("Grains::permute: a permutation of another size");
-  std::vector<double> tmp(n);
+  scratch.resize(n);
+  id_scratch.resize(n);
   for (auto* v : columns()) {
-    for (std::size_t q = 0; q < n; ++q) tmp[q] = (*v)[from[q]];
-    v->swap(tmp);
+    for (std::size_t q = 0; q < n; ++q) scratch[q] = (*v)[from[q]];
+    v->swap(scratch);
   }
-  std::vector<std::int64_t> ids(n);
-  for (std::size_t q = 0; q < n; ++q) ids[q] = id[from[q]];
-  id.swap(ids);
+  for (std::size_t q = 0; q < n; ++q) id_scratch[q] = id[from[q]];
+  id.swap(id_scratch);
 }
 
 std::vector<std::uint32_t> slots_by_id(const Grains& g) {

@@ -35,6 +35,9 @@ struct Grains {
   // Renumbers the slots: slot q takes what slot from[q] held (every column, ids included). `from` is
   // a permutation that keeps flowing grains in [0, n_flowing).
   void permute(const std::vector<std::uint32_t>& from);
+  // The same with the caller's scratch, so that a renumbering rebuild allocates nothing once grown.
+  void permute(const std::vector<std::uint32_t>& from, std::vector<double>& scratch,
+               std::vector<std::int64_t>& id_scratch);
   // Forces and torques of slots [begin, end) to zero (a team member zeroes its own share).
   void zero_forces(std::size_t begin = 0, std::size_t end = SIZE_MAX);
 };

@@ -15,7 +15,11 @@ namespace vibrochute {
 struct IntegrationFactors {
   std::vector<double> half_dt_over_mass, half_dt_over_inertia;
   IntegrationFactors() = default;
-  IntegrationFactors(const Grains& g, double dt) : half_dt_over_mass(g.n_flowing), half_dt_over_inertia(g.n_flowing) {
+  IntegrationFactors(const Grains& g, double dt) { assign(g, dt); }
+  // In place: a refresh after a renumbering rebuild (run.reorder) allocates nothing.
+  void assign(const Grains& g, double dt) {
+    half_dt_over_mass.resize(g.n_flowing);
+    half_dt_over_inertia.resize(g.n_flowing);
     const double dtf = 0.5 * dt, dtirot = dtf / 0.4;
     for (std::size_t i = 0; i < g.n_flowing; ++i) {
       half_dt_over_mass[i] = dtf / g.mass[i];

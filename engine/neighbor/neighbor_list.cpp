@@ -172,20 +172,17 @@ bool NeighborList::renumber_in_column_order(Grains& g) {
   if (identity) return false;
   to_.resize(n);
   for (std::size_t q = 0; q < n; ++q) to_[from_[q]] = static_cast<std::uint32_t>(q);
-  g.permute(from_);
+  g.permute(from_, permute_scratch_, permute_id_scratch_);
   // The column sort in the new numbering (the sort by (z, slot) within a column is unchanged: the
   // new slots follow it).
   for (auto& k : order_) k = to_[k];
-  std::vector<int> column(n);
-  for (std::size_t q = 0; q < n; ++q) column[q] = column_[from_[q]];
-  column_.swap(column);
+  column_scratch_.resize(n);
+  for (std::size_t q = 0; q < n; ++q) column_scratch_[q] = column_[from_[q]];
+  column_.swap(column_scratch_);
   // The open contacts of the last list in the new numbering, each as (a < b, spring of a relative
   // to b), ordered by (a, b) as the carry below merges them.
-  struct Open {
-    std::uint32_t a, b;
-    double hx, hy, hz;
-  };
-  std::vector<Open> open;
+  std::vector<Open>& open = open_;
+  open.clear();
   for (std::size_t q = 0; q < pairs_.size(); ++q) {
     if (pairs_.hx[q] == 0.0 && pairs_.hy[q] == 0.0 && pairs_.hz[q] == 0.0) continue;
     const std::uint32_t a = to_[pairs_.i[q]], b = to_[pairs_.j[q]];

@@ -65,6 +65,14 @@ class NeighborList {
   std::vector<int> column_;               // column of each grain
   std::vector<std::uint32_t> fill_;       // counting-sort cursor per column
   std::vector<std::uint32_t> from_, to_;  // renumbering: new slot -> old slot, old slot -> new
+  struct Open {                           // an open contact in the new numbering (a < b, spring of a relative to b)
+    std::uint32_t a, b;
+    double hx, hy, hz;
+  };
+  std::vector<Open> open_;
+  std::vector<int> column_scratch_;
+  std::vector<double> permute_scratch_;
+  std::vector<std::int64_t> permute_id_scratch_;
   struct Partner {
     std::uint32_t j;
     double sx, sy;

@@ -70,7 +70,7 @@ std::vector<Field> fields(Scene& s) {
       {"base.file", &s.base.file, "bumpy base HDF5 from `vibrochute base`; empty: build it in the run"},
       {"base.seed", &s.base.seed, "seed of the base pour"},
       {"base.diameter", &s.base.diameter, "base grain diameter (d)"},
-      {"base.bed_count", &s.base.bed_count, "grains poured to make the bed"},
+      {"base.bed_count", &s.base.bed_count, "grains poured to make the bed (of one tile with base.tiles)"},
       {"base.slab_thickness", &s.base.slab_thickness, "t_b, slab cut around the bed's mid-plane (d)"},
       {"base.keep", &s.base.keep, "whole (grain wholly inside the slab) | centre (centre inside)"},
       {"base.pour_dt", &s.base.pour_dt, "time step of the pour"},
@@ -407,6 +407,14 @@ void validate(const Scene& s, const std::string& file) {
   require(s.base.rest_speed > 0, file, "base.rest_speed", "must be > 0");
   require(s.base.max_pour_time > 0, file, "base.max_pour_time", "must be > 0");
   require(s.base.tiles >= 1, file, "base.tiles", "must be >= 1");
+  // The pour's neighbour list needs 3 x 3 columns of (base.diameter + run.skin) on one tile.
+  const double tile_min = 3.0 * (s.base.diameter + s.run.skin);
+  require(s.base.tiles == 1 || std::min(s.box.length, s.box.width) / static_cast<double>(s.base.tiles) >= tile_min,
+          file, "base.tiles",
+          "a tile of the box (" + format_double(s.box.length / static_cast<double>(s.base.tiles)) + " x " +
+              format_double(s.box.width / static_cast<double>(s.base.tiles)) +
+              " d) must be at least 3 (base.diameter + run.skin) = " + format_double(tile_min) +
+              " d across for the pour");
   require(s.vibration.amplitude >= 0, file, "vibration.amplitude", "must be >= 0");
   require(s.vibration.frequency >= 0, file, "vibration.frequency", "must be >= 0");
   // One of the two alone would silently run a fixed base (vibrated() needs both).

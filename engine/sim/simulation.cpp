@@ -145,7 +145,7 @@ void Simulation::set_threads(int threads) {
   team_ = TeamHandle(threads);
 }
 
-void Simulation::refresh_integration_factors() { factors_ = IntegrationFactors(grains_, physics_.dt); }
+void Simulation::refresh_integration_factors() { factors_.assign(grains_, physics_.dt); }
 
 template <class Normal, class Tangential, bool Ledger>
 void Simulation::forces_impl(Simulation& s, bool update_history) {

@@ -6,7 +6,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -253,4 +255,49 @@ TEST_F(Resume, ARenumberingRunResumesBitForBitAndListsGrainsById) {
   // Another summation order than creation order: the same flow, not the same bits.
   EXPECT_FALSE(H5File::open(straight).read_doubles("/final/position") ==
                H5File::open(kTmp + "/straight.h5").read_doubles("/final/position"));
+}
+
+// Under run.reorder = "cells" the raw snapshots and the frames list grains by id: early in the
+// landing they match a creation-order run's grain for grain, to round-off (slot order would not).
+TEST_F(Resume, ARenumberingRunsSnapshotsAndFramesListGrainsById) {
+  auto args = [](const std::string& out, const std::string& reorder) {
+    return std::vector<std::string>{VIBROCHUTE_BINARY,
+                                    "run",
+                                    VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml",
+                                    "--out",
+                                    out,
+                                    "--checkpoint-every",
+                                    "0",
+                                    "--set",
+                                    "base.file=" + kTmp + "/base.h5",
+                                    "--set",
+                                    "grains.count=300",
+                                    "--set",
+                                    "run.duration=2",
+                                    "--set",
+                                    "steady.mode=off",
+                                    "--set",
+                                    "run.snapshot_interval=1",
+                                    "--set",
+                                    "frames.interval=1",
+                                    "--set",
+                                    "run.progress=off",
+                                    "--set",
+                                    "run.reorder=" + reorder};
+  };
+  const std::string off = kTmp + "/ids_off.h5", cells = kTmp + "/ids_cells.h5";
+  fs::remove(off), fs::remove(cells);
+  ASSERT_EQ(wait_exit(spawn(args(off, "off"))), 0);
+  ASSERT_EQ(wait_exit(spawn(args(cells, "cells"))), 0);
+  const auto fo = H5File::open(off), fc = H5File::open(cells);
+  for (const char* d : {"/snapshots/position", "/frames/flowing/position"}) {
+    const auto a = fo.read_doubles(d), b = fc.read_doubles(d);
+    ASSERT_EQ(a.size(), b.size()) << d;
+    ASSERT_GT(a.size(), 900u) << d;
+    double worst = 0;
+    for (std::size_t k = 0; k < a.size(); ++k) worst = std::max(worst, std::abs(a[k] - b[k]));
+    EXPECT_LT(worst, 1e-9) << d << ": grains listed in another order";
+  }
+  const auto ids = fc.read_ints("/frames/flowing/id");
+  for (std::size_t k = 0; k < ids.size(); ++k) ASSERT_EQ(ids[k], static_cast<std::int64_t>(k));
 }

@@ -14,15 +14,18 @@ using namespace vibrochute::testing;
 
 namespace {
 
-// A square lattice of spacing a over an n a x n a box, one grain of radius r per site, all at z = r.
-BumpyBase square_lattice(int n, double a, double r) {
-  BumpyBase b;
+// A lattice of spacings a x b over an n a x n b box, one grain of radius r per site, all at z = r,
+// the sites offset from the probes' grid (0.1 d) so that no answer lies on a probe.
+BumpyBase lattice(int n, double a, double b, double r, double offset = 0.25) {
+  BumpyBase base;
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
-      b.x.push_back((i + 0.25) * a), b.y.push_back((j + 0.25) * a), b.z.push_back(r), b.radius.push_back(r);
+      base.x.push_back((i + offset) * a), base.y.push_back((j + offset) * b), base.z.push_back(r);
+      base.radius.push_back(r);
     }
-  return b;
+  return base;
 }
+BumpyBase square_lattice(int n, double a, double r) { return lattice(n, a, a, r); }
 
 }  // namespace
 
@@ -33,6 +36,16 @@ TEST(BaseHoles, ASquareLatticesHoleIsAtTheCellCentre) {
   // The centre of a cell: half a spacing from a site in x and in y.
   EXPECT_NEAR(std::fmod(h.x - 0.25 + 10.0, 1.0), 0.5, 1e-3);
   EXPECT_NEAR(std::fmod(h.y - 0.25 + 10.0, 1.0), 0.5, 1e-3);
+}
+
+TEST(BaseHoles, TheWidestHoleIsExactOffTheProbeGrid) {
+  // A 1 x 1.3 rectangle lattice offset by 0.287: the widest rod stands at a cell's centre, half the
+  // diagonal from its four corners, at coordinates no probe holds.
+  const BumpyBase b = lattice(10, 1.0, 1.3, 0.5, 0.287);
+  const BaseHole h = largest_vertical_hole(b, Box{10.0, 13.0});
+  EXPECT_NEAR(h.radius, 0.5 * std::hypot(1.0, 1.3) - 0.5, 1e-9);
+  EXPECT_NEAR(std::fmod(h.x - 0.287 + 10.0, 1.0), 0.5, 1e-6);
+  EXPECT_NEAR(std::fmod(h.y - 0.287 * 1.3 + 13.0, 1.3), 0.65, 1e-6);
 }
 
 TEST(BaseHoles, AVacancyIsFoundWhereverItIs) {

@@ -31,8 +31,9 @@ using namespace vibrochute;
 
 namespace {
 
-std::size_t allocations_in_steps(int threads, bool vibrated) {
+std::size_t allocations_in_steps(int threads, bool vibrated, bool reorder = false) {
   std::vector<std::string> sets = {"grains.count=300", "base.bed_count=250", "gravity.angle=24"};
+  if (reorder) sets.push_back("run.reorder=cells");
   if (vibrated) sets.insert(sets.end(), {"vibration.amplitude=0.2", "vibration.frequency=2"});
   const Scene s = load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml", sets);
   // The ledger on, as runs step it.
@@ -57,6 +58,7 @@ TEST(NoAllocation, StepsOfAFlowAllocateNothingOnceWarm) {
   EXPECT_EQ(allocations_in_steps(1, false), 0u) << "fixed base, one thread";
   EXPECT_EQ(allocations_in_steps(1, true), 0u) << "vibrated base, one thread";
   EXPECT_EQ(allocations_in_steps(2, true), 0u) << "vibrated base, two threads";
+  EXPECT_EQ(allocations_in_steps(1, true, true), 0u) << "vibrated base, slots renumbered at each rebuild";
 }
 
 TEST(NoAllocation, TheCounterSeesAnAllocation) {

@@ -33,26 +33,26 @@ void scaling_table(const std::string& source, const std::string& dir, const std:
     const double n = static_cast<double>(start.grains().size());
     const auto steps = std::max<std::int64_t>(o.min_steps, static_cast<std::int64_t>(o.particle_steps / n));
 
-    // Memory: the heap one more simulation of this state holds once it has stepped (its lists grown).
-    double per_grain_bytes = 0;
-    {
-      const double before = heap_bytes_in_use();
-      Simulation s = start;
-      s.run(100);
-      per_grain_bytes = (heap_bytes_in_use() - before) / n;
-    }
     // The state in cell order (run.reorder = "cells"), and as made (creation order, "off").
     Physics cells_physics = start.physics();
     cells_physics.reorder = true;
     Simulation cells(start.grains(), cells_physics);
     cells.setup();
+    // Memory: the heap one more simulation of this state holds once it has stepped (its lists grown).
+    double per_grain_bytes = 0;
+    {
+      const double before = heap_bytes_in_use();
+      Simulation s = cells;
+      s.run(100);
+      per_grain_bytes = (heap_bytes_in_use() - before) / n;
+    }
     Simulation cells_two = cells;
     cells_two.set_threads(2);  // the same bits; cell order gives each member a slab of the box
     const Alternation a = alternate(cells, peers, dir + "/scale-" + std::to_string(t), steps, o.reps,
                                     {{"creation order", &start}, {"2 threads", &cells_two}});
     const double own = median(a.ns.at("vibrochute"));
     if (first_ns == 0) first_ns = own;
-    const Breakdown b = breakdown(start, scene, std::max<std::int64_t>(100, steps / 4));
+    const Breakdown b = breakdown(cells, scene, std::max<std::int64_t>(100, steps / 4));
     const Bound bound = roofline_bound(step_work(b, start.grains().size()), machine);
 
     const Spread creation = a.ratio("creation order");
