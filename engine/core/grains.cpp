@@ -79,11 +79,12 @@ std::vector<std::uint32_t> slots_by_id(const Grains& g) {
   return order;
 }
 
-const Grains& in_id_order(const Grains& g, Grains& copy) {
-  const auto order = slots_by_id(g);
-  if (order.empty()) return g;
+const Grains& in_id_order(const Grains& g, Grains& copy) { return in_id_order(g, slots_by_id(g), copy); }
+
+const Grains& in_id_order(const Grains& g, const std::vector<std::uint32_t>& by_id, Grains& copy) {
+  if (by_id.empty()) return g;
   copy = g;
-  copy.permute(order);
+  copy.permute(by_id);
   return copy;
 }
 

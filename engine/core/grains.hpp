@@ -52,5 +52,7 @@ inline std::size_t slot_at(const std::vector<std::uint32_t>& by_id, std::size_t 
 }
 // The grains in id order: `g` itself when already so, else a renumbered copy kept in `copy`.
 const Grains& in_id_order(const Grains& g, Grains& copy);
+// The same from slots_by_id's answer, when the caller needs it too.
+const Grains& in_id_order(const Grains& g, const std::vector<std::uint32_t>& by_id, Grains& copy);
 
 }  // namespace vibrochute

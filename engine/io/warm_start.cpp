@@ -64,9 +64,9 @@ std::string number(double v) {
 }  // namespace
 
 std::string write_final_state(H5File& f, const Simulation& sim) {
-  Grains copy;
-  const Grains& g = in_id_order(sim.grains(), copy);  // in id order, whatever the slots (run.reorder)
   const auto by_id = slots_by_id(sim.grains());
+  Grains copy;
+  const Grains& g = in_id_order(sim.grains(), by_id, copy);  // in id order, whatever the slots (run.reorder)
   const auto reference = [&](const std::vector<double>& v) {
     std::vector<double> out(v.size());
     for (std::size_t q = 0; q < v.size(); ++q) out[q] = v[slot_at(by_id, q)];
