@@ -10,7 +10,7 @@ BIN := build/$(PRESET)/vibrochute
 # opt-out a missing ParaView fails the test.
 PARAVIEW_PACKAGES := paraview python3-paraview xvfb xauth
 DEB_PACKAGES := cmake g++ make git pkg-config libeigen3-dev libhdf5-dev hdf5-tools libtomlplusplus-dev \
-  libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3-h5py python3-numpy lammps liggghts \
+  libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3-h5py python3-numpy lammps openmpi-bin liggghts \
   slurm-wlm munge ffmpeg python3-ase shellcheck clang-format $(if $(NO_PARAVIEW),,$(PARAVIEW_PACKAGES))
 export VIBROCHUTE_NO_PARAVIEW := $(NO_PARAVIEW)
 

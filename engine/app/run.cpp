@@ -6,6 +6,7 @@
 #include <optional>
 #include <sstream>
 
+#include "app/lammps_run.hpp"
 #include "app/make_simulation.hpp"
 #include "app/progress.hpp"
 #include "app/run_checkpoint.hpp"
@@ -25,6 +26,7 @@ namespace vibrochute {
 // Set-up, resume, the loop, the run file: each step's observers in app/run_observers.hpp, the
 // checkpoint in app/run_checkpoint.hpp, the files in app/run_file.hpp.
 RunSummary run_scene(const Scene& scene, const RunOptions& options) {
+  if (scene.run.engine == "lammps") return run_scene_on_lammps(scene, options);  // LAMMPS steps, we observe
   // ---- Set-up: the base, the flowing grains (a packing, or a warm start's), the physics.
   const auto advice = advise_time_step(scene);
   if (scene.approach.on())
@@ -137,7 +139,8 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   }
   for (const auto& message : observers.sampler().report()) std::fprintf(stderr, "%s\n", message.c_str());
   const RunCosts total{before->wall_seconds + sum.wall_seconds, costs().cpu_seconds};  // the wall time the summary says
-  write_run_file(scene, options, RunRecord{sum, total, advice.collision_time, warm ? &*warm : nullptr}, sim, base,
+  write_run_file(scene, options,
+                 RunRecord{sum, total, advice.collision_time, warm ? &*warm : nullptr, "vibrochute", "", 1}, sim, base,
                  observers);
   std::filesystem::remove(checkpoint);  // the run file now holds everything
   observers.remove_segments();

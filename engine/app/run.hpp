@@ -14,6 +14,7 @@ struct RunOptions {
   double checkpoint_seconds = 300;  // wall time between checkpoints (OUT.checkpoint); 0: none
   bool ledger = true;               // keep the energy ledger (sim/energy_ledger.hpp): /timeseries columns
   int threads = 1;                  // cores for this case (Simulation::set_threads): the same bits for any count
+  bool oversubscribe = false;       // run.engine = lammps: allow more ranks than cores (mpirun --oversubscribe)
   std::string identity = "";        // the run file's `identity` (a campaign's case id); empty: run_identity()
 };
 

@@ -6,6 +6,7 @@
 #include "core/hdf5_file.hpp"
 #include "io/base_file.hpp"
 #include "io/provenance.hpp"
+#include "io/version.hpp"
 #include "io/xdmf.hpp"
 
 namespace vibrochute {
@@ -21,6 +22,10 @@ void write_run_file(const Scene& scene, const RunOptions& options, const RunReco
            options.identity.empty() ? run_identity(scene, record.warm ? record.warm->identity : "") : options.identity);
     if (record.warm) write_warm_provenance(f, *record.warm);
     f.attr("/", "kernel", sum.kernel);
+    f.attr("/", "engine", record.engine);
+    f.attr("/", "engine_version",
+           record.engine_version.empty() ? std::string(engine_version()) : record.engine_version);
+    f.attr("/", "ranks", record.ranks);
     f.attr("/", "wall_seconds", record.costs.wall_seconds);
     f.attr("/", "cpu_seconds", record.costs.cpu_seconds);
     f.attr("/", "threads", static_cast<std::int64_t>(sim.threads()));

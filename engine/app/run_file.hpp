@@ -18,6 +18,10 @@ struct RunRecord {
   RunCosts costs;         // the whole run's, across its restarts
   double collision_time;  // t_c (scene/time_step.hpp)
   const WarmStart* warm;  // the predecessor of a warm start, or null
+  // Which program stepped the grains (run.engine; app/lammps_run.hpp), its version, its MPI ranks.
+  std::string engine = "vibrochute";
+  std::string engine_version;  // empty: this engine's (io/version.hpp)
+  std::int64_t ranks = 1;
 };
 
 // Writes OUT.partial, its XDMF sidecar when it holds frames, then renames it to OUT: a present OUT

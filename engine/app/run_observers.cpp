@@ -44,6 +44,15 @@ void RunObservers::retime(const Simulation& sim) {
   snapshot_every_ = scene_.run.snapshot_interval > 0 ? steps_for(scene_.run.snapshot_interval, dt) : 0;
 }
 
+std::int64_t RunObservers::next_due(const Simulation& sim) const {
+  const std::int64_t now = sim.steps();
+  const std::int64_t in_segment = now - sim.clock().segment_start(now);
+  auto next_multiple = [&](std::int64_t every) { return now + (every - in_segment % every); };
+  std::int64_t due = std::min({next_multiple(series_every_), sampler_.next_due(), frames_.next_step()});
+  if (snapshot_every_) due = std::min(due, next_multiple(snapshot_every_));
+  return std::max(due, now + 1);
+}
+
 void RunObservers::after_step(Simulation& sim) {
   const std::int64_t in_segment = sim.steps() - sim.clock().segment_start(sim.steps());
   if (in_segment % series_every_ == 0) {

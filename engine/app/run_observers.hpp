@@ -32,6 +32,9 @@ class RunObservers {
   // At the start and after every step: records what is due, and makes the coarse-dt approach's switch
   // to run.dt when the sampler's verdict asks for it (the switch keeps every grain's state and spring).
   void after_step(Simulation& sim);
+  // The next step at which anything above is due, after the current one: a driver that steps the grains
+  // elsewhere (app/lammps_run.cpp) gathers them there. Without a clock switch (refused for such runs).
+  std::int64_t next_due(const Simulation& sim) const;
   // The run's clock changed (a switch, or a restart from a checkpoint): every schedule follows it.
   void retime(const Simulation& sim);
   // The first frame, at a run's start (not on a resume).

@@ -137,7 +137,8 @@ std::string script_text(const std::vector<Plan>& plans, const SlurmOptions& o, c
   if (o.max_running > 0) s << "%" << o.max_running;
   // A link whose predecessor failed can never start: Slurm cancels it instead of keeping it pending.
   if (stage > 0) s << "\n#SBATCH --kill-on-invalid-dep=yes";
-  s << "\n#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n";
+  // A LAMMPS case (run.engine = lammps) starts `mpirun -np run.ranks` inside its allocation.
+  s << "\n#SBATCH --ntasks=" << a.ntasks << "\n#SBATCH --cpus-per-task=1\n";
   s << "#SBATCH --time=" << format_slurm_time(a.time_seconds) << "\n";
   // B: only the batch shell gets it; the shell tells the run (sbatch(1), --signal).
   s << "#SBATCH --signal=B:USR1@" << o.stop_before << "\n";
@@ -278,6 +279,7 @@ SlurmArray make_slurm_array(const std::vector<Plan>& plans, const SlurmOptions& 
       unfinished.insert(c.dir);
       a.tasks.push_back(task);
       worst = std::max(worst, particle_steps(c.scene));
+      if (c.scene.run.engine == "lammps") a.ntasks = std::max(a.ntasks, c.scene.run.ranks);  // mpirun's ranks
     }
   }
   // Chains: one array per link position (SlurmStage), each chain with an unfinished link at its own

@@ -60,6 +60,7 @@ struct SlurmArray {
   std::vector<SlurmTask> tasks;    // the unfinished cases, in manifest order, each case once
   int cases = 0, done = 0;         // distinct cases of the manifests; of those, finished
   long time_seconds = 0;           // the time limit of a task
+  std::int64_t ntasks = 1;         // Slurm tasks per array task: the most run.ranks of a case (run.engine = lammps)
   std::string time_note;           // where the time limit comes from
   std::string script;              // the job script
 };

@@ -95,6 +95,15 @@ int main(int argc, char** argv) {
                   "run one case per core, which is faster on a 2-core machine (README, Speed)")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
+  std::string engine;
+  run->add_option("--engine", engine,
+                  "vibrochute | lammps: LAMMPS (lmp, under mpirun for --ranks > 1) steps the grains, this engine "
+                  "observes and writes the run file (the scene key run.engine; README, Big scenes)")
+      ->check(CLI::IsMember({"vibrochute", "lammps"}));
+  std::int64_t ranks = 0;
+  run->add_option("--ranks", ranks, "--engine lammps: MPI ranks (the scene key run.ranks)")->check(CLI::Range(1, 4096));
+  bool oversubscribe = false;
+  run->add_flag("--oversubscribe", oversubscribe, "--engine lammps: allow more ranks than this machine's cores");
   run->footer(
       "Exit codes: 0 done, 1 runtime error, 2 bad input (file, key, reason), 3 a guard tripped "
       "(OUT.breach.h5 holds the states), 75 stopped by a signal after writing the checkpoint.");
@@ -153,6 +162,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (!from.empty()) sets.push_back("run.from=" + from);
+    if (!engine.empty()) sets.push_back("run.engine=\"" + engine + "\"");
+    if (ranks > 0) sets.push_back("run.ranks=" + std::to_string(ranks));
     const Scene scene = load_scene(scene_path, sets);
     if (show->parsed()) {
       std::cout << to_toml(scene);
@@ -168,6 +179,8 @@ int main(int argc, char** argv) {
       options.checkpoint_seconds = checkpoint_every;
       options.ledger = !no_ledger;
       options.threads = threads;
+      options.oversubscribe = oversubscribe;
+      if (scene.run.engine == "lammps") options.ledger = false;  // LAMMPS books no ledger (app/lammps_run.hpp)
       const auto sum = run_scene(scene, options);
       std::fprintf(stderr, "wrote %s: %zu flowing + %zu base grains, %lld steps, %.3g particle-steps/s (%s)\n",
                    out.c_str(), sum.n_flowing, sum.n_base, static_cast<long long>(sum.steps),

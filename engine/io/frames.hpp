@@ -34,6 +34,7 @@ class FrameRecorder {
   // written once the buffer holds `segment_bytes` (tests make it small).
   FrameRecorder(const Scene& scene, const std::string& run_file, std::size_t segment_bytes = kSegmentBytes);
   bool on() const { return interval_ > 0; }
+  std::int64_t next_step() const { return next_step_; }  // of the next frame (max when none is due)
   // One comparison on the steps between frames (and on every step when off).
   void after_step(const Simulation& sim) {
     if (sim.steps() >= next_step_) record(sim);

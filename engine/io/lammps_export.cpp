@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 
 #include "contact/contact_laws.hpp"
@@ -52,6 +53,50 @@ std::string liggghts_property(const std::string& name, double v) {
          num(v) + " " + num(v) + "\n";
 }
 
+// The fixes after the pair style: integration, gravity, the base's force store, freeze and motion.
+// `displace`: move the base from its rest positions to the current phase (a data file's start; a
+// restart file holds the base where it was, and fix move's original positions with it).
+std::string dynamics_lines(Dialect dialect, const ScriptContext& x, bool displace) {
+  const bool lig = dialect == Dialect::liggghts;
+  const Physics& p = x.p;
+  const std::int64_t step = x.step;
+  const BaseMotion& motion = p.motion;
+  const double theta = p.gravity_angle;
+  std::ostringstream out;
+  out << "fix integrate flowing nve/sphere\n"
+      << "fix gravity flowing gravity " << num(p.gravity) << " chute " << num(theta)
+      << "\n"
+      // store/force runs before freeze (fixes act in the order defined), so it keeps the contact
+      // forces on the base grains that fix freeze then zeroes.
+      << "fix base_force base store/force\n";
+  if (p.frozen_base) out << "fix freeze base freeze\n";  // m_eff = m_flowing for base contacts (pair_gran doc)
+  if (motion.moving()) {
+    const double period = 1.0 / (motion.omega / (2 * std::numbers::pi));
+    if (x.phase_zero) {
+      out << "fix base_motion base move wiggle 0.0 0.0 " << num(motion.amplitude) << " " << num(period)
+          << " units box\n";
+    } else {
+      // z_b = A sin(omega t), t = (step0 + step) dt, on the rest positions the data file holds.
+      // LAMMPS's fix move takes its origin when the fix is defined, before displace_atoms moves the
+      // base to the current phase (for the set-up). LIGGGHTS 3.8's takes it later, after the
+      // displacement (measured: tests/lammps/README.md), so its script displaces first and states
+      // the motion relative to the current phase: A sin(omega t) - A sin(omega t0).
+      const std::string t = "((" + std::to_string(step) + "+step)*dt)";
+      const double t0 = static_cast<double>(step) * p.dt;
+      const std::string displace_line = "displace_atoms base move 0.0 0.0 " + num(motion.offset(t0)) + " units box\n";
+      if (lig && displace) out << displace_line;
+      out << "variable base_zero equal 0.0\n"
+          << "variable base_z equal \"" << num(motion.amplitude) << "*sin(" << num(motion.omega) << "*" << t << ")"
+          << (lig ? "-(" + num(motion.offset(t0)) + ")" : "") << "\"\n"
+          << "variable base_vz equal \"" << num(motion.amplitude) << "*" << num(motion.omega) << "*cos("
+          << num(motion.omega) << "*" << t << ")\"\n"
+          << "fix base_motion base move variable v_base_zero v_base_zero v_base_z v_base_zero v_base_zero v_base_vz\n";
+      if (!lig && displace) out << displace_line;
+    }
+  }
+  return out.str();
+}
+
 // The input script, in LAMMPS's dialect (pair gran/hooke/history, 29 Sep 2021 stable) or LIGGGHTS
 // 3.8's (pair gran model hooke/stiffness tangential history): the same state, contact law, base
 // and output; the lines differ only where the two programs spell the same thing differently.
@@ -60,8 +105,6 @@ void write_script(Dialect dialect, const ScriptContext& x, const std::string& pa
   const Grains& g = x.g;
   const Physics& p = x.p;
   const std::int64_t step = x.step;
-  const BaseMotion& motion = p.motion;
-  const double theta = p.gravity_angle;
   const ContactParams& c = p.contact;
   // The laws' own names for the two programs' pair styles (contact/contact_laws.hpp), and the
   // friction coefficient they export (0 for NoTangential: xmu = 0 caps every tangential force at zero).
@@ -91,6 +134,8 @@ void write_script(Dialect dialect, const ScriptContext& x, const std::string& pa
       << "variable out index " << out_default << "\n\n"
       << "units lj\natom_style sphere\natom_modify map array\ndimension 3\n"
       << "boundary p p m\n";
+  // Under MPI, decomposed in x and y only: the layer is thin in z (LAMMPS's chute benchmark does the same).
+  if (!lig) out << "processors * * 1\n";
   // Granular pair styles need ghost velocities (pair_gran doc); LIGGGHTS's with shear history also
   // need `newton off`, set before the box exists.
   if (lig)
@@ -118,37 +163,11 @@ void write_script(Dialect dialect, const ScriptContext& x, const std::string& pa
     out << "pair_style gran/" << normal.lammps << "/" << tangential.lammps << " " << num(c.kn) << " " << num(c.kt)
         << " " << num(c.gamma_n) << " " << num(c.gamma_t) << " " << num(mu) << " " << (c.gamma_t > 0 ? 1 : 0) << "\n";
   }
-  out << "pair_coeff * *\n"
-      << "fix integrate flowing nve/sphere\n"
-      << "fix gravity flowing gravity " << num(p.gravity) << " chute " << num(theta)
-      << "\n"
-      // store/force runs before freeze (fixes act in the order defined), so it keeps the contact
-      // forces on the base grains that fix freeze then zeroes.
-      << "fix base_force base store/force\n";
-  if (p.frozen_base) out << "fix freeze base freeze\n";  // m_eff = m_flowing for base contacts (pair_gran doc)
-  if (motion.moving()) {
-    const double period = 1.0 / (motion.omega / (2 * std::numbers::pi));
-    if (x.phase_zero) {
-      out << "fix base_motion base move wiggle 0.0 0.0 " << num(motion.amplitude) << " " << num(period)
-          << " units box\n";
-    } else {
-      // z_b = A sin(omega t), t = (step0 + step) dt, on the rest positions the data file holds.
-      // LAMMPS's fix move takes its origin when the fix is defined, before displace_atoms moves the
-      // base to the current phase (for the set-up). LIGGGHTS 3.8's takes it later, after the
-      // displacement (measured: tests/lammps/README.md), so its script displaces first and states
-      // the motion relative to the current phase: A sin(omega t) - A sin(omega t0).
-      const std::string t = "((" + std::to_string(step) + "+step)*dt)";
-      const double t0 = static_cast<double>(step) * p.dt;
-      const std::string displace = "displace_atoms base move 0.0 0.0 " + num(motion.offset(t0)) + " units box\n";
-      if (lig) out << displace;
-      out << "variable base_zero equal 0.0\n"
-          << "variable base_z equal \"" << num(motion.amplitude) << "*sin(" << num(motion.omega) << "*" << t << ")"
-          << (lig ? "-(" + num(motion.offset(t0)) + ")" : "") << "\"\n"
-          << "variable base_vz equal \"" << num(motion.amplitude) << "*" << num(motion.omega) << "*cos("
-          << num(motion.omega) << "*" << t << ")\"\n"
-          << "fix base_motion base move variable v_base_zero v_base_zero v_base_z v_base_zero v_base_zero v_base_vz\n";
-      if (!lig) out << displace;
-    }
+  out << "pair_coeff * *\n" << dynamics_lines(dialect, x, /*displace=*/true);
+  if (o.driven) {
+    out << "# Driven (app/lammps_run.cpp): the runs, dumps and restarts come from the driver on stdin.\n";
+    check_written(out, path);
+    return;
   }
   out << "\n# Output: every ${series_every} steps into ${out}.series, averages over the flowing grains (number\n"
       << "# averages, as the paper's mean v_x(t)): v_x, translational and rotational kinetic energy\n"
@@ -181,6 +200,24 @@ void write_script(Dialect dialect, const ScriptContext& x, const std::string& pa
   check_written(out, path);
 }
 
+// The driven run's continuation (app/lammps_run.cpp): the state, springs included, from a restart
+// file (`write_restart`: atoms, box, groups, time step, the pair style and its contact history, fix
+// move's original positions; read_restart doc), then the same settings and fixes as the data start.
+void write_restart_script(const ScriptContext& x, const std::string& path) {
+  const Physics& p = x.p;
+  auto out = open_for_writing(path);
+  out << "# " << x.header << ": the continuation of a driven run from ${restart}\n"
+      << "atom_modify map array\n"
+      << "processors * * 1\n"
+      << "read_restart ${restart}\n"
+      << "comm_modify vel yes\n"
+      << "neighbor " << num(p.skin) << " bin\n"
+      << "neigh_modify delay 0 every 1 check yes exclude group base base\n"
+      << dynamics_lines(Dialect::lammps, x, /*displace=*/false)
+      << "# Driven (app/lammps_run.cpp): the runs, dumps and restarts come from the driver on stdin.\n";
+  check_written(out, path);
+}
+
 }  // namespace
 
 std::string liggghts_cannot_express(const Physics& p) {
@@ -210,8 +247,9 @@ LammpsFiles write_lammps_export(const Grains& g, const Physics& p, std::int64_t 
   // when the state sits at phase zero (a whole number of periods); elsewhere the script states
   // z_b(t) = A sin(omega t) itself through fix move's variable style, which the fix_move doc gives
   // as identical to wiggle.
+  // A driven run states the motion in absolute steps (the variable style) so that a restart continues it.
   const bool phase_zero =
-      !moving || (std::abs(std::sin(motion.omega * t0)) <= 1e-12 && std::cos(motion.omega * t0) > 0);
+      !moving || (!o.driven && std::abs(std::sin(motion.omega * t0)) <= 1e-12 && std::cos(motion.omega * t0) > 0);
 
   // z extent: LAMMPS needs a box enclosing every grain; `boundary p p m` lets it grow from there.
   double zlo = INFINITY, zhi = -INFINITY;
@@ -265,7 +303,11 @@ LammpsFiles write_lammps_export(const Grains& g, const Physics& p, std::int64_t 
 
   const ScriptContext ctx{g, p, step, header, phase_zero};
   write_script(Dialect::lammps, ctx, files.input, o);
-  if (o.liggghts) {
+  if (o.driven) {
+    files.restart_input = (std::filesystem::path(dir) / (o.stem + "_restart.in")).string();
+    write_restart_script(ctx, files.restart_input);
+  }
+  if (o.liggghts && !o.driven) {
     files.liggghts_skipped = liggghts_cannot_express(p);
     if (files.liggghts_skipped.empty()) {
       files.liggghts_input = (std::filesystem::path(dir) / (o.stem + "_liggghts.in")).string();

@@ -33,10 +33,14 @@ struct LammpsExportOptions {
   std::int64_t series_every = 100;  // default of ${series_every}: steps between rows of <stem>.series
   std::string source;               // where the state came from, for the files' headers
   bool liggghts = true;             // also write <stem>_liggghts.in, where LIGGGHTS can express the physics
+  // The script ends after the fixes (no output, no run): a driver sends the runs, dumps and restarts on
+  // stdin (app/lammps_run.cpp). Also writes <stem>_restart.in, which continues from `-var restart FILE`.
+  bool driven = false;
 };
 
 struct LammpsFiles {
   std::string data, mass, input;
+  std::string restart_input;     // driven: the continuation from a restart file
   std::string liggghts_input;    // empty when not written
   std::string liggghts_skipped;  // why not, when LIGGGHTS cannot express the physics
 };

@@ -15,6 +15,7 @@
 // sampler asks for the switch to run.dt (switch_due), the run makes it and hands the new clock over
 // (set_clock), and sampling starts approach.settle later, so every snapshot comes from run.dt's
 // dynamics. The bound leaves room for the settling too.
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -38,6 +39,8 @@ class FlowSampler {
     if (sim.steps() >= cycles_.next_step()) cycles_.probe(mean_vx(sim.grains()));
     if (sim.steps() >= next_event_) event(sim);
   }
+  // The next step at which after_step does anything (a probe or an event).
+  std::int64_t next_due() const { return std::min(cycles_.next_step(), next_event_); }
   // Sampling complete, or the run was told to stop at an unsteady verdict.
   bool finished() const { return stage_ == Stage::done; }
   bool sampling() const { return stage_ == Stage::sampling; }

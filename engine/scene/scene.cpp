@@ -93,6 +93,10 @@ std::vector<Field> fields(Scene& s) {
       {"run.from", &s.run.from,
        "warm start: a finished run file (same base, grains, N and box) whose final state the flowing grains "
        "start from, springs included; time and base motion start afresh (empty: the initial packing)"},
+      {"run.engine", &s.run.engine,
+       "vibrochute (this engine) | lammps (LAMMPS's lmp under mpirun, x-y decomposed, for scenes beyond one core; "
+       "observed, sampled and written by this engine's code: README, Big scenes)"},
+      {"run.ranks", &s.run.ranks, "run.engine = lammps: MPI ranks (1: lmp without mpirun)"},
       {"approach.dt", &s.approach.dt,
        "coarse-dt approach: the transient's time step until the sampler's verdict (steady, or the bound), then "
        "run.dt for approach.settle and the whole sampling window; springs carry over (0: off, run.dt throughout)"},
@@ -331,6 +335,8 @@ std::string toml_text(const Scene& scene, bool identity_only) {
     if (f.key == "run.from" && copy.run.from.empty()) continue;
     if (f.key == "base.tiles" && copy.base.tiles == 1) continue;
     if (f.key == "run.reorder" && copy.run.reorder == "off") continue;
+    if (f.key == "run.engine" && copy.run.engine == "vibrochute") continue;
+    if (f.key == "run.ranks" && copy.run.ranks == 1) continue;
     if (f.key.rfind("approach.", 0) == 0 && !copy.approach.on()) continue;
     const auto dot = f.key.rfind('.');
     const std::string sec = dot == std::string::npos ? "" : f.key.substr(0, dot);
@@ -432,6 +438,11 @@ void validate(const Scene& s, const std::string& file) {
   require(s.run.skin > 0, file, "run.skin", "must be > 0");
   require(one_of(s.run.reorder, {"off", "cells"}), file, "run.reorder",
           "must be \"off\" or \"cells\", got \"" + s.run.reorder + "\"");
+  require(one_of(s.run.engine, {"vibrochute", "lammps"}), file, "run.engine",
+          "must be \"vibrochute\" or \"lammps\", got \"" + s.run.engine + "\"");
+  require(s.run.ranks >= 1, file, "run.ranks", "must be >= 1");
+  require(s.run.ranks == 1 || s.run.engine == "lammps", file, "run.ranks",
+          "ranks are LAMMPS's: set run.engine = \"lammps\" (this engine's own runs take run --threads)");
   require(s.run.timeseries_interval > 0, file, "run.timeseries_interval", "must be > 0");
   require(s.run.snapshot_interval >= 0, file, "run.snapshot_interval", "must be >= 0");
   require(s.frames.interval >= 0, file, "frames.interval", "must be >= 0 (0: no frames)");
@@ -496,6 +507,14 @@ void validate(const Scene& s, const std::string& file) {
     require(s.approach.settle >= 0, file, "approach.settle", "must be >= 0");
     require(one_of(s.approach.accelerating, {"wait", "final"}), file, "approach.accelerating",
             "must be \"wait\" or \"final\", got \"" + s.approach.accelerating + "\"");
+  }
+  // What LAMMPS is not told (app/lammps_run.hpp): refused, never run differently.
+  if (s.run.engine == "lammps") {
+    require(!s.approach.on(), file, "approach.dt",
+            "run.engine = lammps: the coarse-dt approach's switch of time step is not carried to LAMMPS (its base "
+            "motion is written in steps of one dt); run it with run.engine = vibrochute or set approach.dt = 0");
+    require(s.run.reorder == "off", file, "run.reorder",
+            "run.engine = lammps: LAMMPS orders its own atoms (atom_modify sort); leave run.reorder off");
   }
   if (s.base.pour_dt > advice.stability_limit) {
     throw SceneError(file, "base.pour_dt", "exceeds the stability bound " + format_double(advice.stability_limit));

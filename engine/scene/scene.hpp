@@ -76,6 +76,11 @@ struct Scene {
     // A finished run file whose final state the flowing grains start from (io/warm_start.hpp);
     // empty: the initial packing. Written into a scene's text only when set.
     std::string from;
+    // Which program steps the grains (app/lammps_run.hpp): vibrochute (this engine, one core or
+    // run --threads) | lammps (LAMMPS under MPI on run.ranks ranks, observed by this engine's code).
+    // Written into a scene's text only when not the default.
+    std::string engine = "vibrochute";
+    std::int64_t ranks = 1;  // MPI ranks of engine = "lammps"
   } run;
   struct ApproachSpec {    // the coarse-dt approach (app/run_observers.cpp, issue 16)
     double dt = 0.0;       // 0: off; else the transient runs at this dt until the

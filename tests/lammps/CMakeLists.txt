@@ -65,3 +65,19 @@ target_link_libraries(liggghts_tests PRIVATE lammps_harness GTest::gtest_main)
 gtest_discover_tests(liggghts_tests TEST_PREFIX "lammps."
                      PROPERTIES LABELS lammps FIXTURES_REQUIRED lammps_spinup TIMEOUT 300
                      DISCOVERY_TIMEOUT 60)
+
+# `run --engine lammps` (app/lammps_run.hpp): LAMMPS steps, the engine observes. Its refusals need no
+# LAMMPS (label cli); the trajectory (seconds) and steady-flow (minutes, dt = 4e-4) agreement with the
+# engine's own runs are peer checks (label lammps, 2 processors: LAMMPS runs on 2 ranks); the
+# 64 000-grain scene stopped, resumed and reduced is label long (lammps_engine_test.py says each).
+set(LAMMPS_ENGINE_TEST ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lammps_engine_test.py $<TARGET_FILE:vibrochute>
+                       ${CMAKE_SOURCE_DIR})
+add_test(NAME cli.lammps_engine_refusals COMMAND ${LAMMPS_ENGINE_TEST} ${LAMMPS_WORK}/engine_refusals refusals)
+set_tests_properties(cli.lammps_engine_refusals PROPERTIES LABELS cli TIMEOUT 120)
+add_test(NAME lammps.engine_trajectory COMMAND ${LAMMPS_ENGINE_TEST} ${LAMMPS_WORK}/engine_trajectory trajectory)
+add_test(NAME lammps.engine_steady_flow COMMAND ${LAMMPS_ENGINE_TEST} ${LAMMPS_WORK}/engine_steady steady)
+set_tests_properties(lammps.engine_trajectory lammps.engine_steady_flow PROPERTIES
+                     LABELS lammps PROCESSORS 2 SKIP_RETURN_CODE 77 TIMEOUT 1800)
+add_test(NAME long.lammps_engine_big_scene COMMAND ${LAMMPS_ENGINE_TEST} ${LAMMPS_WORK}/engine_big big)
+set_tests_properties(long.lammps_engine_big_scene PROPERTIES LABELS long PROCESSORS 2 SKIP_RETURN_CODE 77
+                     TIMEOUT 7200)

@@ -125,6 +125,17 @@ TEST(SlurmArray, FinishedCasesAreLeftOut) {
   EXPECT_TRUE(has_line(a.script, "#SBATCH --array=1-2"));  // no %K: no limit
 }
 
+TEST(SlurmArray, ALammpsCaseAsksForItsRanks) {
+  const std::string root = (fs::temp_directory_path() / "vc_slurm_unit_ranks").string();
+  Plan plan = test_plan(root);
+  EXPECT_TRUE(has_line(make_slurm_array({plan}, options()).script, "#SBATCH --ntasks=1"));
+  plan.cases[1].scene.run.engine = "lammps";  // run.engine = lammps: mpirun -np run.ranks in the allocation
+  plan.cases[1].scene.run.ranks = 4;
+  const SlurmArray a = make_slurm_array({plan}, options());
+  EXPECT_EQ(a.ntasks, 4);
+  EXPECT_TRUE(has_line(a.script, "#SBATCH --ntasks=4"));
+}
+
 TEST(SlurmArray, TimeFromTheAssumedSpeedWhenNothingIsMeasured) {
   const std::string root = (fs::temp_directory_path() / "vc_slurm_unit_time").string();
   const Plan plan = test_plan(root);

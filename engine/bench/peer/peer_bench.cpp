@@ -71,6 +71,10 @@ int main(int argc, char** argv) {
   app.add_option("--dir", dir, "work directory (states and peer logs)")->capture_default_str();
   app.add_option("--lmp", lmp, "LAMMPS binary ('' to skip)")->capture_default_str();
   app.add_option("--liggghts", liggghts, "LIGGGHTS binary ('' to skip)")->capture_default_str();
+  int lammps_ranks = 2;
+  app.add_option("--lammps-ranks", lammps_ranks,
+                 "LAMMPS once more under mpirun on this many ranks (the engine on one core against it; 0: skip)")
+      ->capture_default_str();
   ScalingOptions scaling;
   std::string scaling_tiles = "1,3,8";
   app.add_option("--scaling", scaling_tiles,
@@ -89,7 +93,7 @@ int main(int argc, char** argv) {
   }
   scaling.settle = settle;
 
-  std::vector<Peer> peers = find_peers(lmp, liggghts);
+  std::vector<Peer> peers = find_peers(lmp, liggghts, lammps_ranks);
 
   const std::vector<SceneCase> cases = {
       {"fixed", {"gravity.angle=26"}},

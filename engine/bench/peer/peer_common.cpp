@@ -48,7 +48,7 @@ Spread spread(const std::vector<double>& v) {
   return {median(v), *lo, *hi};
 }
 
-std::vector<Peer> find_peers(const std::string& lmp, const std::string& liggghts) {
+std::vector<Peer> find_peers(const std::string& lmp, const std::string& liggghts, int lammps_ranks) {
   auto on_path = [](const std::string& b) {
     return !b.empty() && std::system(("command -v '" + b + "' > /dev/null 2>&1").c_str()) == 0;
   };
@@ -57,6 +57,11 @@ std::vector<Peer> find_peers(const std::string& lmp, const std::string& liggghts
     peers.push_back({"lammps", lmp, "state.in"});
   else
     std::printf("LAMMPS (%s) not found: skipped\n", lmp.c_str());
+  // The same script decomposed in x and y (`processors * * 1`): what `run --engine lammps` uses.
+  if (lammps_ranks > 1 && on_path(lmp) && on_path("mpirun"))
+    peers.push_back({"lammps-" + std::to_string(lammps_ranks) + "r", lmp, "state.in", lammps_ranks});
+  else if (lammps_ranks > 1)
+    std::printf("LAMMPS on %d ranks: no mpirun or lmp: skipped\n", lammps_ranks);
   // LIGGGHTS 3.8: its own dialect of the same run (pair gran model hooke/stiffness), the same data
   // files; the same physics up to two small tangential departures (tests/lammps/README.md).
   if (on_path(liggghts))
@@ -70,14 +75,18 @@ std::vector<Peer> find_peers(const std::string& lmp, const std::string& liggghts
 // section ("Pair  time (%) = 1.85 (74.9)", Modify counted in Other).
 PeerTiming run_peer(const Peer& peer, const std::string& dir, const std::string& stem, std::int64_t steps) {
   const std::string log = stem + "." + peer.name + ".log";
-  const std::string cmd = "cd '" + dir + "' && OMP_NUM_THREADS=1 '" + peer.binary + "' -in " + peer.script +
+  // Open MPI refuses root unless told (containers, CI machines run as root).
+  const std::string mpi = peer.ranks > 1 ? "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun -np " +
+                                               std::to_string(peer.ranks) + " "
+                                         : "";
+  const std::string cmd = "cd '" + dir + "' && OMP_NUM_THREADS=1 " + mpi + "'" + peer.binary + "' -in " + peer.script +
                           " -var steps " + std::to_string(steps) + " -var dump_every 0 -var series_every " +
                           std::to_string(steps) + " -var out " + stem + "_" + peer.name + " -log " + log +
                           " -screen none > /dev/null 2>&1";
   if (std::system(cmd.c_str()) != 0) throw std::runtime_error(peer.name + " failed: see " + dir + "/" + log);
   std::ifstream in(dir + "/" + log);
   PeerTiming t;
-  const std::regex loop(R"(Loop time of ([0-9.eE+-]+) on 1 procs for ([0-9]+) steps)");
+  const std::regex loop(R"(Loop time of ([0-9.eE+-]+) on [0-9]+ procs for ([0-9]+) steps)");
   const std::regex row(R"(^(Pair|Neigh|Comm|Output|Modify|Other)\s*\|.*\|\s*([0-9.]+)\s*$)");
   const std::regex liggghts_row(R"(^(Pair|Neigh|Comm|Outpt|Other)\s+time \(%\) = \S+ \(([0-9.eE+-]+)\)\s*$)");
   std::string line;

@@ -35,10 +35,12 @@ Spread spread(const std::vector<double>& v);
 // reads the shared <stem>.data and <stem>.mass.
 struct Peer {
   std::string name, binary, script;
+  int ranks = 1;  // > 1: under `mpirun -np ranks` (wall time: ns per particle-step of the whole job)
 };
 
-// The peers found on PATH (lmp, liggghts; an empty name skips one), saying which are skipped.
-std::vector<Peer> find_peers(const std::string& lmp, const std::string& liggghts);
+// The peers found on PATH (lmp, liggghts; an empty name skips one), saying which are skipped; with
+// lammps_ranks > 1 and mpirun on PATH, LAMMPS once more on that many MPI ranks ("lammps-<n>r").
+std::vector<Peer> find_peers(const std::string& lmp, const std::string& liggghts, int lammps_ranks = 0);
 
 // One run's "Loop time" in seconds and its own timing breakdown (section -> % of total).
 struct PeerTiming {

@@ -1,0 +1,50 @@
+#pragma once
+// LAMMPS as a co-process (app/lammps_run.cpp drives it): `lmp` (or `mpirun -np R lmp`) reading its
+// commands from a pipe on stdin, its screen on a pipe to us. Open MPI hands stdin to rank 0, which
+// reads and broadcasts each command line (LAMMPS's Input::file), so the driver speaks to every rank.
+// A command is answered by a marker line the driver asks LAMMPS to print after it (`print`), so the
+// driver knows when LAMMPS has done what it was told; an ERROR line or the end of the pipe is a failure
+// carrying LAMMPS's last lines. The co-process runs in its own process group, so a Ctrl-C or a stop
+// signal reaches the driver only, which checkpoints and then ends LAMMPS itself.
+#include <cstdio>
+#include <deque>
+#include <string>
+#include <vector>
+
+namespace vibrochute {
+
+struct LammpsCommand {
+  std::vector<std::string> argv;  // the program and its arguments
+  std::string log;                // LAMMPS's log file
+};
+
+// `mpirun -np R [--oversubscribe] lmp ...` (R > 1), else `lmp ...`. `lmp`, `mpirun`: paths.
+LammpsCommand lammps_command(const std::string& lmp, const std::string& mpirun, int ranks, bool oversubscribe,
+                             const std::string& log);
+
+class LammpsProcess {
+ public:
+  // Starts the co-process in `dir` and waits for LAMMPS's banner (its version line).
+  LammpsProcess(const LammpsCommand& command, const std::string& dir);
+  ~LammpsProcess();  // ends it: `quit` on stdin, then SIGTERM to its group if it lingers
+  LammpsProcess(const LammpsProcess&) = delete;
+  LammpsProcess& operator=(const LammpsProcess&) = delete;
+
+  // Sends one or more command lines and waits until LAMMPS has run them all. Throws std::runtime_error
+  // with LAMMPS's last lines when it reports an ERROR or ends.
+  void execute(const std::string& commands);
+  // The banner's version, e.g. "LAMMPS (7 Jan 2022)".
+  const std::string& version() const { return version_; }
+
+ private:
+  std::string read_line();  // the next screen line; throws at the end of the pipe
+  [[noreturn]] void fail(const std::string& what);
+  int pid_ = -1;
+  FILE* in_ = nullptr;   // LAMMPS's stdin
+  FILE* out_ = nullptr;  // LAMMPS's screen
+  std::string version_, log_;
+  std::deque<std::string> last_;  // the screen's last lines, for errors
+  long marker_ = 0;
+};
+
+}  // namespace vibrochute

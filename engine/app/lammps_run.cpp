@@ -1,0 +1,300 @@
+#include "app/lammps_run.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include "app/lammps_process.hpp"
+#include "app/make_simulation.hpp"
+#include "app/progress.hpp"
+#include "app/run_checkpoint.hpp"
+#include "app/run_file.hpp"
+#include "app/run_observers.hpp"
+#include "app/stop_signals.hpp"
+#include "io/lammps_export.hpp"
+#include "io/warm_start.hpp"
+#include "observe/guards.hpp"
+#include "scene/time_step.hpp"
+#include "setup/base_holes.hpp"
+
+namespace vibrochute {
+namespace {
+
+const char* kWhere = "run.engine = lammps";
+
+// `name` on PATH, or empty.
+std::string on_path(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path ? path : "");
+  std::string dir;
+  while (std::getline(dirs, dir, ':')) {
+    if (dir.empty()) continue;
+    const auto p = std::filesystem::path(dir) / name;
+    if (access(p.c_str(), X_OK) == 0) return p.string();
+  }
+  return "";
+}
+
+std::string find_program(const char* env, const std::string& name, const std::string& key, const std::string& what) {
+  if (const char* e = std::getenv(env); e && *e) {
+    if (access(e, X_OK) != 0)
+      throw SceneError(kWhere, key, std::string("$") + env + " = " + e + " is not an executable file");
+    return e;
+  }
+  const std::string p = on_path(name);
+  if (p.empty())
+    throw SceneError(kWhere, key,
+                     "no `" + name + "` on PATH (" + what + "; Debian: apt-get install " +
+                         (name == "lmp" ? "lammps" : "openmpi-bin") + ", or set $" + env + ")");
+  return p;
+}
+
+// The flowing grains of a `write_dump flowing custom ... id x y z vx vy vz omegax omegay omegaz
+// modify sort id` file into the mirror, by id (LAMMPS ID = engine id + 1). Returns the dump's step.
+std::int64_t read_flowing_dump(const std::string& path, Grains& g, const std::vector<std::size_t>& slot_of_id) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot read LAMMPS's dump");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const char* p = text.c_str();
+  auto skip_line = [&] {
+    while (*p && *p != '\n') ++p;
+    if (*p) ++p;
+  };
+  auto fail = [&](const std::string& why) { throw std::runtime_error(path + ": " + why); };
+  skip_line();  // ITEM: TIMESTEP
+  char* end = nullptr;
+  const std::int64_t step = std::strtoll(p, &end, 10);
+  p = end;
+  skip_line();
+  skip_line();  // ITEM: NUMBER OF ATOMS
+  const long n = std::strtol(p, &end, 10);
+  p = end;
+  skip_line();
+  if (n != static_cast<long>(g.n_flowing))
+    fail("holds " + std::to_string(n) + " flowing grains, the scene " + std::to_string(g.n_flowing));
+  for (int i = 0; i < 4; ++i) skip_line();  // the box bounds
+  if (std::strncmp(p, "ITEM: ATOMS id x y z vx vy vz omegax omegay omegaz", 50) != 0) fail("unexpected columns");
+  skip_line();
+  double v[9];
+  for (long r = 0; r < n; ++r) {
+    const long id = std::strtol(p, &end, 10);
+    if (end == p) fail("row " + std::to_string(r) + " is short");
+    p = end;
+    for (double& x : v) {
+      x = std::strtod(p, &end);
+      if (end == p) fail("row " + std::to_string(r) + " is short");
+      p = end;
+    }
+    if (id < 1 || static_cast<std::size_t>(id) > slot_of_id.size() || slot_of_id[id - 1] >= g.n_flowing)
+      fail("LAMMPS ID " + std::to_string(id) + " is no flowing grain of the scene");
+    const std::size_t k = slot_of_id[id - 1];
+    g.x[k] = v[0], g.y[k] = v[1], g.z[k] = v[2];
+    g.vx[k] = v[3], g.vy[k] = v[4], g.vz[k] = v[5];
+    g.wx[k] = v[6], g.wy[k] = v[7], g.wz[k] = v[8];
+  }
+  return step;
+}
+
+}  // namespace
+
+std::string find_lmp_program() { return find_program("VIBROCHUTE_LMP", "lmp", "run.engine", "LAMMPS runs the grains"); }
+std::string find_mpirun_program() {
+  return find_program("VIBROCHUTE_MPIRUN", "mpirun", "run.ranks", "more than one rank needs MPI");
+}
+
+RunSummary run_scene_on_lammps(const Scene& scene, const RunOptions& options) {
+  // ---- What LAMMPS needs, refused before anything is built.
+  const std::string lmp = find_lmp_program();
+  const int ranks = static_cast<int>(scene.run.ranks);
+  const std::string mpirun = ranks > 1 ? find_mpirun_program() : "";
+  const unsigned cores = std::thread::hardware_concurrency();
+  if (cores > 0 && static_cast<unsigned>(ranks) > cores && !options.oversubscribe)
+    throw SceneError(kWhere, "run.ranks",
+                     std::to_string(ranks) + " ranks on a machine of " + std::to_string(cores) +
+                         " cores: each would wait for the others; pass --oversubscribe to run so anyway");
+  if (options.threads != 1)
+    throw SceneError(kWhere, "--threads", "LAMMPS's parallelism is its ranks (run.ranks), not --threads");
+
+  // ---- Set-up, as the engine's own run: the base, the flowing grains, a mirror to observe.
+  const auto advice = advise_time_step(scene);
+  if (scene.run.dt > advice.accuracy_limit)
+    std::fprintf(stderr, "warning: run.dt = %g is above t_c/50 = %g: collisions are resolved by fewer than 50 steps\n",
+                 scene.run.dt, advice.accuracy_limit);
+  const BumpyBase base = scene_base(scene, /*progress=*/true);
+  std::optional<WarmStart> warm;
+  if (!scene.run.from.empty()) {
+    warm = load_warm_start(scene, base);
+    require_base_holds_grains(scene, base);
+  }
+  const SimulationOptions how{.ledger = false, .dt = scene.run.dt, .threads = 1, .progress = true};
+  Simulation mirror = warm ? make_simulation(scene, std::move(warm->grains), how) : make_simulation(scene, base, how);
+  RunObservers observers(scene, mirror, options.out);
+  std::vector<std::size_t> slot_of_id;
+  {
+    const Grains& g = mirror.grains();
+    std::int64_t max_id = 0;
+    for (std::size_t k = 0; k < g.size(); ++k) max_id = std::max<std::int64_t>(max_id, g.id[k]);
+    slot_of_id.assign(static_cast<std::size_t>(max_id) + 1, g.size());
+    for (std::size_t k = 0; k < g.size(); ++k) slot_of_id[static_cast<std::size_t>(g.id[k])] = k;
+  }
+
+  // ---- Resume from this run's checkpoint and its LAMMPS restart, or start at t = 0.
+  const std::string dir = options.out + ".lammps";
+  std::filesystem::create_directories(dir);
+  const std::string checkpoint = options.out + ".checkpoint";
+  const std::string scene_text = to_toml(scene);
+  auto restart_name = [](std::int64_t step) { return "restart." + std::to_string(step); };
+  std::optional<RunCosts> before;
+  if (options.checkpoint_seconds > 0) before = resume_run(checkpoint, scene_text, mirror, observers);
+  const bool resumed = before.has_value();
+  if (resumed) {
+    if (!std::filesystem::exists(std::filesystem::path(dir) / restart_name(mirror.steps())))
+      throw std::runtime_error(checkpoint + " is at step " + std::to_string(mirror.steps()) + " but " + dir + "/" +
+                               restart_name(mirror.steps()) +
+                               " (LAMMPS's state there) is missing: remove the checkpoint to start again");
+    mirror.setup();
+    std::fprintf(stderr, "resuming %s from its checkpoint at t = %g (step %lld)\n", options.out.c_str(), mirror.time(),
+                 static_cast<long long>(mirror.steps()));
+  } else {
+    before = RunCosts{};
+    observers.start();
+    if (warm) {
+      start_warm(mirror, *warm);
+      std::fprintf(stderr, "warm start on LAMMPS: the predecessor's contact springs start at zero there\n");
+    } else {
+      mirror.setup();
+    }
+    observers.after_step(mirror);
+  }
+  LammpsExportOptions export_options;
+  export_options.driven = true;
+  export_options.liggghts = false;
+  export_options.source = options.out;
+  const LammpsFiles files = write_lammps_export(mirror.grains(), mirror.physics(), 0, dir, export_options);
+
+  // ---- LAMMPS, started from the data file or the restart.
+  LammpsProcess lammps(lammps_command(lmp, mpirun, ranks, options.oversubscribe, "log.lammps"), dir);
+  if (resumed)
+    lammps.execute("variable restart string " + restart_name(mirror.steps()) + "\ninclude " +
+                   std::filesystem::path(files.restart_input).filename().string());
+  else
+    lammps.execute("include " + std::filesystem::path(files.input).filename().string());
+  lammps.execute("thermo_style custom step\nthermo 0");
+  std::fprintf(stderr, "%s on %d rank%s: %zu flowing + %zu base grains (%s)\n", lammps.version().c_str(), ranks,
+               ranks > 1 ? "s" : "", mirror.grains().n_flowing, mirror.grains().n_base(), dir.c_str());
+  bool first_run = true;
+  const std::string dump = "gather.dump";
+  auto advance_to = [&](std::int64_t step) {
+    const std::int64_t n = step - mirror.steps();
+    std::ostringstream c;
+    c << "run " << n << (first_run ? " post no" : " pre no post no") << "\n"
+      << "write_dump flowing custom " << dump
+      << " id x y z vx vy vz omegax omegay omegaz modify sort id format float %.17g";
+    lammps.execute(c.str());
+    first_run = false;
+    const std::int64_t at =
+        read_flowing_dump((std::filesystem::path(dir) / dump).string(), mirror.grains(), slot_of_id);
+    if (at != step)
+      throw std::runtime_error("LAMMPS's dump is at step " + std::to_string(at) + ", the driver asked for " +
+                               std::to_string(step));
+    mirror.set_steps(step);
+    mirror.setup();  // the base at z_b(t), the contacts of the gathered state
+  };
+
+  // ---- The loop: run to the next step anything is due, gather, observe, guard, checkpoint.
+  Guards guards(guard_limits(scene));
+  Grains last_good = mirror.grains();
+  std::int64_t last_good_step = mirror.steps();
+  ScopedStopSignals signals;
+  ProgressLine line(options.label, scene.run.duration, scene.run.progress);
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  const double cpu_start = process_cpu_seconds();
+  auto costs = [&] {
+    return RunCosts{before->wall_seconds + elapsed(),
+                    before->cpu_seconds + process_cpu_seconds() - cpu_start + elapsed() * ranks};
+  };
+  auto stop_on = [&](const GuardBreach& breach) {
+    const std::string path = options.out + ".breach.h5";
+    write_breach_file(path, scene, options, last_good, last_good_step, mirror, breach.message());
+    throw GuardError(breach.message() + "; the states before and at the breach are in " + path);
+  };
+  if (auto breach = guards.check(mirror)) stop_on(*breach);
+  std::string previous_restart;
+  auto write_checkpoint = [&] {
+    const std::string name = restart_name(mirror.steps());
+    lammps.execute("write_restart " + name);
+    write_run_checkpoint(checkpoint, scene_text, costs(), mirror, observers);
+    if (!previous_restart.empty() && previous_restart != name)
+      std::filesystem::remove(std::filesystem::path(dir) / previous_restart);
+    previous_restart = name;
+  };
+  double last_checkpoint = 0;
+  const std::int64_t first = mirror.steps();
+  const std::int64_t end = mirror.clock().step_at(scene.run.duration);
+  const std::int64_t every_guard = scene.guard.check_interval;
+  while (mirror.steps() < end && !observers.finished()) {
+    const std::int64_t now = mirror.steps();
+    const std::int64_t guard_step = (now / every_guard + 1) * every_guard;
+    advance_to(std::min({observers.next_due(mirror), guard_step, end}));
+    observers.after_step(mirror);
+    if (mirror.steps() % every_guard == 0) {
+      if (auto breach = guards.check(mirror)) stop_on(*breach);
+      last_good = mirror.grains();
+      last_good_step = mirror.steps();
+    }
+    const bool stop = stop_requested();
+    if (options.checkpoint_seconds > 0 && (stop || elapsed() - last_checkpoint >= options.checkpoint_seconds)) {
+      write_checkpoint();
+      last_checkpoint = elapsed();
+      if (stop)
+        throw RunInterrupted("stopped by a signal at t = " + std::to_string(mirror.time()) + "; the checkpoint " +
+                             checkpoint + " resumes it");
+    }
+    if (stop && options.checkpoint_seconds <= 0) throw RunInterrupted("stopped by a signal (no checkpoint)");
+    const double el = elapsed();
+    line.update(mirror.time(), el > 0 ? static_cast<double>(mirror.steps() - first) / el : 0);
+  }
+
+  // ---- The summary and the run file, as the engine's own run writes them.
+  const std::int64_t done = mirror.steps() - first;
+  RunSummary sum;
+  sum.wall_seconds = elapsed();
+  sum.steps = done;
+  sum.steps_per_second = sum.wall_seconds > 0 ? static_cast<double>(done) / sum.wall_seconds : 0;
+  sum.steady = observers.sampler().verdict();
+  sum.snapshots = observers.sampler().samples().size();
+  sum.n_flowing = mirror.grains().n_flowing;
+  sum.n_base = mirror.grains().n_base();
+  sum.particle_steps_per_second = sum.steps_per_second * static_cast<double>(mirror.grains().size());
+  sum.kernel = "lammps pair gran/hooke/history, " + std::to_string(ranks) + " rank" + (ranks > 1 ? "s" : "");
+  {
+    std::ostringstream s;
+    s << "done: " << done << " steps in " << format_duration(sum.wall_seconds) << ", "
+      << static_cast<long>(sum.steps_per_second) << " steps/s";
+    line.finish(s.str());
+  }
+  for (const auto& message : observers.sampler().report()) std::fprintf(stderr, "%s\n", message.c_str());
+  const RunRecord record{sum,  costs(), advice.collision_time, warm ? &*warm : nullptr, "lammps", lammps.version(),
+                         ranks};
+  write_run_file(scene, options, record, mirror, base, observers);
+  std::filesystem::remove(checkpoint);
+  observers.remove_segments();
+  // The run file holds everything but LAMMPS's own log, which is kept beside it.
+  std::error_code ignored;
+  std::filesystem::copy_file(std::filesystem::path(dir) / "log.lammps", options.out + ".lammps.log",
+                             std::filesystem::copy_options::overwrite_existing, ignored);
+  std::filesystem::remove_all(dir, ignored);
+  return sum;
+}
+
+}  // namespace vibrochute

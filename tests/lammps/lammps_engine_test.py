@@ -1,0 +1,197 @@
+#!/usr/bin/env python3
+"""`vibrochute run --engine lammps` (app/lammps_run.hpp, issue 20) against the engine's own runs.
+
+  lammps_engine_test.py VIBROCHUTE SOURCE_DIR WORK MODE
+
+MODE
+  refusals   what cannot run is refused with exit 2 and the reason, before anything is built (no
+             LAMMPS needed: a stand-in binary passes the search where the check is further on).
+  trajectory the paper's scene on a vibrated base (A = 0.1 d, f = 3 f_g) from the loose start for
+             1.5 sqrt(d/g), LAMMPS on 2 ranks against the engine: the same state is gathered at the
+             same steps, so the time series agree to round-off while the grains fall and land
+             (<= 1e-7 relative). Catches a gather at the wrong step, a wrong clock or base phase, a
+             wrong time step or force law.
+  steady     the fixed base at theta = 26 deg, dt = 4e-4 (t_c / 10.6: CI length, like the steady-flow
+             parity check), 300 sqrt(d/g) sampled after 60: `vibrochute reduce` of both run files
+             agrees in Q, H, v_s and mean v_x within 3 combined standard errors and in the phi and
+             v_x profiles bin by bin (Bonferroni over the bins, family-wise 1 %).
+  big        64 000 flowing grains (40 d x 40 d, the paper's depth on 4 x 4 tiles of its base) on 2
+             ranks at dt = 2e-4: stopped by SIGTERM after its first checkpoint, resumed by the same
+             command, finished, and reduced (label long).
+"""
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+
+VIB, SRC, WORK = (os.path.abspath(a) for a in sys.argv[1:4])
+MODE = sys.argv[4]
+SCENE = os.path.join(SRC, "campaigns", "scenes", "paper.toml")
+os.makedirs(WORK, exist_ok=True)
+failures = []
+
+
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what, flush=True)
+    if not ok:
+        failures.append(what)
+
+
+def run(args, env=None, **kw):
+    e = dict(os.environ)
+    e.update(env or {})
+    return subprocess.run([VIB] + args, cwd=WORK, env=e, capture_output=True, text=True, **kw)
+
+
+def record_peer_check(name):
+    d = os.path.join(WORK, "..", "peer_checks")
+    os.makedirs(d, exist_ok=True)
+    with open(os.path.join(d, "LammpsEngine." + name + ".lmp"), "w") as f:
+        f.write("lmp\n")
+
+
+def require_lmp():
+    if os.environ.get("VIBROCHUTE_PEERS") == "off":
+        print("*** LAMMPS ENGINE NOT CHECKED: VIBROCHUTE_PEERS=off ***")
+        sys.exit(77)
+    lmp = os.environ.get("VIBROCHUTE_LMP") or next(
+        (os.path.join(p, "lmp") for p in os.environ.get("PATH", "").split(":") if os.access(os.path.join(p, "lmp"), os.X_OK)), None)
+    if not lmp:
+        print("FAIL no `lmp`: install Debian's lammps (make deps) or opt out with VIBROCHUTE_PEERS=off")
+        sys.exit(1)
+
+
+def table(path):
+    """Rows of a .dat table as dicts by the header's column names."""
+    names, rows = {}, []
+    for line in open(path):
+        if line.startswith("# ") and line[2:3].isdigit():
+            k, name = line[2:].split()[:2]
+            names[int(k) - 1] = name
+        elif not line.startswith("#") and line.strip():
+            w = line.split()
+            rows.append({names[i]: (w[i] if names[i] in ("label", "verdict") else float(w[i])) for i in range(len(w))})
+    return rows
+
+
+def series(path, name):
+    import h5py
+    with h5py.File(path, "r") as f:
+        return f["timeseries/" + name][:]
+
+
+if MODE == "refusals":
+    stand_in = {"VIBROCHUTE_LMP": "/bin/true"}
+    cases = [
+        ("no LAMMPS named", ["--engine", "lammps"], {"VIBROCHUTE_LMP": "/nonexistent/lmp"}, "VIBROCHUTE_LMP"),
+        ("no lmp on PATH", ["--engine", "lammps"], {"VIBROCHUTE_LMP": "", "PATH": "/nonexistent"}, "no `lmp` on PATH"),
+        ("no mpirun", ["--engine", "lammps", "--ranks", "2"], dict(stand_in, VIBROCHUTE_MPIRUN="/nonexistent/mpirun"),
+         "VIBROCHUTE_MPIRUN"),
+        ("more ranks than cores", ["--engine", "lammps", "--ranks", "4096"],
+         dict(stand_in, VIBROCHUTE_MPIRUN="/bin/true"), "--oversubscribe"),
+        ("the coarse-dt approach", ["--engine", "lammps", "--set", "approach.dt=2e-4"], stand_in, "approach"),
+        ("ranks without LAMMPS", ["--ranks", "2"], {}, "run.engine"),
+        ("threads on LAMMPS", ["--engine", "lammps", "--threads", "2"], stand_in, "--threads"),
+    ]
+    for what, extra, env, needle in cases:
+        t0 = time.time()
+        r = run(["run", SCENE, "--out", "refused.h5"] + extra, env=env, timeout=60)
+        check(r.returncode == 2 and needle in r.stderr and time.time() - t0 < 10,
+              f"{what}: exit {r.returncode} (want 2) in {time.time() - t0:.1f} s, says: {r.stderr.strip()[-200:]}")
+    check(not os.path.exists(os.path.join(WORK, "refused.h5")), "no run file left by a refusal")
+
+elif MODE == "trajectory":
+    require_lmp()
+    sets = ["--set", "vibration.amplitude=0.1", "--set", "vibration.frequency=3", "--set", "run.duration=1.5",
+            "--set", "steady.mode=off", "--set", "run.progress=off"]
+    a = run(["run", SCENE, "--out", "engine.h5"] + sets, timeout=300)
+    b = run(["run", SCENE, "--out", "lammps.h5", "--engine", "lammps", "--ranks", "2"] + sets, timeout=600)
+    check(a.returncode == 0, "the engine's run: " + a.stderr[-300:])
+    check(b.returncode == 0, "the LAMMPS run: " + b.stderr[-300:])
+    if not failures:
+        record_peer_check("Trajectory")
+        import h5py
+        with h5py.File(os.path.join(WORK, "lammps.h5"), "r") as f:
+            check(f.attrs["engine"] == "lammps" and f.attrs["ranks"] == 2 and "LAMMPS" in f.attrs["engine_version"],
+                  f"the run file names the engine: {f.attrs['engine']}, {f.attrs['engine_version']}, {f.attrs['ranks']} ranks")
+        ta, tb = series(os.path.join(WORK, "engine.h5"), "t"), series(os.path.join(WORK, "lammps.h5"), "t")
+        check(len(ta) == len(tb) and (ta == tb).all(), f"the same rows at the same times ({len(ta)}, {len(tb)})")
+        for name in ("base_offset", "mean_vx", "kinetic_energy", "rotational_energy", "contacts"):
+            x, y = series(os.path.join(WORK, "engine.h5"), name), series(os.path.join(WORK, "lammps.h5"), name)
+            scale = max(abs(x).max(), 1e-300)
+            err = abs(x - y).max() / scale
+            check(err <= 1e-7, f"{name}: max |engine - LAMMPS| / max |engine| = {err:.2e} (<= 1e-7) over t <= 1.5")
+
+elif MODE == "steady":
+    require_lmp()
+    sets = ["--set", "run.dt=4e-4", "--set", "run.duration=400", "--set", "steady.mode=fixed",
+            "--set", "steady.start_time=60", "--set", "sampling.snapshots=1500", "--set", "sampling.interval_steps=500",
+            "--set", "run.progress=off"]
+    t0 = time.time()
+    a = run(["run", SCENE, "--out", "engine.h5"] + sets, timeout=900)
+    t1 = time.time()
+    b = run(["run", SCENE, "--out", "lammps.h5", "--engine", "lammps", "--ranks", "2"] + sets, timeout=1800)
+    t2 = time.time()
+    print(f"wall: engine {t1 - t0:.0f} s, LAMMPS on 2 ranks {t2 - t1:.0f} s")
+    check(a.returncode == 0, "the engine's run: " + a.stderr[-300:])
+    check(b.returncode == 0, "the LAMMPS run: " + b.stderr[-300:])
+    if not failures:
+        record_peer_check("SteadyFlow")
+        r = run(["reduce", "engine.h5", "lammps.h5", "--to", "reduced", "--no-h5"], timeout=300)
+        check(r.returncode == 0, "reduce reads both run files: " + r.stderr[-300:])
+        rows = {row["label"]: row for row in table(os.path.join(WORK, "reduced", "summary.dat"))}
+        e, l = rows["engine"], rows["lammps"]
+        print(f"{'quantity':10} {'engine':>12} {'+-':>9} {'LAMMPS':>12} {'+-':>9} {'z':>6}")
+        for q in ("Q", "H", "v_s", "mean_vx"):
+            se = math.hypot(e[q + "_se"], l[q + "_se"])
+            z = abs(e[q] - l[q]) / se
+            print(f"{q:10} {e[q]:12.5g} {e[q + '_se']:9.3g} {l[q]:12.5g} {l[q + '_se']:9.3g} {z:6.2f}")
+            check(z <= 3, f"{q}: |engine - LAMMPS| = {z:.2f} combined standard errors (<= 3)")
+        pe = table(os.path.join(WORK, "reduced", "engine.profile.dat"))
+        pl = table(os.path.join(WORK, "reduced", "lammps.profile.dat"))
+        for q in ("phi_split", "vx"):
+            pairs = [(a_, b_) for a_, b_ in zip(pe, pl)
+                     if a_["n"] > 5 and b_["n"] > 5 and a_[q + "_se"] > 0 and b_[q + "_se"] > 0]
+            m = len(pairs)
+            # two-sided family-wise 1 % over m bins: z_crit from the normal tail, p = 0.01 / m
+            zc = next(z / 100 for z in range(200, 600) if math.erfc(z / 100 / math.sqrt(2)) <= 0.01 / max(m, 1))
+            zs = [abs(a_[q] - b_[q]) / math.hypot(a_[q + "_se"], b_[q + "_se"]) for a_, b_ in pairs]
+            worst = max(zs) if zs else float("nan")
+            check(m >= 10 and worst <= zc, f"{q} profile: worst of {m} bins at {worst:.2f} combined se (<= {zc:.2f})")
+
+elif MODE == "big":
+    require_lmp()
+    sets = ["--set", "box.length=40", "--set", "box.width=40", "--set", "grains.count=64000", "--set", "base.tiles=4",
+            "--set", "run.dt=2e-4", "--set", "run.duration=3", "--set", "steady.mode=fixed",
+            "--set", "steady.start_time=1", "--set", "sampling.snapshots=20", "--set", "sampling.interval_steps=500",
+            "--set", "run.progress=lines"]
+    cmd = [VIB, "run", SCENE, "--out", "big.h5", "--engine", "lammps", "--ranks", "2", "--checkpoint-every", "20"] + sets
+    for stale in ("big.h5", "big.h5.checkpoint"):
+        if os.path.exists(os.path.join(WORK, stale)):
+            os.remove(os.path.join(WORK, stale))
+    p = subprocess.Popen(cmd, cwd=WORK, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    t0 = time.time()
+    while not os.path.exists(os.path.join(WORK, "big.h5.checkpoint")) and p.poll() is None and time.time() - t0 < 3000:
+        time.sleep(1)
+    p.send_signal(signal.SIGTERM)
+    out = p.communicate()[0]
+    check(p.returncode == 75, f"stopped by SIGTERM with its checkpoint: exit {p.returncode} (want 75): {out[-300:]}")
+    r = subprocess.run(cmd, cwd=WORK, capture_output=True, text=True)
+    check(r.returncode == 0 and "resuming" in r.stderr, "resumed and finished: " + r.stderr[-400:])
+    if not failures:
+        record_peer_check("BigScene")
+        r = run(["reduce", "big.h5", "--to", "reduced", "--no-h5"], timeout=600)
+        check(r.returncode == 0, "reduce reads it: " + r.stderr[-300:])
+        row = table(os.path.join(WORK, "reduced", "summary.dat"))[0]
+        import h5py
+        with h5py.File(os.path.join(WORK, "big.h5"), "r") as f:
+            n = f["final"].attrs.get("n_flowing", None) if "final" in f else None
+            snaps = f["samples/t"].shape[0]
+        check(snaps == 20, f"20 snapshots sampled ({snaps}); Q = {row['Q']:.5g}, H = {row['H']:.4g} d")
+else:
+    sys.exit("unknown mode " + MODE)
+
+print(f"{MODE}: {'FAILED ' + str(len(failures)) if failures else 'passed'}")
+sys.exit(1 if failures else 0)
