@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
@@ -58,8 +59,8 @@ LammpsProcess::LammpsProcess(const LammpsCommand& command, const std::string& di
   setpgid(pid_, pid_);
   close(to_child[0]);
   close(from_child[1]);
-  in_ = fdopen(to_child[1], "w");
-  out_ = fdopen(from_child[0], "r");
+  in_ = to_child[1];
+  out_ = from_child[0];
   // The banner: "LAMMPS (7 Jan 2022)" (MPI's own notes may come first).
   for (;;) {
     const std::string line = read_line();
@@ -72,11 +73,14 @@ LammpsProcess::LammpsProcess(const LammpsCommand& command, const std::string& di
 }
 
 LammpsProcess::~LammpsProcess() {
-  if (in_) {
-    std::fputs("quit\n", in_);
-    std::fclose(in_);  // the end of its input ends LAMMPS too
+  if (in_ >= 0) {
+    try {
+      write_all("quit\n");
+    } catch (...) {  // it has ended already
+    }
+    close(in_);  // the end of its input ends LAMMPS too
   }
-  if (out_) std::fclose(out_);
+  if (out_ >= 0) close(out_);
   if (pid_ <= 0) return;
   for (int i = 0; i < 200; ++i) {  // 10 s to finish, then its whole group is ended
     if (waitpid(pid_, nullptr, WNOHANG) == pid_) return;
@@ -88,47 +92,71 @@ LammpsProcess::~LammpsProcess() {
   waitpid(pid_, nullptr, 0);
 }
 
-std::string LammpsProcess::read_line() {
-  char* buf = nullptr;
-  std::size_t cap = 0;
-  const ssize_t n = getline(&buf, &cap, out_);
-  if (n < 0) {
-    std::free(buf);
-    fail("LAMMPS ended");
+bool LammpsProcess::next_line(std::string& line) {
+  for (;;) {
+    if (const auto nl = pending_.find('\n'); nl != std::string::npos) {
+      line = pending_.substr(0, nl);
+      pending_.erase(0, nl + 1);
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      last_.push_back(line);
+      if (last_.size() > 12) last_.pop_front();
+      return true;
+    }
+    char buf[65536];
+    const ssize_t n = read(out_, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;  // a signal: the driver checkpoints after this command
+    if (n <= 0) {
+      if (pending_.empty()) return false;
+      pending_ += '\n';  // a last line without its newline
+      continue;
+    }
+    pending_.append(buf, static_cast<std::size_t>(n));
   }
-  std::string line(buf, static_cast<std::size_t>(n));
-  std::free(buf);
-  while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
-  last_.push_back(line);
-  if (last_.size() > 12) last_.pop_front();
+}
+
+std::string LammpsProcess::read_line() {
+  std::string line;
+  if (!next_line(line)) fail("LAMMPS ended");
   return line;
+}
+
+void LammpsProcess::write_all(const std::string& text) {
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = write(in_, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw std::runtime_error("lammps: cannot send commands (LAMMPS ended?)");
+    done += static_cast<std::size_t>(n);
+  }
 }
 
 void LammpsProcess::fail(const std::string& what) {
   // LAMMPS writes "ERROR: ..." and "Last command: ..." before it ends: read what is left of them.
-  std::string text = what;
-  char* buf = nullptr;
-  std::size_t cap = 0;
-  for (int i = 0; i < 20 && out_ && getline(&buf, &cap, out_) >= 0; ++i) {
-    last_.push_back(buf);
-    while (!last_.back().empty() && last_.back().back() == '\n') last_.back().pop_back();
-    if (last_.size() > 12) last_.pop_front();
+  std::string line;
+  for (int i = 0; i < 20 && next_line(line); ++i) {
   }
-  std::free(buf);
-  text += "; its last lines (log " + log_ + "):";
+  std::string text = what + "; its last lines (log " + log_ + "):";
   for (const auto& l : last_) text += "\n    " + l;
   throw std::runtime_error("lammps: " + text);
 }
 
-void LammpsProcess::execute(const std::string& commands) {
+void LammpsProcess::execute(const std::string& commands) { query(commands, ""); }
+
+std::string LammpsProcess::query(const std::string& commands, const std::string& prefix) {
   const std::string marker = "@vibrochute " + std::to_string(++marker_);
   std::string text = commands;
   if (!text.empty() && text.back() != '\n') text += '\n';
   text += "print \"" + marker + "\"\n";
-  if (std::fputs(text.c_str(), in_) < 0 || std::fflush(in_) != 0) fail("cannot send commands (LAMMPS ended?)");
+  try {
+    write_all(text);
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
+  std::string answer;
   for (;;) {
     const std::string line = read_line();
-    if (line == marker) return;
+    if (line == marker) return answer;
+    if (!prefix.empty() && answer.empty() && line.rfind(prefix, 0) == 0) answer = line.substr(prefix.size());
     if (line.rfind("ERROR", 0) == 0) fail(line);
   }
 }

@@ -6,7 +6,6 @@
 // driver knows when LAMMPS has done what it was told; an ERROR line or the end of the pipe is a failure
 // carrying LAMMPS's last lines. The co-process runs in its own process group, so a Ctrl-C or a stop
 // signal reaches the driver only, which checkpoints and then ends LAMMPS itself.
-#include <cstdio>
 #include <deque>
 #include <string>
 #include <vector>
@@ -33,15 +32,22 @@ class LammpsProcess {
   // Sends one or more command lines and waits until LAMMPS has run them all. Throws std::runtime_error
   // with LAMMPS's last lines when it reports an ERROR or ends.
   void execute(const std::string& commands);
+  // The same, returning the first screen line that starts with `prefix` (a `print` among the commands).
+  std::string query(const std::string& commands, const std::string& prefix);
   // The banner's version, e.g. "LAMMPS (7 Jan 2022)".
   const std::string& version() const { return version_; }
 
  private:
-  std::string read_line();  // the next screen line; throws at the end of the pipe
+  // The next screen line; throws at the end of the pipe. Raw reads that retry when a signal interrupts
+  // them: a stop signal arrives while the driver waits for LAMMPS, and the run must go on to checkpoint.
+  std::string read_line();
+  bool next_line(std::string& line);  // false at the end of the pipe
+  void write_all(const std::string& text);
   [[noreturn]] void fail(const std::string& what);
   int pid_ = -1;
-  FILE* in_ = nullptr;   // LAMMPS's stdin
-  FILE* out_ = nullptr;  // LAMMPS's screen
+  int in_ = -1;          // LAMMPS's stdin
+  int out_ = -1;         // LAMMPS's screen
+  std::string pending_;  // read from the screen, not yet a whole line
   std::string version_, log_;
   std::deque<std::string> last_;  // the screen's last lines, for errors
   long marker_ = 0;

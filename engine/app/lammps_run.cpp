@@ -188,7 +188,9 @@ RunSummary run_scene_on_lammps(const Scene& scene, const RunOptions& options) {
                    std::filesystem::path(files.restart_input).filename().string());
   else
     lammps.execute("include " + std::filesystem::path(files.input).filename().string());
-  lammps.execute("thermo_style custom step\nthermo 0");
+  // v̄_x of the flowing grains, current at the end of every run (thermo evaluates it there): what a
+  // probe-only step hands over instead of the whole state.
+  lammps.execute("compute vx_mean flowing reduce ave vx\nthermo_style custom step c_vx_mean\nthermo 0");
   std::fprintf(stderr, "%s on %d rank%s: %zu flowing + %zu base grains (%s)\n", lammps.version().c_str(), ranks,
                ranks > 1 ? "s" : "", mirror.grains().n_flowing, mirror.grains().n_base(), dir.c_str());
   bool first_run = true;
@@ -208,6 +210,21 @@ RunSummary run_scene_on_lammps(const Scene& scene, const RunOptions& options) {
                                std::to_string(step));
     mirror.set_steps(step);
     mirror.setup();  // the base at z_b(t), the contacts of the gathered state
+  };
+  // A step where only the sampler's probe is due (observe/cycle_average.hpp: 8 a cycle): v̄_x alone,
+  // LAMMPS's sum over its ranks (the same number to round-off); the mirror keeps its last state.
+  auto probe_at = [&](std::int64_t step) {
+    const std::int64_t n = step - mirror.steps();
+    const std::string answer = lammps.query("run " + std::to_string(n) + (first_run ? " post no" : " pre no post no") +
+                                                "\nprint \"@vx $(c_vx_mean:%.17g)\"",
+                                            "@vx ");
+    first_run = false;
+    char* end = nullptr;
+    const double v = std::strtod(answer.c_str(), &end);
+    if (answer.empty() || end == answer.c_str())
+      throw std::runtime_error("LAMMPS gave no mean v_x at step " + std::to_string(step) + " (\"" + answer + "\")");
+    mirror.set_steps(step);
+    observers.probe(v);
   };
 
   // ---- The loop: run to the next step anything is due, gather, observe, guard, checkpoint.
@@ -241,17 +258,19 @@ RunSummary run_scene_on_lammps(const Scene& scene, const RunOptions& options) {
   double last_checkpoint = 0;
   const std::int64_t first = mirror.steps();
   const std::int64_t end = mirror.clock().step_at(scene.run.duration);
-  const std::int64_t every_guard = scene.guard.check_interval;
+  // Guards check every gathered state (every time-series row at least), not every guard.check_interval steps:
+  // a gather costs a dump of every grain. LAMMPS stops on its own errors (lost atoms) in between.
   while (mirror.steps() < end && !observers.finished()) {
-    const std::int64_t now = mirror.steps();
-    const std::int64_t guard_step = (now / every_guard + 1) * every_guard;
-    advance_to(std::min({observers.next_due(mirror), guard_step, end}));
-    observers.after_step(mirror);
-    if (mirror.steps() % every_guard == 0) {
-      if (auto breach = guards.check(mirror)) stop_on(*breach);
-      last_good = mirror.grains();
-      last_good_step = mirror.steps();
+    const std::int64_t next = std::min(observers.next_due(mirror), end);
+    if (next < end && observers.only_probe_due(mirror, next)) {
+      probe_at(next);
+      continue;
     }
+    advance_to(next);
+    observers.after_step(mirror);
+    if (auto breach = guards.check(mirror)) stop_on(*breach);
+    last_good = mirror.grains();
+    last_good_step = mirror.steps();
     const bool stop = stop_requested();
     if (options.checkpoint_seconds > 0 && (stop || elapsed() - last_checkpoint >= options.checkpoint_seconds)) {
       write_checkpoint();

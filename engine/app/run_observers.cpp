@@ -53,6 +53,12 @@ std::int64_t RunObservers::next_due(const Simulation& sim) const {
   return std::max(due, now + 1);
 }
 
+bool RunObservers::only_probe_due(const Simulation& sim, std::int64_t step) const {
+  const std::int64_t in_segment = step - sim.clock().segment_start(step);
+  if (in_segment % series_every_ == 0 || (snapshot_every_ && in_segment % snapshot_every_ == 0)) return false;
+  return step < frames_.next_step() && sampler_.only_probe_due(step);
+}
+
 void RunObservers::after_step(Simulation& sim) {
   const std::int64_t in_segment = sim.steps() - sim.clock().segment_start(sim.steps());
   if (in_segment % series_every_ == 0) {

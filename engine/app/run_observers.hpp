@@ -35,6 +35,10 @@ class RunObservers {
   // The next step at which anything above is due, after the current one: a driver that steps the grains
   // elsewhere (app/lammps_run.cpp) gathers them there. Without a clock switch (refused for such runs).
   std::int64_t next_due(const Simulation& sim) const;
+  // At `step` nothing is due but the sampler's probe of v̄_x (observe/cycle_average.hpp): a driver
+  // hands over that number alone (probe) instead of the whole state.
+  bool only_probe_due(const Simulation& sim, std::int64_t step) const;
+  void probe(double mean_vx) { sampler_.probe(mean_vx); }
   // The run's clock changed (a switch, or a restart from a checkpoint): every schedule follows it.
   void retime(const Simulation& sim);
   // The first frame, at a run's start (not on a resume).

@@ -41,6 +41,9 @@ class FlowSampler {
   }
   // The next step at which after_step does anything (a probe or an event).
   std::int64_t next_due() const { return std::min(cycles_.next_step(), next_event_); }
+  // At `step` only a probe of v̄_x is due, which a driver may hand over alone (app/lammps_run.cpp).
+  bool only_probe_due(std::int64_t step) const { return step == cycles_.next_step() && step < next_event_; }
+  void probe(double mean_vx) { cycles_.probe(mean_vx); }
   // Sampling complete, or the run was told to stop at an unsteady verdict.
   bool finished() const { return stage_ == Stage::done; }
   bool sampling() const { return stage_ == Stage::sampling; }

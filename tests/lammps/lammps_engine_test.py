@@ -123,6 +123,14 @@ elif MODE == "trajectory":
             scale = max(abs(x).max(), 1e-300)
             err = abs(x - y).max() / scale
             check(err <= 1e-7, f"{name}: max |engine - LAMMPS| / max |engine| = {err:.2e} (<= 1e-7) over t <= 1.5")
+        # The cycle averages the detector reads: 8 probes a cycle, most handed over as LAMMPS's v̄_x alone.
+        with h5py.File(os.path.join(WORK, "engine.h5"), "r") as fa, h5py.File(os.path.join(WORK, "lammps.h5"), "r") as fb:
+            x, y = fa["steady/blocks/mean_vx"][:], fb["steady/blocks/mean_vx"][:]
+            check(len(x) == len(y) and len(x) >= 1 and (fa["steady/blocks/t"][:] == fb["steady/blocks/t"][:]).all(),
+                  f"the same cycle blocks ({len(x)}, {len(y)})")
+            if len(x) == len(y) and len(x):
+                err = abs(x - y).max() / max(abs(x).max(), 1e-300)
+                check(err <= 1e-7, f"cycle-averaged mean_vx: max relative difference {err:.2e} (<= 1e-7)")
 
 elif MODE == "steady":
     require_lmp()
@@ -164,10 +172,10 @@ elif MODE == "steady":
 elif MODE == "big":
     require_lmp()
     sets = ["--set", "box.length=40", "--set", "box.width=40", "--set", "grains.count=64000", "--set", "base.tiles=4",
-            "--set", "run.dt=2e-4", "--set", "run.duration=3", "--set", "steady.mode=fixed",
-            "--set", "steady.start_time=1", "--set", "sampling.snapshots=20", "--set", "sampling.interval_steps=500",
-            "--set", "run.progress=lines"]
-    cmd = [VIB, "run", SCENE, "--out", "big.h5", "--engine", "lammps", "--ranks", "2", "--checkpoint-every", "20"] + sets
+            "--set", "run.dt=2e-4", "--set", "run.duration=6", "--set", "steady.mode=fixed",
+            "--set", "steady.start_time=4", "--set", "sampling.snapshots=20", "--set", "sampling.interval_steps=500",
+            "--set", "sampling.z_top=100", "--set", "run.progress=lines"]
+    cmd = [VIB, "run", SCENE, "--out", "big.h5", "--engine", "lammps", "--ranks", "2", "--checkpoint-every", "5"] + sets
     for stale in ("big.h5", "big.h5.checkpoint"):
         if os.path.exists(os.path.join(WORK, stale)):
             os.remove(os.path.join(WORK, stale))
@@ -179,7 +187,10 @@ elif MODE == "big":
     out = p.communicate()[0]
     check(p.returncode == 75, f"stopped by SIGTERM with its checkpoint: exit {p.returncode} (want 75): {out[-300:]}")
     r = subprocess.run(cmd, cwd=WORK, capture_output=True, text=True)
-    check(r.returncode == 0 and "resuming" in r.stderr, "resumed and finished: " + r.stderr[-400:])
+    import re
+    m = re.search(r"resuming big.h5 from its checkpoint at t = ([0-9.]+)", r.stderr)
+    check(r.returncode == 0 and m is not None and float(m.group(1)) < 4,
+          "resumed before sampling began, and finished: " + r.stderr[-400:])
     if not failures:
         record_peer_check("BigScene")
         r = run(["reduce", "big.h5", "--to", "reduced", "--no-h5"], timeout=600)
