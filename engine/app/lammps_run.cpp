@@ -285,24 +285,9 @@ RunSummary run_scene_on_lammps(const Scene& scene, const RunOptions& options) {
   }
 
   // ---- The summary and the run file, as the engine's own run writes them.
-  const std::int64_t done = mirror.steps() - first;
-  RunSummary sum;
-  sum.wall_seconds = elapsed();
-  sum.steps = done;
-  sum.steps_per_second = sum.wall_seconds > 0 ? static_cast<double>(done) / sum.wall_seconds : 0;
-  sum.steady = observers.sampler().verdict();
-  sum.snapshots = observers.sampler().samples().size();
-  sum.n_flowing = mirror.grains().n_flowing;
-  sum.n_base = mirror.grains().n_base();
-  sum.particle_steps_per_second = sum.steps_per_second * static_cast<double>(mirror.grains().size());
-  sum.kernel = "lammps pair gran/hooke/history, " + std::to_string(ranks) + " rank" + (ranks > 1 ? "s" : "");
-  {
-    std::ostringstream s;
-    s << "done: " << done << " steps in " << format_duration(sum.wall_seconds) << ", "
-      << static_cast<long>(sum.steps_per_second) << " steps/s";
-    line.finish(s.str());
-  }
-  for (const auto& message : observers.sampler().report()) std::fprintf(stderr, "%s\n", message.c_str());
+  const RunSummary sum =
+      finish_run(mirror, observers, mirror.steps() - first, elapsed(),
+                 "lammps pair gran/hooke/history, " + std::to_string(ranks) + " rank" + (ranks > 1 ? "s" : ""), line);
   const RunRecord record{sum,  costs(), advice.collision_time, warm ? &*warm : nullptr, "lammps", lammps.version(),
                          ranks};
   write_run_file(scene, options, record, mirror, base, observers);

@@ -120,24 +120,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   }
 
   // ---- The summary and the run file.
-  const std::int64_t done = sim.steps() - first;
-  RunSummary sum;
-  sum.wall_seconds = elapsed();
-  sum.steps = done;
-  sum.steps_per_second = sum.wall_seconds > 0 ? static_cast<double>(done) / sum.wall_seconds : 0;
-  sum.steady = observers.sampler().verdict();
-  sum.snapshots = observers.sampler().samples().size();
-  sum.n_flowing = sim.grains().n_flowing;
-  sum.n_base = sim.grains().n_base();
-  sum.particle_steps_per_second = sum.steps_per_second * static_cast<double>(sim.grains().size());
-  sum.kernel = sim.kernel_name();
-  {
-    std::ostringstream s;
-    s << "done: " << done << " steps in " << format_duration(sum.wall_seconds) << ", "
-      << static_cast<long>(sum.steps_per_second) << " steps/s";
-    line.finish(s.str());
-  }
-  for (const auto& message : observers.sampler().report()) std::fprintf(stderr, "%s\n", message.c_str());
+  const RunSummary sum = finish_run(sim, observers, sim.steps() - first, elapsed(), sim.kernel_name(), line);
   const RunCosts total{before->wall_seconds + sum.wall_seconds, costs().cpu_seconds};  // the wall time the summary says
   write_run_file(scene, options,
                  RunRecord{sum, total, advice.collision_time, warm ? &*warm : nullptr, "vibrochute", "", 1}, sim, base,

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
 
 #include "core/hdf5_file.hpp"
 #include "io/base_file.hpp"
@@ -10,6 +11,26 @@
 #include "io/xdmf.hpp"
 
 namespace vibrochute {
+
+RunSummary finish_run(const Simulation& sim, const RunObservers& observers, std::int64_t steps_done,
+                      double wall_seconds, const std::string& kernel, ProgressLine& line) {
+  RunSummary sum;
+  sum.wall_seconds = wall_seconds;
+  sum.steps = steps_done;
+  sum.steps_per_second = wall_seconds > 0 ? static_cast<double>(steps_done) / wall_seconds : 0;
+  sum.steady = observers.sampler().verdict();
+  sum.snapshots = observers.sampler().samples().size();
+  sum.n_flowing = sim.grains().n_flowing;
+  sum.n_base = sim.grains().n_base();
+  sum.particle_steps_per_second = sum.steps_per_second * static_cast<double>(sim.grains().size());
+  sum.kernel = kernel;
+  std::ostringstream s;
+  s << "done: " << steps_done << " steps in " << format_duration(wall_seconds) << ", "
+    << static_cast<long>(sum.steps_per_second) << " steps/s";
+  line.finish(s.str());
+  for (const auto& message : observers.sampler().report()) std::fprintf(stderr, "%s\n", message.c_str());
+  return sum;
+}
 
 void write_run_file(const Scene& scene, const RunOptions& options, const RunRecord& record, const Simulation& sim,
                     const BumpyBase& base, RunObservers& observers) {

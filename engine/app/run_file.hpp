@@ -24,6 +24,11 @@ struct RunRecord {
   std::int64_t ranks = 1;
 };
 
+// The summary of a run that has done `steps_done` steps in `wall_seconds` (this sitting), by `kernel`:
+// its "done" line ends `line`, the sampler's report follows on stderr.
+RunSummary finish_run(const Simulation& sim, const RunObservers& observers, std::int64_t steps_done,
+                      double wall_seconds, const std::string& kernel, ProgressLine& line);
+
 // Writes OUT.partial, its XDMF sidecar when it holds frames, then renames it to OUT: a present OUT
 // is complete. A failure removes OUT.partial and throws.
 void write_run_file(const Scene& scene, const RunOptions& options, const RunRecord& record, const Simulation& sim,
