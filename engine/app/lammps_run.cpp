@@ -18,6 +18,7 @@
 #include "app/progress.hpp"
 #include "app/run_checkpoint.hpp"
 #include "app/run_file.hpp"
+#include "app/run_loop.hpp"
 #include "app/run_observers.hpp"
 #include "app/stop_signals.hpp"
 #include "io/lammps_export.hpp"
@@ -125,16 +126,10 @@ RunSummary run_scene_on_lammps(const Scene& scene, const RunOptions& options) {
     throw SceneError(kWhere, "--threads", "LAMMPS's parallelism is its ranks (run.ranks), not --threads");
 
   // ---- Set-up, as the engine's own run: the base, the flowing grains, a mirror to observe.
-  const auto advice = advise_time_step(scene);
-  if (scene.run.dt > advice.accuracy_limit)
-    std::fprintf(stderr, "warning: run.dt = %g is above t_c/50 = %g: collisions are resolved by fewer than 50 steps\n",
-                 scene.run.dt, advice.accuracy_limit);
-  const BumpyBase base = scene_base(scene, /*progress=*/true);
-  std::optional<WarmStart> warm;
-  if (!scene.run.from.empty()) {
-    warm = load_warm_start(scene, base);
-    require_base_holds_grains(scene, base);
-  }
+  RunSetUp setup = set_up_run(scene);
+  const TimeStepAdvice& advice = setup.advice;
+  const BumpyBase& base = setup.base;
+  std::optional<WarmStart>& warm = setup.warm;
   const SimulationOptions how{.ledger = false, .dt = scene.run.dt, .threads = 1, .progress = true};
   Simulation mirror = warm ? make_simulation(scene, std::move(warm->grains), how) : make_simulation(scene, base, how);
   RunObservers observers(scene, mirror, options.out);
@@ -228,35 +223,17 @@ RunSummary run_scene_on_lammps(const Scene& scene, const RunOptions& options) {
   };
 
   // ---- The loop: run to the next step anything is due, gather, observe, guard, checkpoint.
-  Guards guards(guard_limits(scene));
-  Grains last_good = mirror.grains();
-  std::int64_t last_good_step = mirror.steps();
-  ScopedStopSignals signals;
-  ProgressLine line(options.label, scene.run.duration, scene.run.progress);
-  const auto start = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-  const double cpu_start = process_cpu_seconds();
-  auto costs = [&] {
-    return RunCosts{before->wall_seconds + elapsed(),
-                    before->cpu_seconds + process_cpu_seconds() - cpu_start + elapsed() * ranks};
-  };
-  auto stop_on = [&](const GuardBreach& breach) {
-    const std::string path = options.out + ".breach.h5";
-    write_breach_file(path, scene, options, last_good, last_good_step, mirror, breach.message());
-    throw GuardError(breach.message() + "; the states before and at the breach are in " + path);
-  };
-  if (auto breach = guards.check(mirror)) stop_on(*breach);
+  RunLoop loop(scene, options, mirror, *before, ranks);  // LAMMPS's ranks are busy throughout
+  loop.guard(mirror);
   std::string previous_restart;
   auto write_checkpoint = [&] {
     const std::string name = restart_name(mirror.steps());
     lammps.execute("write_restart " + name);
-    write_run_checkpoint(checkpoint, scene_text, costs(), mirror, observers);
+    write_run_checkpoint(checkpoint, scene_text, loop.costs(), mirror, observers);
     if (!previous_restart.empty() && previous_restart != name)
       std::filesystem::remove(std::filesystem::path(dir) / previous_restart);
     previous_restart = name;
   };
-  double last_checkpoint = 0;
-  const std::int64_t first = mirror.steps();
   const std::int64_t end = mirror.clock().step_at(scene.run.duration);
   // Guards check every gathered state (every time-series row at least), not every guard.check_interval steps:
   // a gather costs a dump of every grain. LAMMPS stops on its own errors (lost atoms) in between.
@@ -268,27 +245,16 @@ RunSummary run_scene_on_lammps(const Scene& scene, const RunOptions& options) {
     }
     advance_to(next);
     observers.after_step(mirror);
-    if (auto breach = guards.check(mirror)) stop_on(*breach);
-    last_good = mirror.grains();
-    last_good_step = mirror.steps();
-    const bool stop = stop_requested();
-    if (options.checkpoint_seconds > 0 && (stop || elapsed() - last_checkpoint >= options.checkpoint_seconds)) {
-      write_checkpoint();
-      last_checkpoint = elapsed();
-      if (stop)
-        throw RunInterrupted("stopped by a signal at t = " + std::to_string(mirror.time()) + "; the checkpoint " +
-                             checkpoint + " resumes it");
-    }
-    if (stop && options.checkpoint_seconds <= 0) throw RunInterrupted("stopped by a signal (no checkpoint)");
-    const double el = elapsed();
-    line.update(mirror.time(), el > 0 ? static_cast<double>(mirror.steps() - first) / el : 0);
+    loop.guard(mirror);
+    loop.checkpoint_if_due(mirror, checkpoint, write_checkpoint);
+    loop.report(mirror);
   }
 
   // ---- The summary and the run file, as the engine's own run writes them.
-  const RunSummary sum =
-      finish_run(mirror, observers, mirror.steps() - first, elapsed(),
-                 "lammps pair gran/hooke/history, " + std::to_string(ranks) + " rank" + (ranks > 1 ? "s" : ""), line);
-  const RunRecord record{sum,  costs(), advice.collision_time, warm ? &*warm : nullptr, "lammps", lammps.version(),
+  const RunSummary sum = finish_run(
+      mirror, observers, mirror.steps() - loop.first_step(), loop.elapsed(),
+      "lammps pair gran/hooke/history, " + std::to_string(ranks) + " rank" + (ranks > 1 ? "s" : ""), loop.line());
+  const RunRecord record{sum,  loop.costs(), advice.collision_time, warm ? &*warm : nullptr, "lammps", lammps.version(),
                          ranks};
   write_run_file(scene, options, record, mirror, base, observers);
   std::filesystem::remove(checkpoint);

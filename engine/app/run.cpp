@@ -11,6 +11,7 @@
 #include "app/progress.hpp"
 #include "app/run_checkpoint.hpp"
 #include "app/run_file.hpp"
+#include "app/run_loop.hpp"
 #include "app/run_observers.hpp"
 #include "app/stop_signals.hpp"
 #include "io/base_file.hpp"
@@ -28,20 +29,10 @@ namespace vibrochute {
 RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   if (scene.run.engine == "lammps") return run_scene_on_lammps(scene, options);  // LAMMPS steps, we observe
   // ---- Set-up: the base, the flowing grains (a packing, or a warm start's), the physics.
-  const auto advice = advise_time_step(scene);
-  if (scene.approach.on())
-    std::fprintf(stderr, "approach: the transient at dt = %g (t_c/%.0f), run.dt = %g from the verdict + %g on\n",
-                 scene.approach.dt, advice.collision_time / scene.approach.dt, scene.run.dt, scene.approach.settle);
-  if (scene.run.dt > advice.accuracy_limit)
-    std::fprintf(stderr, "warning: run.dt = %g is above t_c/50 = %g: collisions are resolved by fewer than 50 steps\n",
-                 scene.run.dt, advice.accuracy_limit);
-  const BumpyBase base = scene_base(scene, /*progress=*/true);
-  // A warm start (io/warm_start.hpp) takes the flowing grains from a finished run instead.
-  std::optional<WarmStart> warm;
-  if (!scene.run.from.empty()) {
-    warm = load_warm_start(scene, base);     // its refusals (another box, base, N) name the predecessor first
-    require_base_holds_grains(scene, base);  // a cold start's make_simulation checks it
-  }
+  RunSetUp setup = set_up_run(scene);
+  const TimeStepAdvice& advice = setup.advice;
+  const BumpyBase& base = setup.base;
+  std::optional<WarmStart>& warm = setup.warm;
   // The energy ledger: columns of /timeseries. The coarse-dt approach: the transient at approach.dt,
   // run.dt from the sampler's verdict on (RunObservers makes the switch).
   const SimulationOptions how{
@@ -68,60 +59,29 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     observers.after_step(sim);
   }
 
-  // ---- The loop: step, observe, guard, checkpoint, report progress.
-  Guards guards(guard_limits(scene));
-  Grains last_good = sim.grains();
-  std::int64_t last_good_step = sim.steps();
-  ScopedStopSignals signals;
-  ProgressLine line(options.label, scene.run.duration, scene.run.progress);
-  const auto start = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-  const double cpu_start = process_cpu_seconds();
-  auto costs = [&] {
-    return RunCosts{before->wall_seconds + elapsed(), before->cpu_seconds + process_cpu_seconds() - cpu_start};
-  };
-  double last_checkpoint = 0;
-  const std::int64_t first = sim.steps();
-  auto stop_on = [&](const GuardBreach& breach) {
-    const std::string path = options.out + ".breach.h5";
-    write_breach_file(path, scene, options, last_good, last_good_step, sim, breach.message());
-    throw GuardError(breach.message() + "; the states before and at the breach are in " + path);
-  };
+  // ---- The loop: step, observe, guard, checkpoint, report progress (app/run_loop.hpp).
+  RunLoop loop(scene, options, sim, *before);
   // The starting state is checked too: an overlapping initial pair stops the run at its step 0.
-  if (auto breach = guards.check(sim)) stop_on(*breach);
+  loop.guard(sim);
   // run.duration in steps of the current clock (a switch changes it).
   while (sim.steps() < sim.clock().step_at(scene.run.duration) && !observers.finished()) {
     try {
       sim.step();
     } catch (const std::exception& e) {
-      stop_on(step_failure(sim, e));
+      loop.stop_on(step_failure(sim, e), sim);
     }
     observers.after_step(sim);
-    if (sim.steps() % scene.guard.check_interval == 0) {
-      if (auto breach = guards.check(sim)) stop_on(*breach);
-      last_good = sim.grains();
-      last_good_step = sim.steps();
-    }
-    // Checkpoints (app/run_checkpoint.hpp; any step resumes bit for bit): on schedule, or at once when
-    // a stop signal (SIGTERM from Slurm, SIGINT, SIGUSR1) asks for one.
-    const bool stop = stop_requested();
-    if (options.checkpoint_seconds > 0 && (stop || elapsed() - last_checkpoint >= options.checkpoint_seconds)) {
-      write_run_checkpoint(checkpoint, scene_text, costs(), sim, observers);
-      last_checkpoint = elapsed();
-      if (stop)
-        throw RunInterrupted("stopped by a signal at t = " + std::to_string(sim.time()) + "; the checkpoint " +
-                             checkpoint + " resumes it");
-    }
-    if (stop && options.checkpoint_seconds <= 0) throw RunInterrupted("stopped by a signal (no checkpoint)");
-    if (sim.steps() % 2000 == 0) {
-      const double el = elapsed();
-      line.update(sim.time(), el > 0 ? static_cast<double>(sim.steps() - first) / el : 0);
-    }
+    if (sim.steps() % scene.guard.check_interval == 0) loop.guard(sim);
+    // Any step resumes bit for bit.
+    loop.checkpoint_if_due(sim, checkpoint,
+                           [&] { write_run_checkpoint(checkpoint, scene_text, loop.costs(), sim, observers); });
+    if (sim.steps() % 2000 == 0) loop.report(sim);
   }
 
   // ---- The summary and the run file.
-  const RunSummary sum = finish_run(sim, observers, sim.steps() - first, elapsed(), sim.kernel_name(), line);
-  const RunCosts total{before->wall_seconds + sum.wall_seconds, costs().cpu_seconds};  // the wall time the summary says
+  const RunSummary sum =
+      finish_run(sim, observers, sim.steps() - loop.first_step(), loop.elapsed(), sim.kernel_name(), loop.line());
+  const RunCosts total{before->wall_seconds + sum.wall_seconds, loop.costs().cpu_seconds};  // the summary's wall time
   write_run_file(scene, options,
                  RunRecord{sum, total, advice.collision_time, warm ? &*warm : nullptr, "vibrochute", "", 1}, sim, base,
                  observers);
