@@ -16,8 +16,8 @@ MODE
              agrees in Q, H, v_s and mean v_x within 3 combined standard errors and in the phi and
              v_x profiles bin by bin (Bonferroni over the bins, family-wise 1 %).
   big        64 000 flowing grains (40 d x 40 d, the paper's depth on 4 x 4 tiles of its base) on 2
-             ranks at dt = 2e-4: stopped by SIGTERM after its first checkpoint, resumed by the same
-             command, finished, and reduced (label long).
+             ranks at dt = 2e-4: killed (SIGKILL) after a periodic checkpoint, resumed by the same
+             command, stopped by SIGTERM, resumed again, finished, and reduced (label long).
 """
 import math
 import os
@@ -179,13 +179,32 @@ elif MODE == "big":
     for stale in ("big.h5", "big.h5.checkpoint"):
         if os.path.exists(os.path.join(WORK, stale)):
             os.remove(os.path.join(WORK, stale))
-    p = subprocess.Popen(cmd, cwd=WORK, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    t0 = time.time()
-    while not os.path.exists(os.path.join(WORK, "big.h5.checkpoint")) and p.poll() is None and time.time() - t0 < 3000:
-        time.sleep(1)
+    ckpt = os.path.join(WORK, "big.h5.checkpoint")
+
+    def start_and_wait_for_checkpoint():
+        """Starts the run; returns it once a periodic checkpoint newer than the start exists."""
+        before = os.path.getmtime(ckpt) if os.path.exists(ckpt) else 0
+        p = subprocess.Popen(cmd, cwd=WORK, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        t0 = time.time()
+        while p.poll() is None and time.time() - t0 < 3000:
+            if os.path.exists(ckpt) and os.path.getmtime(ckpt) > before:
+                break
+            time.sleep(0.5)
+        return p
+
+    # 1. killed hard (SIGKILL: no last checkpoint; LAMMPS ends at the end of its input), after a periodic one
+    p = start_and_wait_for_checkpoint()
+    p.kill()
+    p.communicate()
+    time.sleep(3)
+    check(os.path.exists(ckpt) and not os.path.exists(os.path.join(WORK, "big.h5")), "killed: its checkpoint is left")
+    # 2. resumed from it, then stopped by SIGTERM (it checkpoints and exits 75)
+    p = start_and_wait_for_checkpoint()
     p.send_signal(signal.SIGTERM)
     out = p.communicate()[0]
-    check(p.returncode == 75, f"stopped by SIGTERM with its checkpoint: exit {p.returncode} (want 75): {out[-300:]}")
+    check(p.returncode == 75 and "resuming big.h5" in out,
+          f"resumed after the kill, then stopped by SIGTERM: exit {p.returncode} (want 75): {out[-300:]}")
+    # 3. resumed again, to the end
     r = subprocess.run(cmd, cwd=WORK, capture_output=True, text=True)
     import re
     m = re.search(r"resuming big.h5 from its checkpoint at t = ([0-9.]+)", r.stderr)
