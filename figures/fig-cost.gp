@@ -1,6 +1,7 @@
 # What accuracy costs in time (issue #8): for each knob varied alone from its scene's reference
 # (dt, averaging length, transient cut, neighbour skin), the error of Q, v_s, v_x(z) and φ(z)
-# against the case's wall time on this machine, log-log. One row per scene. Dashed: the reference's
+# against the case's CPU time on this machine (which other jobs on it do not inflate, where its wall time
+# does), log-log. One row per scene. Dashed: the reference's
 # own statistical error (the noise floor: an error below it is not resolved). Filled symbols: the
 # error exceeds twice the noise of the difference (case and reference together), i.e. resolved;
 # open: within the noise. Named points: each fidelity tier's own settings. Dotted vertical: the
@@ -13,8 +14,9 @@ array SCENE_TITLE[2] = ['θ = 26°, fixed base', 'θ = 26°, A = 0.3 d, f = 3 f_
 array KNOB[4] = ['dt', 'snapshots', 'start_time', 'skin']
 array KNOB_TITLE[4] = ['time step dt', 'averaging length (snapshots)', 'transient cut (start time)', 'neighbour skin']
 array OBS_TITLE[4] = ['Q', 'v_s', 'v_x(z), L2', 'φ(z), L2']
-# Columns of cost.dat: 4 wall; observable o: error 2+3o, noise 3+3o, floor 4+3o.
-c_wall = 4
+# Columns of cost.dat: 4 wall, 18 cpu; observable o: error 2+3o, noise 3+3o, floor 4+3o. The cost shown
+# is the CPU time (a case without one recorded, 0, is left out).
+c_wall = 18
 err(o) = 2 + 3*o
 # Filled point type when resolved (err > 2 noise), the open one (filled - 1) when within the noise.
 array PT[4] = [7, 5, 9, 11]
@@ -35,7 +37,7 @@ do for [s=1:2] {
 sel(s, knob, c) = (strcol(1) eq SCENE[s] && strcol(2) eq knob && column(c) > 0) ? column(c) : NaN
 plot_cmd = "set multiplot layout 2,4 margins 0.06,0.99,0.1,0.89 spacing 0.05,0.14; \
   set logscale xy; set format x '10^{%T}'; set format y '10^{%T}'; set key off; \
-  set xlabel 'wall time per case (s)'; \
+  set xlabel 'CPU time per case (s)'; \
   do for [s=1:2] { do for [o=1:4] { \
     set title sprintf('%s: %s', SCENE_TITLE[s], OBS_TITLE[o]) font ',10'; \
     set ylabel (o == 1 ? 'relative error' : ''); \
