@@ -24,6 +24,9 @@ LammpsCommand lammps_command(const std::string& lmp, const std::string& mpirun, 
     if (oversubscribe) c.argv.push_back("--oversubscribe");
   }
   // -nocite: no log.cite beside the run; -echo none: the screen carries answers, not the commands.
+  // lmp alone writes its screen fully buffered into a pipe (a `print` does not flush it), so its answers would
+  // never come: stdbuf (coreutils) makes it line-buffered. Under mpirun, Open MPI forwards rank 0's lines as they come.
+  if (ranks <= 1 && access("/usr/bin/stdbuf", X_OK) == 0) c.argv = {"/usr/bin/stdbuf", "-oL"};
   c.argv.push_back(lmp);
   for (const char* a : {"-nocite", "-echo", "none", "-log"}) c.argv.emplace_back(a);
   c.argv.push_back(log);
@@ -61,15 +64,10 @@ LammpsProcess::LammpsProcess(const LammpsCommand& command, const std::string& di
   close(from_child[1]);
   in_ = to_child[1];
   out_ = from_child[0];
-  // The banner: "LAMMPS (7 Jan 2022)" (MPI's own notes may come first).
-  for (;;) {
-    const std::string line = read_line();
-    if (line.rfind("LAMMPS (", 0) == 0) {
-      version_ = line;
-      break;
-    }
-    if (line.rfind("ERROR", 0) == 0) fail(line);
-  }
+  // The banner ("LAMMPS (7 Jan 2022)") comes with the first answer: LAMMPS flushes its screen at a `print`, and
+  // not before when the screen is a pipe (lmp alone; under mpirun, Open MPI forwards it line by line).
+  execute("");
+  if (version_.empty()) fail("no LAMMPS banner before its first answer");
 }
 
 LammpsProcess::~LammpsProcess() {
@@ -156,6 +154,7 @@ std::string LammpsProcess::query(const std::string& commands, const std::string&
   for (;;) {
     const std::string line = read_line();
     if (line == marker) return answer;
+    if (version_.empty() && line.rfind("LAMMPS (", 0) == 0) version_ = line;
     if (!prefix.empty() && answer.empty() && line.rfind(prefix, 0) == 0) answer = line.substr(prefix.size());
     if (line.rfind("ERROR", 0) == 0) fail(line);
   }

@@ -17,13 +17,13 @@ struct LammpsCommand {
   std::string log;                // LAMMPS's log file
 };
 
-// `mpirun -np R [--oversubscribe] lmp ...` (R > 1), else `lmp ...`. `lmp`, `mpirun`: paths.
+// `mpirun -np R [--oversubscribe] lmp ...` (R > 1), else `stdbuf -oL lmp ...`. `lmp`, `mpirun`: paths.
 LammpsCommand lammps_command(const std::string& lmp, const std::string& mpirun, int ranks, bool oversubscribe,
                              const std::string& log);
 
 class LammpsProcess {
  public:
-  // Starts the co-process in `dir` and waits for LAMMPS's banner (its version line).
+  // Starts the co-process in `dir` and waits for its first answer and LAMMPS's banner (its version line).
   LammpsProcess(const LammpsCommand& command, const std::string& dir);
   ~LammpsProcess();  // ends it: `quit` on stdin, then SIGTERM to its group if it lingers
   LammpsProcess(const LammpsProcess&) = delete;

@@ -130,7 +130,8 @@ RunSummary run_scene_on_lammps(const Scene& scene, const RunOptions& options) {
   const TimeStepAdvice& advice = setup.advice;
   const BumpyBase& base = setup.base;
   std::optional<WarmStart>& warm = setup.warm;
-  const SimulationOptions how{.ledger = false, .dt = scene.run.dt, .threads = 1, .progress = true};
+  // The coarse-dt approach starts at approach.dt; the observers make the switch in the mirror, the driver tells LAMMPS.
+  const SimulationOptions how{.ledger = false, .dt = scene.start_dt(), .threads = 1, .progress = true};
   Simulation mirror = warm ? make_simulation(scene, std::move(warm->grains), how) : make_simulation(scene, base, how);
   RunObservers observers(scene, mirror, options.out);
   std::vector<std::size_t> slot_of_id;
@@ -186,9 +187,35 @@ RunSummary run_scene_on_lammps(const Scene& scene, const RunOptions& options) {
   // v̄_x of the flowing grains, current at the end of every run (thermo evaluates it there): what a
   // probe-only step hands over instead of the whole state.
   lammps.execute("compute vx_mean flowing reduce ave vx\nthermo_style custom step c_vx_mean\nthermo 0");
+  // The coarse-dt approach's switch (a resumed run's too): LAMMPS's time step becomes run.dt, and the base motion,
+  // stated in LAMMPS's steps, becomes z_b = A sin(omega (t_s + (step - s) dt)) from the switch (s, t_s) on: the
+  // engine's clock (core/step_clock.hpp). The next run sets up afresh (pre yes), so the integrator takes the new dt.
+  bool told_switch = false;
+  bool first_run = true;
+  auto tell_switch = [&] {
+    const StepClock& c = mirror.clock();
+    if (!c.switched() || told_switch) return;
+    const BaseMotion& m = mirror.physics().motion;
+    std::ostringstream cmd;
+    cmd.precision(17);
+    cmd << "timestep " << c.dt1 << "\n";
+    if (m.moving()) {
+      std::ostringstream t;
+      t.precision(17);
+      t << "(" << c.switch_time << "+(step-" << c.switch_step << ")*dt)";
+      cmd << "variable base_z equal \"" << m.amplitude << "*sin(" << m.omega << "*" << t.str() << ")\"\n"
+          << "variable base_vz equal \"" << m.amplitude << "*" << m.omega << "*cos(" << m.omega << "*" << t.str()
+          << ")\"";
+    }
+    lammps.execute(cmd.str());
+    std::fprintf(stderr, "approach: LAMMPS steps at dt = %g from t = %g (step %lld)\n", c.dt1, c.switch_time,
+                 static_cast<long long>(c.switch_step));
+    told_switch = true;
+    first_run = true;
+  };
+  tell_switch();
   std::fprintf(stderr, "%s on %d rank%s: %zu flowing + %zu base grains (%s)\n", lammps.version().c_str(), ranks,
                ranks > 1 ? "s" : "", mirror.grains().n_flowing, mirror.grains().n_base(), dir.c_str());
-  bool first_run = true;
   const std::string dump = "gather.dump";
   auto advance_to = [&](std::int64_t step) {
     const std::int64_t n = step - mirror.steps();
@@ -234,17 +261,20 @@ RunSummary run_scene_on_lammps(const Scene& scene, const RunOptions& options) {
       std::filesystem::remove(std::filesystem::path(dir) / previous_restart);
     previous_restart = name;
   };
-  const std::int64_t end = mirror.clock().step_at(scene.run.duration);
   // Guards check every gathered state (every time-series row at least), not every guard.check_interval steps:
   // a gather costs a dump of every grain. LAMMPS stops on its own errors (lost atoms) in between.
-  while (mirror.steps() < end && !observers.finished()) {
+  // run.duration in steps of the current clock (a switch changes it).
+  auto end_step = [&] { return mirror.clock().step_at(scene.run.duration); };
+  while (mirror.steps() < end_step() && !observers.finished()) {
+    const std::int64_t end = end_step();
     const std::int64_t next = std::min(observers.next_due(mirror), end);
     if (next < end && observers.only_probe_due(mirror, next)) {
       probe_at(next);
       continue;
     }
     advance_to(next);
-    observers.after_step(mirror);
+    observers.after_step(mirror);  // may switch the mirror's time step (the coarse-dt approach)
+    tell_switch();
     loop.guard(mirror);
     loop.checkpoint_if_due(mirror, checkpoint, write_checkpoint);
     loop.report(mirror);

@@ -22,9 +22,12 @@
 //   the gathers, not LAMMPS's rebuilds. The guards check the gathered state only.
 // - cpu_seconds: the driver's CPU plus wall time x ranks (LAMMPS busy throughout).
 // - Checkpoints: OUT.checkpoint (the mirror and the observers) beside a LAMMPS restart file of the
-//   same step in OUT.lammps/ (write_restart keeps contact history); the same command resumes.
+//   same step in OUT.lammps/ (write_restart keeps contact history); the same command resumes, not bit
+//   for bit: LAMMPS evaluates granular forces at a restart with full-step velocities (read_restart doc).
+// - The coarse-dt approach: the observers switch the mirror's clock, the driver tells LAMMPS (timestep,
+//   and the base motion restated from the switch on).
 // Refused (exit 2): no `lmp`, no `mpirun` for ranks > 1, more ranks than cores without
-// --oversubscribe, and what the export cannot express (the coarse-dt approach: scene validation).
+// --oversubscribe, --threads, run.reorder (scene validation).
 #include "app/run.hpp"
 #include "scene/scene.hpp"
 

@@ -510,9 +510,6 @@ void validate(const Scene& s, const std::string& file) {
   }
   // What LAMMPS is not told (app/lammps_run.hpp): refused, never run differently.
   if (s.run.engine == "lammps") {
-    require(!s.approach.on(), file, "approach.dt",
-            "run.engine = lammps: the coarse-dt approach's switch of time step is not carried to LAMMPS (its base "
-            "motion is written in steps of one dt); run it with run.engine = vibrochute or set approach.dt = 0");
     require(s.run.reorder == "off", file, "run.reorder",
             "run.engine = lammps: LAMMPS orders its own atoms (atom_modify sort); leave run.reorder off");
   }

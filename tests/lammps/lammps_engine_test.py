@@ -7,9 +7,10 @@ MODE
   refusals   what cannot run is refused with exit 2 and the reason, before anything is built (no
              LAMMPS needed: a stand-in binary passes the search where the check is further on).
   trajectory the paper's scene on a vibrated base (A = 0.1 d, f = 3 f_g) from the loose start for
-             1.5 sqrt(d/g), LAMMPS on 2 ranks against the engine: the same state is gathered at the
-             same steps, so the time series agree to round-off while the grains fall and land
-             (<= 1e-7 relative). Catches a gather at the wrong step, a wrong clock or base phase, a
+             1.5 sqrt(d/g), LAMMPS on 2 ranks against the engine, without and with the coarse-dt
+             approach (its switch of time step at t = 0.6): the same state is gathered at the same
+             steps, so the time series agree to round-off while the grains fall and land (<= 1e-7
+             relative). Catches a gather at the wrong step, a wrong clock, switch or base phase, a
              wrong time step or force law.
   steady     the fixed base at theta = 26 deg, dt = 4e-4 (t_c / 10.6: CI length, like the steady-flow
              parity check), 300 sqrt(d/g) sampled after 60: `vibrochute reduce` of both run files
@@ -91,7 +92,7 @@ if MODE == "refusals":
          "VIBROCHUTE_MPIRUN"),
         ("more ranks than cores", ["--engine", "lammps", "--ranks", "4096"],
          dict(stand_in, VIBROCHUTE_MPIRUN="/bin/true"), "--oversubscribe"),
-        ("the coarse-dt approach", ["--engine", "lammps", "--set", "approach.dt=2e-4"], stand_in, "approach"),
+        ("cell order", ["--engine", "lammps", "--set", "run.reorder=cells"], stand_in, "run.reorder"),
         ("ranks without LAMMPS", ["--ranks", "2"], {}, "run.engine"),
         ("threads on LAMMPS", ["--engine", "lammps", "--threads", "2"], stand_in, "--threads"),
     ]
@@ -104,33 +105,96 @@ if MODE == "refusals":
 
 elif MODE == "trajectory":
     require_lmp()
-    sets = ["--set", "vibration.amplitude=0.1", "--set", "vibration.frequency=3", "--set", "run.duration=1.5",
-            "--set", "steady.mode=off", "--set", "run.progress=off"]
-    a = run(["run", SCENE, "--out", "engine.h5"] + sets, timeout=300)
-    b = run(["run", SCENE, "--out", "lammps.h5", "--engine", "lammps", "--ranks", "2"] + sets, timeout=600)
-    check(a.returncode == 0, "the engine's run: " + a.stderr[-300:])
-    check(b.returncode == 0, "the LAMMPS run: " + b.stderr[-300:])
-    if not failures:
-        record_peer_check("Trajectory")
-        import h5py
-        with h5py.File(os.path.join(WORK, "lammps.h5"), "r") as f:
-            check(f.attrs["engine"] == "lammps" and f.attrs["ranks"] == 2 and "LAMMPS" in f.attrs["engine_version"],
-                  f"the run file names the engine: {f.attrs['engine']}, {f.attrs['engine_version']}, {f.attrs['ranks']} ranks")
-        ta, tb = series(os.path.join(WORK, "engine.h5"), "t"), series(os.path.join(WORK, "lammps.h5"), "t")
-        check(len(ta) == len(tb) and (ta == tb).all(), f"the same rows at the same times ({len(ta)}, {len(tb)})")
-        for name in ("base_offset", "mean_vx", "kinetic_energy", "rotational_energy", "contacts"):
-            x, y = series(os.path.join(WORK, "engine.h5"), name), series(os.path.join(WORK, "lammps.h5"), name)
-            scale = max(abs(x).max(), 1e-300)
-            err = abs(x - y).max() / scale
-            check(err <= 1e-7, f"{name}: max |engine - LAMMPS| / max |engine| = {err:.2e} (<= 1e-7) over t <= 1.5")
+    import h5py
+    vibrated = ["--set", "vibration.amplitude=0.1", "--set", "vibration.frequency=3", "--set", "run.progress=off"]
+    # The coarse-dt approach: the transient at approach.dt = 1e-4, run.dt = 5e-5 from the switch at t = 0.6
+    # (steady.mode = fixed: the verdict is the start time), sampled from t = 0.8: the switch reaches LAMMPS at the
+    # same step, with the base motion continued from there.
+    approach = ["--set", "approach.dt=1e-4", "--set", "steady.mode=fixed", "--set", "steady.start_time=0.6",
+                "--set", "approach.settle=0.2", "--set", "sampling.snapshots=40", "--set", "sampling.phases=40"]
+    plain = ["--set", "run.duration=1.5", "--set", "steady.mode=off"]
+    for name, sets, ranks, stem in (("from the loose start", plain, 2, "plain"),
+                                    ("from the loose start, lmp alone (1 rank)", plain, 1, "alone"),
+                                    ("with the coarse-dt approach", ["--set", "run.duration=1.5"] + approach, 2,
+                                     "approach")):
+        a = run(["run", SCENE, "--out", stem + "-engine.h5"] + vibrated + sets, timeout=300)
+        b = run(["run", SCENE, "--out", stem + "-lammps.h5", "--engine", "lammps", "--ranks", str(ranks)] + vibrated +
+                sets, timeout=600)
+        check(a.returncode == 0, f"{name}: the engine's run: " + a.stderr[-300:])
+        check(b.returncode == 0, f"{name}: the LAMMPS run: " + b.stderr[-300:])
+        if a.returncode or b.returncode:
+            continue
+        ea, eb = os.path.join(WORK, stem + "-engine.h5"), os.path.join(WORK, stem + "-lammps.h5")
+        with h5py.File(eb, "r") as f:
+            check(f.attrs["engine"] == "lammps" and f.attrs["ranks"] == ranks and "LAMMPS" in f.attrs["engine_version"],
+                  f"{name}: the run file names the engine: {f.attrs['engine']}, {f.attrs['engine_version']}, "
+                  f"{f.attrs['ranks']} ranks")
+        ta, tb = series(ea, "t"), series(eb, "t")
+        check(len(ta) == len(tb) and (ta == tb).all(), f"{name}: the same rows at the same times ({len(ta)}, {len(tb)})")
+        if len(ta) != len(tb):
+            continue
+        for q in ("base_offset", "mean_vx", "kinetic_energy", "rotational_energy", "contacts"):
+            x, y = series(ea, q), series(eb, q)
+            err = abs(x - y).max() / max(abs(x).max(), 1e-300)
+            check(err <= 1e-7, f"{name}: {q}: max |engine - LAMMPS| / max |engine| = {err:.2e} (<= 1e-7) over t <= 1.5")
         # The cycle averages the detector reads: 8 probes a cycle, most handed over as LAMMPS's v̄_x alone.
-        with h5py.File(os.path.join(WORK, "engine.h5"), "r") as fa, h5py.File(os.path.join(WORK, "lammps.h5"), "r") as fb:
+        with h5py.File(ea, "r") as fa, h5py.File(eb, "r") as fb:
             x, y = fa["steady/blocks/mean_vx"][:], fb["steady/blocks/mean_vx"][:]
             check(len(x) == len(y) and len(x) >= 1 and (fa["steady/blocks/t"][:] == fb["steady/blocks/t"][:]).all(),
-                  f"the same cycle blocks ({len(x)}, {len(y)})")
+                  f"{name}: the same cycle blocks ({len(x)}, {len(y)})")
             if len(x) == len(y) and len(x):
                 err = abs(x - y).max() / max(abs(x).max(), 1e-300)
-                check(err <= 1e-7, f"cycle-averaged mean_vx: max relative difference {err:.2e} (<= 1e-7)")
+                check(err <= 1e-7, f"{name}: cycle-averaged mean_vx: max relative difference {err:.2e} (<= 1e-7)")
+            if "approach" in name:
+                same = all(fa["steady"].attrs.get(k) == fb["steady"].attrs.get(k) for k in fa["steady"].attrs
+                           if "switch" in k)
+                check(same and any("switch" in k for k in fa["steady"].attrs),
+                      f"{name}: the same switch: " + ", ".join(f"{k} = {fa['steady'].attrs[k]}" for k in fa["steady"].attrs
+                                                               if "switch" in k))
+                ss, sb = fa["samples/t"][:], fb["samples/t"][:]
+                check(len(ss) == len(sb) == 40 and (ss == sb).all(), f"{name}: the same 40 snapshot times")
+    # Resumed after the switch: stopped by SIGTERM once LAMMPS steps at run.dt, resumed from its checkpoint and
+    # LAMMPS's restart. The switch and the sampling continue exactly; the flow the same up to the stop, and close
+    # after it, not exactly: at a restart LAMMPS evaluates granular forces with full-step velocities, where a run that
+    # went on uses half-step ones (read_restart doc), so the resumed trajectory departs by ~1e-6 and then diverges as
+    # any perturbed granular flow does.
+    cmd = [VIB, "run", SCENE, "--out", "resumed-lammps.h5", "--engine", "lammps", "--ranks", "2",
+           "--checkpoint-every", "1000"] + vibrated + ["--set", "run.duration=1.5"] + approach
+    for stale in ("resumed-lammps.h5", "resumed-lammps.h5.checkpoint"):
+        if os.path.exists(os.path.join(WORK, stale)):
+            os.remove(os.path.join(WORK, stale))
+    p = subprocess.Popen(cmd, cwd=WORK, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True)
+    seen = []
+    for line_ in p.stderr:
+        seen.append(line_)
+        if "LAMMPS steps at dt" in line_:
+            p.send_signal(signal.SIGTERM)
+    p.wait()
+    import re
+    stop = re.search(r"stopped by a signal at t = ([0-9.]+)", "".join(seen))
+    check(p.returncode == 75 and stop is not None,
+          f"stopped after the switch: exit {p.returncode} (want 75): {''.join(seen)[-300:]}")
+    r = subprocess.run(cmd, cwd=WORK, capture_output=True, text=True)
+    check(r.returncode == 0 and "resuming" in r.stderr, "resumed to the end: " + r.stderr[-300:])
+    if r.returncode == 0 and stop:
+        t_stop = float(stop.group(1))
+        ea, eb = os.path.join(WORK, "approach-engine.h5"), os.path.join(WORK, "resumed-lammps.h5")
+        with h5py.File(ea, "r") as fa, h5py.File(eb, "r") as fb:
+            keys = [k for k in fa["steady"].attrs if "switch" in k]
+            check(all(fa["steady"].attrs[k] == fb["steady"].attrs[k] for k in keys), "resumed: the same switch")
+            check((fa["samples/t"][:] == fb["samples/t"][:]).all(), "resumed: the same snapshot times")
+        t, x, y = series(ea, "t"), series(ea, "mean_vx"), series(eb, "mean_vx")
+        if len(x) == len(y):
+            before = abs(x[t <= t_stop + 1e-9] - y[t <= t_stop + 1e-9]).max() / abs(x).max()
+            after = t > t_stop + 1e-9
+            first = abs(x[after][0] - y[after][0]) / abs(x).max() if after.any() else 0.0
+            check(before <= 1e-12 and first <= 1e-4,
+                  f"resumed at t = {t_stop}: mean_vx {before:.1e} from the engine's before, {first:.1e} at the first "
+                  f"row after (<= 1e-12, <= 1e-4)")
+        else:
+            check(False, f"resumed: {len(y)} rows, the engine's run {len(x)}")
+    if not failures:
+        record_peer_check("Trajectory")
 
 elif MODE == "steady":
     require_lmp()
