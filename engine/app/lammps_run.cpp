@@ -186,7 +186,9 @@ RunSummary run_scene_on_lammps(const Scene& scene, const RunOptions& options) {
     lammps.execute("include " + std::filesystem::path(files.input).filename().string());
   // v̄_x of the flowing grains, current at the end of every run (thermo evaluates it there): what a
   // probe-only step hands over instead of the whole state.
-  lammps.execute("compute vx_mean flowing reduce ave vx\nthermo_style custom step c_vx_mean\nthermo 0");
+  // The log keeps the set-up (kept as OUT.lammps.log); the runs' own lines, thousands a time unit, go to the
+  // screen only, whose last lines an error carries.
+  lammps.execute("compute vx_mean flowing reduce ave vx\nthermo_style custom step c_vx_mean\nthermo 0\nlog none");
   // The coarse-dt approach's switch (a resumed run's too): LAMMPS's time step becomes run.dt, and the base motion,
   // stated in LAMMPS's steps, becomes z_b = A sin(omega (t_s + (step - s) dt)) from the switch (s, t_s) on: the
   // engine's clock (core/step_clock.hpp). The next run sets up afresh (pre yes), so the integrator takes the new dt.
