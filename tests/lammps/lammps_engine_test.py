@@ -16,7 +16,8 @@ MODE
              parity check), 300 sqrt(d/g) sampled after 60: `vibrochute reduce` of both run files
              agrees in Q, H, v_s and mean v_x within 3 combined standard errors and in the phi and
              v_x profiles bin by bin (Bonferroni over the bins, family-wise 1 %).
-  big        64 000 flowing grains (40 d x 40 d, the paper's depth on 4 x 4 tiles of its base) on 2
+  big        64 000 flowing grains (40 d x 40 d on 4 x 4 tiles of the paper's base: four times its
+             grains per area, a layer ~37 d deep once landed) on 2
              ranks at dt = 2e-4: killed (SIGKILL) after a periodic checkpoint, resumed by the same
              command, stopped by SIGTERM, resumed again, finished, and reduced (label long).
 """
