@@ -68,7 +68,7 @@ gtest_discover_tests(liggghts_tests TEST_PREFIX "lammps."
 
 # `run --engine lammps` (app/lammps_run.hpp): LAMMPS steps, the engine observes. Its refusals need no
 # LAMMPS (label cli); the trajectory (seconds) and steady-flow (minutes, dt = 4e-4) agreement with the
-# engine's own runs are peer checks (label lammps, 2 processors: LAMMPS runs on 2 ranks); the
+# engine's own runs, and Fig. 2's smoke campaign on LAMMPS (40 s), are peer checks (label lammps, 2 processors: LAMMPS runs on 2 ranks); the
 # 64 000-grain scene stopped, resumed and reduced is label long (lammps_engine_test.py says each).
 set(LAMMPS_ENGINE_TEST ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lammps_engine_test.py $<TARGET_FILE:vibrochute>
                        ${CMAKE_SOURCE_DIR})
@@ -76,7 +76,8 @@ add_test(NAME cli.lammps_engine_refusals COMMAND ${LAMMPS_ENGINE_TEST} ${LAMMPS_
 set_tests_properties(cli.lammps_engine_refusals PROPERTIES LABELS cli TIMEOUT 120)
 add_test(NAME lammps.engine_trajectory COMMAND ${LAMMPS_ENGINE_TEST} ${LAMMPS_WORK}/engine_trajectory trajectory)
 add_test(NAME lammps.engine_steady_flow COMMAND ${LAMMPS_ENGINE_TEST} ${LAMMPS_WORK}/engine_steady steady)
-set_tests_properties(lammps.engine_trajectory lammps.engine_steady_flow PROPERTIES
+add_test(NAME lammps.engine_campaign COMMAND ${LAMMPS_ENGINE_TEST} ${LAMMPS_WORK}/engine_campaign campaign)
+set_tests_properties(lammps.engine_trajectory lammps.engine_steady_flow lammps.engine_campaign PROPERTIES
                      LABELS lammps PROCESSORS 2 SKIP_RETURN_CODE 77 TIMEOUT 1800)
 add_test(NAME long.lammps_engine_big_scene COMMAND ${LAMMPS_ENGINE_TEST} ${LAMMPS_WORK}/engine_big big)
 set_tests_properties(long.lammps_engine_big_scene PROPERTIES LABELS long PROCESSORS 2 SKIP_RETURN_CODE 77

@@ -16,6 +16,10 @@ MODE
              parity check), 300 sqrt(d/g) sampled after 60: `vibrochute reduce` of both run files
              agrees in Q, H, v_s and mean v_x within 3 combined standard errors and in the phi and
              v_x profiles bin by bin (Bonferroni over the bins, family-wise 1 %).
+  campaign   Fig. 2's six cases at the smoke tier with run.engine = "lammps", run.ranks = 2 in the tier:
+             planned, run by `campaign run-case`, reduced by `campaign data` and drawn by gnuplot
+             exactly as the engine's own runs are (the figure's tables and PNG exist, every run file
+             names LAMMPS).
   big        64 000 flowing grains (40 d x 40 d on 4 x 4 tiles of the paper's base: four times its
              grains per area, a layer ~37 d deep once landed) on 2
              ranks at dt = 2e-4: killed (SIGKILL) after a periodic checkpoint, resumed by the same
@@ -233,6 +237,46 @@ elif MODE == "steady":
             zs = [abs(a_[q] - b_[q]) / math.hypot(a_[q + "_se"], b_[q + "_se"]) for a_, b_ in pairs]
             worst = max(zs) if zs else float("nan")
             check(m >= 10 and worst <= zc, f"{q} profile: worst of {m} bins at {worst:.2f} combined se (<= {zc:.2f})")
+
+elif MODE == "campaign":
+    require_lmp()
+    import h5py
+    import shutil
+    root = os.path.join(WORK, "runs")
+    shutil.rmtree(root, ignore_errors=True)
+    tiers = os.path.join(WORK, "tiers.toml")
+    with open(os.path.join(SRC, "campaigns", "tiers.toml")) as f:
+        text = f.read()
+    with open(tiers, "w") as f:
+        f.write(text + '\n[smoke-lammps]\ndescription = "the smoke tier on LAMMPS, 2 ranks"\n'
+                'set = { "run.duration" = 6.0, "steady.mode" = "fixed", "steady.start_time" = 4.0, '
+                '"sampling.snapshots" = 40, "run.engine" = "lammps", "run.ranks" = 2, "run.progress" = "off" }\n')
+    manifest = os.path.join(SRC, "campaigns", "fig-2.toml")
+    common = ["--tier", "smoke-lammps", "--tiers", tiers, "--root", root]
+    r = run(["campaign", "plan", manifest] + common + ["--makefile", os.path.join(WORK, "plan.mk")], timeout=120)
+    check(r.returncode == 0, "campaign plan: " + r.stderr[-300:])
+    cases = sorted(d for d in os.listdir(os.path.join(root, "smoke-lammps")) if os.path.isdir(os.path.join(root, "smoke-lammps", d)))
+    for toml in os.listdir(os.path.join(root, "bases")):
+        if toml.endswith(".toml"):
+            b = run(["base", os.path.join(root, "bases", toml), "--set", "run.progress=off", "--out",
+                     os.path.join(root, "bases", toml[:-5] + ".h5")], timeout=300)
+            check(b.returncode == 0, "the base: " + b.stderr[-300:])
+    for c in cases:
+        r = run(["campaign", "run-case", os.path.join(root, "smoke-lammps", c)], timeout=600)
+        check(r.returncode == 0, f"run-case {c}: " + r.stderr[-300:])
+        with h5py.File(os.path.join(root, "smoke-lammps", c, "run.h5"), "r") as f:
+            check(f.attrs["engine"] == "lammps" and f.attrs["ranks"] == 2, f"{c}: run by LAMMPS on 2 ranks")
+    data = os.path.join(WORK, "data")
+    r = run(["campaign", "data", manifest] + common + ["--to", data], timeout=300)
+    check(r.returncode == 0, "campaign data: " + r.stderr[-300:])
+    rows = [l for l in open(os.path.join(data, "cases.dat")) if l.strip() and not l.startswith("#")]
+    check(len(cases) == 6 and len(rows) == 6, f"six cases planned, run and tabled ({len(cases)}, {len(rows)})")
+    g = subprocess.run(["gnuplot", "-e", f"data='{data}'; out='{os.path.join(WORK, 'fig-2')}'",
+                        os.path.join(SRC, "figures", "fig-2.gp")], cwd=SRC, capture_output=True, text=True)
+    check(g.returncode == 0 and os.path.getsize(os.path.join(WORK, "fig-2.png")) > 10000,
+          "gnuplot draws fig-2 from them: " + g.stderr[-300:])
+    if not failures:
+        record_peer_check("Campaign")
 
 elif MODE == "big":
     require_lmp()
