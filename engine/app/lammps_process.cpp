@@ -16,8 +16,8 @@
 
 namespace vibrochute {
 
-LammpsCommand lammps_command(const std::string& lmp, const std::string& mpirun, int ranks, bool oversubscribe,
-                             const std::string& log) {
+LammpsCommand lammps_command(const std::string& lmp, const std::string& mpirun, const std::string& stdbuf, int ranks,
+                             bool oversubscribe, const std::string& log) {
   LammpsCommand c;
   if (ranks > 1) {
     c.argv = {mpirun, "-np", std::to_string(ranks)};
@@ -26,7 +26,7 @@ LammpsCommand lammps_command(const std::string& lmp, const std::string& mpirun, 
   // -nocite: no log.cite beside the run; -echo none: the screen carries answers, not the commands.
   // lmp alone writes its screen fully buffered into a pipe (a `print` does not flush it), so its answers would
   // never come: stdbuf (coreutils) makes it line-buffered. Under mpirun, Open MPI forwards rank 0's lines as they come.
-  if (ranks <= 1 && access("/usr/bin/stdbuf", X_OK) == 0) c.argv = {"/usr/bin/stdbuf", "-oL"};
+  if (ranks <= 1) c.argv = {stdbuf, "-oL"};
   c.argv.push_back(lmp);
   for (const char* a : {"-nocite", "-echo", "none", "-log"}) c.argv.emplace_back(a);
   c.argv.push_back(log);
@@ -64,8 +64,7 @@ LammpsProcess::LammpsProcess(const LammpsCommand& command, const std::string& di
   close(from_child[1]);
   in_ = to_child[1];
   out_ = from_child[0];
-  // The banner ("LAMMPS (7 Jan 2022)") comes with the first answer: LAMMPS flushes its screen at a `print`, and
-  // not before when the screen is a pipe (lmp alone; under mpirun, Open MPI forwards it line by line).
+  // The banner ("LAMMPS (7 Jan 2022)") comes before the first answer (MPI's own notes may come first).
   execute("");
   if (version_.empty()) fail("no LAMMPS banner before its first answer");
 }

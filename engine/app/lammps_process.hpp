@@ -17,9 +17,9 @@ struct LammpsCommand {
   std::string log;                // LAMMPS's log file
 };
 
-// `mpirun -np R [--oversubscribe] lmp ...` (R > 1), else `stdbuf -oL lmp ...`. `lmp`, `mpirun`: paths.
-LammpsCommand lammps_command(const std::string& lmp, const std::string& mpirun, int ranks, bool oversubscribe,
-                             const std::string& log);
+// `mpirun -np R [--oversubscribe] lmp ...` (R > 1), else `stdbuf -oL lmp ...`. `lmp`, `mpirun`, `stdbuf`: paths.
+LammpsCommand lammps_command(const std::string& lmp, const std::string& mpirun, const std::string& stdbuf, int ranks,
+                             bool oversubscribe, const std::string& log);
 
 class LammpsProcess {
  public:

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "app/executable_on_path.hpp"
 #include "app/lammps_process.hpp"
 #include "app/make_simulation.hpp"
 #include "app/progress.hpp"
@@ -21,6 +22,7 @@
 #include "app/run_loop.hpp"
 #include "app/run_observers.hpp"
 #include "app/stop_signals.hpp"
+#include "contact/contact_laws.hpp"
 #include "io/lammps_export.hpp"
 #include "io/warm_start.hpp"
 #include "observe/guards.hpp"
@@ -32,26 +34,13 @@ namespace {
 
 const char* kWhere = "run.engine = lammps";
 
-// `name` on PATH, or empty.
-std::string on_path(const std::string& name) {
-  const char* path = std::getenv("PATH");
-  std::stringstream dirs(path ? path : "");
-  std::string dir;
-  while (std::getline(dirs, dir, ':')) {
-    if (dir.empty()) continue;
-    const auto p = std::filesystem::path(dir) / name;
-    if (access(p.c_str(), X_OK) == 0) return p.string();
-  }
-  return "";
-}
-
 std::string find_program(const char* env, const std::string& name, const std::string& key, const std::string& what) {
   if (const char* e = std::getenv(env); e && *e) {
     if (access(e, X_OK) != 0)
       throw SceneError(kWhere, key, std::string("$") + env + " = " + e + " is not an executable file");
     return e;
   }
-  const std::string p = on_path(name);
+  const std::string p = executable_on_path(name);
   if (p.empty())
     throw SceneError(kWhere, key,
                      "no `" + name + "` on PATH (" + what + "; Debian: apt-get install " +
@@ -117,6 +106,12 @@ RunSummary run_scene_on_lammps(const Scene& scene, const RunOptions& options) {
   const std::string lmp = find_lmp_program();
   const int ranks = static_cast<int>(scene.run.ranks);
   const std::string mpirun = ranks > 1 ? find_mpirun_program() : "";
+  // One rank runs lmp alone, line-buffered by coreutils' stdbuf (app/lammps_process.cpp says why).
+  const std::string stdbuf = ranks > 1 ? "" : executable_on_path("stdbuf");
+  if (ranks == 1 && stdbuf.empty())
+    throw SceneError(kWhere, "run.ranks",
+                     "one rank runs lmp under `stdbuf -oL` and there is no stdbuf on PATH "
+                     "(Debian: coreutils); set run.ranks >= 2 to run it under mpirun");
   const unsigned cores = std::thread::hardware_concurrency();
   if (cores > 0 && static_cast<unsigned>(ranks) > cores && !options.oversubscribe)
     throw SceneError(kWhere, "run.ranks",
@@ -178,7 +173,7 @@ RunSummary run_scene_on_lammps(const Scene& scene, const RunOptions& options) {
   const LammpsFiles files = write_lammps_export(mirror.grains(), mirror.physics(), 0, dir, export_options);
 
   // ---- LAMMPS, started from the data file or the restart.
-  LammpsProcess lammps(lammps_command(lmp, mpirun, ranks, options.oversubscribe, "log.lammps"), dir);
+  LammpsProcess lammps(lammps_command(lmp, mpirun, stdbuf, ranks, options.oversubscribe, "log.lammps"), dir);
   if (resumed)
     lammps.execute("variable restart string " + restart_name(mirror.steps()) + "\ninclude " +
                    std::filesystem::path(files.restart_input).filename().string());
@@ -219,14 +214,16 @@ RunSummary run_scene_on_lammps(const Scene& scene, const RunOptions& options) {
   std::fprintf(stderr, "%s on %d rank%s: %zu flowing + %zu base grains (%s)\n", lammps.version().c_str(), ranks,
                ranks > 1 ? "s" : "", mirror.grains().n_flowing, mirror.grains().n_base(), dir.c_str());
   const std::string dump = "gather.dump";
-  auto advance_to = [&](std::int64_t step) {
-    const std::int64_t n = step - mirror.steps();
-    std::ostringstream c;
-    c << "run " << n << (first_run ? " post no" : " pre no post no") << "\n"
-      << "write_dump flowing custom " << dump
-      << " id x y z vx vy vz omegax omegay omegaz modify sort id format float %.17g";
-    lammps.execute(c.str());
+  // LAMMPS's run from the mirror's step to `step`: the first (and the first after a switch) sets up in full,
+  // the others go on from the state the last one left (pre no).
+  auto run_to = [&](std::int64_t step) {
+    const std::string c = "run " + std::to_string(step - mirror.steps()) + (first_run ? " post no" : " pre no post no");
     first_run = false;
+    return c;
+  };
+  auto advance_to = [&](std::int64_t step) {
+    lammps.execute(run_to(step) + "\nwrite_dump flowing custom " + dump +
+                   " id x y z vx vy vz omegax omegay omegaz modify sort id format float %.17g");
     const std::int64_t at =
         read_flowing_dump((std::filesystem::path(dir) / dump).string(), mirror.grains(), slot_of_id);
     if (at != step)
@@ -238,11 +235,7 @@ RunSummary run_scene_on_lammps(const Scene& scene, const RunOptions& options) {
   // A step where only the sampler's probe is due (observe/cycle_average.hpp: 8 a cycle): v̄_x alone,
   // LAMMPS's sum over its ranks (the same number to round-off); the mirror keeps its last state.
   auto probe_at = [&](std::int64_t step) {
-    const std::int64_t n = step - mirror.steps();
-    const std::string answer = lammps.query("run " + std::to_string(n) + (first_run ? " post no" : " pre no post no") +
-                                                "\nprint \"@vx $(c_vx_mean:%.17g)\"",
-                                            "@vx ");
-    first_run = false;
+    const std::string answer = lammps.query(run_to(step) + "\nprint \"@vx $(c_vx_mean:%.17g)\"", "@vx ");
     char* end = nullptr;
     const double v = std::strtod(answer.c_str(), &end);
     if (answer.empty() || end == answer.c_str())
@@ -283,9 +276,12 @@ RunSummary run_scene_on_lammps(const Scene& scene, const RunOptions& options) {
   }
 
   // ---- The summary and the run file, as the engine's own run writes them.
-  const RunSummary sum = finish_run(
-      mirror, observers, mirror.steps() - loop.first_step(), loop.elapsed(),
-      "lammps pair gran/hooke/history, " + std::to_string(ranks) + " rank" + (ranks > 1 ? "s" : ""), loop.line());
+  const RunSummary sum =
+      finish_run(mirror, observers, mirror.steps() - loop.first_step(), loop.elapsed(),
+                 "lammps pair gran/" + std::string(NormalLaws::names_of(mirror.physics().normal).lammps) + "/" +
+                     std::string(TangentialLaws::names_of(mirror.physics().tangential).lammps) + ", " +
+                     std::to_string(ranks) + " rank" + (ranks > 1 ? "s" : ""),
+                 loop.line());
   const RunRecord record{sum,  loop.costs(), advice.collision_time, warm ? &*warm : nullptr, "lammps", lammps.version(),
                          ranks};
   write_run_file(scene, options, record, mirror, base, observers);

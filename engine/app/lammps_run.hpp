@@ -7,8 +7,8 @@
 // LAMMPS data file and a driven script (io/lammps_export.hpp). `lmp` runs as a co-process reading
 // commands on stdin (app/lammps_process.hpp). The driver keeps a mirror Simulation of the same grains
 // and asks the run's observers (app/run_observers.hpp) for the next step at which anything is due —
-// a time-series row, a cycle probe of v̄_x, a detector check, a profile snapshot, a frame, a guard
-// check, the end — tells LAMMPS to run to that step, gathers the flowing grains there (write_dump,
+// a time-series row, a cycle probe of v̄_x, a detector check, a profile snapshot, a frame, the end —
+// tells LAMMPS to run to that step, gathers the flowing grains there (write_dump,
 // sorted by id, 17 digits), puts them into the mirror (base at z_b(t), contacts re-found), and calls
 // the observers on the mirror as the engine's own run does after every step. So the verdicts, the
 // sampling at whole-cycle phases, the run file and everything downstream (reduce, figures, claims)

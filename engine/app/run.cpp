@@ -1,10 +1,8 @@
 #include "app/run.hpp"
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
-#include <sstream>
 
 #include "app/lammps_run.hpp"
 #include "app/make_simulation.hpp"
@@ -13,12 +11,8 @@
 #include "app/run_file.hpp"
 #include "app/run_loop.hpp"
 #include "app/run_observers.hpp"
-#include "app/stop_signals.hpp"
 #include "io/base_file.hpp"
 #include "io/warm_start.hpp"
-#include "observe/guards.hpp"
-#include "scene/time_step.hpp"
-#include "setup/base_holes.hpp"
 #include "setup/bumpy_base.hpp"
 #include "sim/simulation.hpp"
 

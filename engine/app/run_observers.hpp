@@ -33,7 +33,7 @@ class RunObservers {
   // to run.dt when the sampler's verdict asks for it (the switch keeps every grain's state and spring).
   void after_step(Simulation& sim);
   // The next step at which anything above is due, after the current one: a driver that steps the grains
-  // elsewhere (app/lammps_run.cpp) gathers them there. Without a clock switch (refused for such runs).
+  // elsewhere (app/lammps_run.cpp) gathers them there; after a switch, in the new clock's steps.
   std::int64_t next_due(const Simulation& sim) const;
   // At `step` nothing is due but the sampler's probe of v̄_x (observe/cycle_average.hpp): a driver
   // hands over that number alone (probe) instead of the whole state.

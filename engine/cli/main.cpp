@@ -180,7 +180,6 @@ int main(int argc, char** argv) {
       options.ledger = !no_ledger;
       options.threads = threads;
       options.oversubscribe = oversubscribe;
-      if (scene.run.engine == "lammps") options.ledger = false;  // LAMMPS books no ledger (app/lammps_run.hpp)
       const auto sum = run_scene(scene, options);
       std::fprintf(stderr, "wrote %s: %zu flowing + %zu base grains, %lld steps, %.3g particle-steps/s (%s)\n",
                    out.c_str(), sum.n_flowing, sum.n_base, static_cast<long long>(sum.steps),

@@ -53,6 +53,11 @@ std::string liggghts_property(const std::string& name, double v) {
          num(v) + " " + num(v) + "\n";
 }
 
+// The engine's rule: rebuild when a grain has moved more than skin/2; base-base pairs never exist.
+std::string neighbor_lines(const Physics& p) {
+  return "neighbor " + num(p.skin) + " bin\nneigh_modify delay 0 every 1 check yes exclude group base base\n";
+}
+
 // The fixes after the pair style: integration, gravity, the base's force store, freeze and motion.
 // `displace`: move the base from its rest positions to the current phase (a data file's start; a
 // restart file holds the base where it was, and fix move's original positions with it).
@@ -145,11 +150,8 @@ void write_script(Dialect dialect, const ScriptContext& x, const std::string& pa
   out << "read_data " << o.stem << ".data\n"
       << "include " << o.stem << ".mass\n"
       << "group flowing type 1\ngroup base type 2\n"
-      << "timestep " << num(p.dt)
-      << "\n"
-      // The engine's rule: rebuild when a grain has moved more than skin/2; base-base pairs never exist.
-      << "neighbor " << num(p.skin) << " bin\n"
-      << "neigh_modify delay 0 every 1 check yes exclude group base base\n";
+      << "timestep " << num(p.dt) << "\n"
+      << neighbor_lines(p);
   if (lig) {
     // hooke/stiffness takes k_n, k_t as given and, with absolute_damping off (its default), multiplies
     // the damping constants by m_eff: F = k_n delta - m_eff gamma_n v_n, as gran/hooke/history and the
@@ -211,9 +213,7 @@ void write_restart_script(const ScriptContext& x, const std::string& path) {
       << "processors * * 1\n"
       << "read_restart ${restart}\n"
       << "comm_modify vel yes\n"
-      << "neighbor " << num(p.skin) << " bin\n"
-      << "neigh_modify delay 0 every 1 check yes exclude group base base\n"
-      << dynamics_lines(Dialect::lammps, x, /*displace=*/false)
+      << neighbor_lines(p) << dynamics_lines(Dialect::lammps, x, /*displace=*/false)
       << "# Driven (app/lammps_run.cpp): the runs, dumps and restarts come from the driver on stdin.\n";
   check_written(out, path);
 }

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "app/executable_on_path.hpp"
+
 namespace vibrochute::lammps_test {
 
 namespace {
@@ -22,15 +24,7 @@ std::string find_binary(const char* env_name, const char* name) {
                                "` on PATH)");
     return env;
   }
-  const char* path = std::getenv("PATH");
-  std::stringstream dirs(path ? path : "/usr/bin:/usr/local/bin");
-  std::string d;
-  while (std::getline(dirs, d, ':')) {
-    const auto candidate = std::filesystem::path(d.empty() ? "." : d) / name;
-    std::error_code ec;
-    if (std::filesystem::is_regular_file(candidate, ec)) return candidate.string();
-  }
-  return "";
+  return executable_on_path(name);
 }
 
 }  // namespace
