@@ -110,7 +110,10 @@ struct BatchView {
   }
 };
 
-// Gathers contacts' state into the batch at [out, out + count): contact k is pair selected[k].
+// Gathers contacts' state into the batch at [out, out + count): contact k is pair selected[k]. Two
+// passes: what is read through the pair (its grains, image shift, spring), then what is read
+// through the grains. Each loop is short, so the core keeps many of its independent loads in
+// flight (one pass was latency-bound: ~30 cycles a contact). The values are gather_contact's.
 template <class Tangential, bool Ledger>
 VIBROCHUTE_SCALAR void gather_batch(const Grains &g, const PairList &pl, const std::uint32_t *selected,
                                     std::size_t count, std::uint32_t *touching, ContactBatch &b, std::size_t out) {
@@ -118,11 +121,23 @@ VIBROCHUTE_SCALAR void gather_batch(const Grains &g, const PairList &pl, const s
   const BatchView v(b);
   for (std::size_t c = 0; c < count; ++c) {
     const std::size_t k = out + c;
-    const std::uint32_t p = selected[c], i = pl.i[p], j = pl.j[p];
+    const std::uint32_t p = selected[c];
     touching[k] = p;
-    v.set_input(k, gather_contact(g, i, j, pairs.separation(p)));
+    v.gi[k] = pl.i[p], v.gj[k] = pl.j[p];
+    const Separation s = pairs.separation(p);
+    v.dx[k] = s.dx, v.dy[k] = s.dy, v.dz[k] = s.dz, v.rsq[k] = s.rsq;
     if constexpr (Tangential::needs_history) v.hx[k] = pl.hx[p], v.hy[k] = pl.hy[p], v.hz[k] = pl.hz[p];
-    if constexpr (Ledger) v.gi[k] = i, v.gj[k] = j;
+  }
+  const double *rad = g.radius.data(), *pim = g.pair_inv_mass.data();
+  const double *vx = g.vx.data(), *vy = g.vy.data(), *vz = g.vz.data();
+  const double *wx = g.wx.data(), *wy = g.wy.data(), *wz = g.wz.data();
+  for (std::size_t k = out; k < out + count; ++k) {
+    const std::uint32_t i = v.gi[k], j = v.gj[k];
+    const double ri = rad[i], rj = rad[j];
+    v.ri[k] = ri, v.rj[k] = rj;
+    v.vrx[k] = vx[i] - vx[j], v.vry[k] = vy[i] - vy[j], v.vrz[k] = vz[i] - vz[j];
+    v.wsx[k] = ri * wx[i] + rj * wx[j], v.wsy[k] = ri * wy[i] + rj * wy[j], v.wsz[k] = ri * wz[i] + rj * wz[j];
+    v.pimi[k] = pim[i], v.pimj[k] = pim[j];
   }
 }
 

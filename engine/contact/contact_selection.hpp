@@ -17,12 +17,15 @@ namespace vibrochute {
 // grain has moved skin / 2 since, every pair in contact is in it, so the selection tests these
 // instead of every candidate (a second-level Verlet list inside the first: the neighbour list's
 // skin keeps builds rare, this one keeps the per-step test short). Remade when the pair list changes
-// (generation) or a grain has moved too far; the result is the same bits.
+// (generation) or a grain has moved too far; the result is the same bits. Each near pair's grains
+// and image shift are copied beside it, so the per-step test streams through them instead of
+// reading the pair list through the pair's index.
 struct NearList {
   double skin = 0.02;  // d; 0 turns the near list off
   std::vector<std::uint32_t> pairs;
+  std::vector<std::uint32_t> i, j;  // pairs' grains
+  std::vector<double> sx, sy;       // pairs' image shifts
   std::vector<double> x0, y0, z0;   // the positions it was made at
-  std::vector<std::uint8_t> touch;  // per near pair: 1 when in contact
   std::uint64_t generation = 0;     // the pair list's it was made from
   std::size_t builds = 0;
 };

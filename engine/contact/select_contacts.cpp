@@ -24,14 +24,26 @@ VIBROCHUTE_SCALAR void flag_all(const Grains& g, const PairList& pl, double near
   }
 }
 
-// Near pairs [begin, end): contact flags (1 = touching).
-VIBROCHUTE_SCALAR void flag_near(const Grains& g, const PairList& pl, const std::uint32_t* __restrict near,
-                                 std::size_t begin, std::size_t end, std::uint8_t* __restrict flags) {
-  const PairView v(g, pl);
+// Near pairs [begin, end): the pairs in contact, ascending, written from out[0]; returns how many.
+// PairView::separation's operations, on the near list's own copies of the pairs' grains and shifts.
+// Branch-free: every pair is written and the count advances by the test (a quarter of the near pairs
+// touch, unpredictably: a branch, or a flag per pair compacted afterwards, cost more).
+VIBROCHUTE_SCALAR std::size_t select_near(const Grains& g, const NearList& nl, std::size_t begin, std::size_t end,
+                                          std::uint32_t* __restrict out) {
+  const double *x = g.x.data(), *y = g.y.data(), *z = g.z.data(), *rad = g.radius.data();
+  const std::uint32_t *ni = nl.i.data(), *nj = nl.j.data(), *pairs = nl.pairs.data();
+  const double *sx = nl.sx.data(), *sy = nl.sy.data();
+  std::size_t m = 0;
   for (std::size_t k = begin; k < end; ++k) {
-    const double rsq = v.separation(near[k]).rsq, radsum = v.radsum(near[k]);
-    flags[k] = rsq < radsum * radsum ? 1 : 0;
+    const std::uint32_t i = ni[k], j = nj[k];
+    const double dx = x[i] - x[j] + sx[k];
+    const double dy = y[i] - y[j] + sy[k];
+    const double dz = z[i] - z[j];
+    const double rsq = dx * dx + dy * dy + dz * dz, radsum = rad[i] + rad[j];
+    out[m] = pairs[k];
+    m += rsq < radsum * radsum ? 1 : 0;
   }
+  return m;
 }
 
 // The indices in [begin, end) whose flag has `bit`, ascending, written from out[0]; eight flags a
@@ -56,8 +68,8 @@ bool near_list_stale(const Grains& g, const PairList& pl, const ContactWorkspace
   // Validity depends on the pairs and the positions only (radii never change within a list).
   if (ws.near.generation != pl.generation || ws.near.x0.size() != g.size()) return true;
   const double half = 0.5 * ws.near.skin;
-  return max_displacement_sq(g.x.data(), g.y.data(), g.z.data(), ws.near.x0.data(), ws.near.y0.data(),
-                             ws.near.z0.data(), g.size()) > half * half;
+  return any_displaced_beyond(g.x.data(), g.y.data(), g.z.data(), ws.near.x0.data(), ws.near.y0.data(),
+                              ws.near.z0.data(), g.size(), half * half);
 }
 
 // Member t's share of n flags, in whole words of 8 (compact reads words).
@@ -72,17 +84,22 @@ bool prepare_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws
   const std::size_t n = pl.size();
   const bool full = ws.near.skin <= 0.0 || near_list_stale(g, pl, ws);
   const std::size_t tested = full ? n : ws.near.pairs.size();
-  // Flags padded to whole 8-byte words, the padding zero, so the compaction reads a word at a time.
-  std::vector<std::uint8_t>& flags = full ? ws.touch : ws.near.touch;
-  const std::size_t padded = (tested + 7) / 8 * 8;
-  grow_to(flags, padded);
-  std::fill(flags.begin() + static_cast<std::ptrdiff_t>(tested), flags.begin() + static_cast<std::ptrdiff_t>(padded),
-            std::uint8_t{0});
+  if (full) {
+    // Flags padded to whole 8-byte words, the padding zero, so the compaction reads a word at a time.
+    const std::size_t padded = (tested + 7) / 8 * 8;
+    grow_to(ws.touch, padded);
+    std::fill(ws.touch.begin() + static_cast<std::ptrdiff_t>(tested),
+              ws.touch.begin() + static_cast<std::ptrdiff_t>(padded), std::uint8_t{0});
+  }
   grow_to(ws.selected, tested);
   grow_to(ws.touching, tested);
   if (full && ws.near.skin > 0.0) {
     grow_to(ws.near_selected, n);
-    if (ws.near.pairs.capacity() < n) ws.near.pairs.reserve(n + n / 4 + 16);  // finish_selection fills it up to n
+    if (ws.near.pairs.capacity() < n) {  // finish_selection fills them up to n
+      const std::size_t room = n + n / 4 + 16;
+      ws.near.pairs.reserve(room), ws.near.i.reserve(room), ws.near.j.reserve(room);
+      ws.near.sx.reserve(room), ws.near.sy.reserve(room);
+    }
   }
   ws.batch.reserve(tested);
   ws.member_contacts.assign(static_cast<std::size_t>(members), 0);
@@ -103,15 +120,10 @@ Range select_share(const Grains& g, const PairList& pl, ContactWorkspace& ws, bo
     ws.member_contacts[member] = compact(flags, r.begin, end, kTouch, ws.selected.data() + r.begin);
     return {r.begin, r.begin + ws.member_contacts[member]};
   }
-  // The near list only: contact flags per near pair, their compaction, then near index -> pair.
-  // Flags of candidates are not rewritten here: the spring reset compares the contact lists of
-  // consecutive calls instead (reset_springs_share).
-  const Range r = word_share(ws.near.pairs.size(), t, members);
-  flag_near(g, pl, ws.near.pairs.data(), r.begin, r.end, ws.near.touch.data());
-  std::uint32_t* __restrict out = ws.selected.data() + r.begin;
-  const std::size_t m = compact(ws.near.touch.data(), r.begin, (r.end + 7) / 8 * 8, 1, out);
-  const std::uint32_t* __restrict near = ws.near.pairs.data();
-  for (std::size_t k = 0; k < m; ++k) out[k] = near[out[k]];
+  // The near list only. Flags of candidates are not rewritten here: the spring reset compares the
+  // contact lists of consecutive calls instead (reset_springs_share).
+  const Range r = share(ws.near.pairs.size(), t, members);
+  const std::size_t m = select_near(g, ws.near, r.begin, r.end, ws.selected.data() + r.begin);
   ws.member_contacts[member] = m;
   return {r.begin, r.begin + m};
 }
@@ -129,6 +141,12 @@ void finish_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws,
     k += c;
   }
   ws.near.pairs.resize(k);
+  NearList& nl = ws.near;
+  nl.i.resize(k), nl.j.resize(k), nl.sx.resize(k), nl.sy.resize(k);
+  for (std::size_t q = 0; q < k; ++q) {
+    const std::uint32_t p = nl.pairs[q];
+    nl.i[q] = pl.i[p], nl.j[q] = pl.j[p], nl.sx[q] = pl.sx[p], nl.sy[q] = pl.sy[p];
+  }
   ws.near.x0.assign(g.x.begin(), g.x.end());
   ws.near.y0.assign(g.y.begin(), g.y.end());
   ws.near.z0.assign(g.z.begin(), g.z.end());

@@ -19,8 +19,8 @@ NeighborList::NeighborList(const Box& box, double reach, double skin) : box_(box
 bool NeighborList::needs_rebuild(const Grains& g) const {
   if (builds_ == 0 || x0_.size() != g.size()) return true;
   // A NaN displacement is skipped here; the run guards stop a non-finite state.
-  return max_displacement_sq(g.x.data(), g.y.data(), g.z.data(), x0_.data(), y0_.data(), z0_.data(), g.size()) >
-         0.25 * skin_ * skin_;
+  return any_displaced_beyond(g.x.data(), g.y.data(), g.z.data(), x0_.data(), y0_.data(), z0_.data(), g.size(),
+                              0.25 * skin_ * skin_);
 }
 
 bool NeighborList::build(Grains& g, bool renumber) {
