@@ -37,22 +37,21 @@ namespace detail {
 // ordered by (i, j)), and j > i: before the first contact with i >= g0 only j sides can be ours,
 // and from the first with i >= g1 none.
 template <class Tangential>
-VIBROCHUTE_SCALAR void accumulate_owned(Grains& g, const PairList& pl, const std::uint32_t* touching, std::size_t m,
-                                        const ContactBatch& b, std::size_t g0, std::size_t g1) {
-  const std::uint32_t* pi = pl.i.data();
+VIBROCHUTE_SCALAR void accumulate_owned(Grains& g, std::size_t m, const ContactBatch& b, std::size_t g0,
+                                        std::size_t g1) {
+  const std::uint32_t *gi = b.gi.data(), *gj = b.gj.data();
   const auto first_with_i_from = [&](std::size_t grain) {
-    return static_cast<std::size_t>(
-        std::partition_point(touching, touching + m, [&](std::uint32_t p) { return pi[p] < grain; }) - touching);
+    return static_cast<std::size_t>(std::partition_point(gi, gi + m, [&](std::uint32_t i) { return i < grain; }) - gi);
   };
   const std::size_t k0 = g0 == 0 ? 0 : first_with_i_from(g0);
   const std::size_t k1 = g1 >= g.size() ? m : first_with_i_from(g1);
   for (std::size_t k = 0; k < k0; ++k) {
-    const std::uint32_t j = pl.j[touching[k]];
+    const std::uint32_t j = gj[k];
     if (j >= g0 && j < g1)
       accumulate_side<Tangential, false>(g, j, b.fx[k], b.fy[k], b.fz[k], b.lx[k], b.ly[k], b.lz[k]);
   }
   for (std::size_t k = k0; k < k1; ++k) {
-    const std::uint32_t p = touching[k], i = pi[p], j = pl.j[p];
+    const std::uint32_t i = gi[k], j = gj[k];
     accumulate_side<Tangential, true>(g, i, b.fx[k], b.fy[k], b.fz[k], b.lx[k], b.ly[k], b.lz[k]);
     if (j < g1) accumulate_side<Tangential, false>(g, j, b.fx[k], b.fy[k], b.fz[k], b.lx[k], b.ly[k], b.lz[k]);
   }
@@ -162,7 +161,7 @@ ContactStats add_pair_forces(Grains& g, PairList& pl, const ContactParams& c, do
       }
     }
     const Range own = share(g.size(), t, members);
-    detail::accumulate_owned<Tangential>(g, pl, ws.touching.data(), m, b, own.begin, own.end);
+    detail::accumulate_owned<Tangential>(g, m, b, own.begin, own.end);
     after_contacts(t, own.begin, own.end);
   });
   detail::finish_selection(g, pl, ws, full, members);

@@ -30,47 +30,72 @@ struct IntegrationFactors {
 
 namespace detail {
 // The loops as functions of restrict-qualified arguments, so the compiler vectorises them without
-// aliasing checks (restrict on locals is lost when the caller is inlined).
-// v += h f for the three components in one pass (one read of h instead of three).
-void kick3(double* __restrict vx, double* __restrict vy, double* __restrict vz, const double* __restrict fx,
-           const double* __restrict fy, const double* __restrict fz, const double* __restrict h, std::size_t n);
-void drift(double* __restrict x, const double* __restrict v, double dt, std::size_t n);
-}  // namespace detail
-
-// The loops below take a range of slots [b, e) (clipped to the flowing grains), so a team can share
-// them: each grain's update is independent of every other's.
-// Half kick: v += dt/2 F/m and, with rotation, w += dt/2 T/I.
+// aliasing checks (restrict on locals is lost when the caller is inlined). Each is one pass over the
+// grains' arrays: at the paper's scene they do not fit in L1, so every separate pass (a kick of v,
+// one of w, a drift per axis, zeroing the forces) streamed them from L2 again.
+// v += h f, w += h_I T, x += dt v, then f = T = 0, for n grains.
 template <bool Rotation>
-void half_kick(Grains& g, const IntegrationFactors& k, std::size_t b = 0, std::size_t e = SIZE_MAX) {
-  e = std::min(e, g.n_flowing);
-  if (b >= e) return;
-  const std::size_t n = e - b;
-  const double* hm = k.half_dt_over_mass.data() + b;
-  detail::kick3(g.vx.data() + b, g.vy.data() + b, g.vz.data() + b, g.fx.data() + b, g.fy.data() + b, g.fz.data() + b,
-                hm, n);
-  if constexpr (Rotation) {
-    const double* hi = k.half_dt_over_inertia.data() + b;
-    detail::kick3(g.wx.data() + b, g.wy.data() + b, g.wz.data() + b, g.tx.data() + b, g.ty.data() + b, g.tz.data() + b,
-                  hi, n);
+void kick_drift_zero(double* __restrict x, double* __restrict y, double* __restrict z, double* __restrict vx,
+                     double* __restrict vy, double* __restrict vz, double* __restrict wx, double* __restrict wy,
+                     double* __restrict wz, double* __restrict fx, double* __restrict fy, double* __restrict fz,
+                     double* __restrict tx, double* __restrict ty, double* __restrict tz,
+                     const double* __restrict hm, const double* __restrict hi, double dt, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const double ux = vx[i] + hm[i] * fx[i], uy = vy[i] + hm[i] * fy[i], uz = vz[i] + hm[i] * fz[i];
+    vx[i] = ux, vy[i] = uy, vz[i] = uz;
+    x[i] += dt * ux, y[i] += dt * uy, z[i] += dt * uz;
+    if constexpr (Rotation) wx[i] += hi[i] * tx[i], wy[i] += hi[i] * ty[i], wz[i] += hi[i] * tz[i];
+    fx[i] = fy[i] = fz[i] = tx[i] = ty[i] = tz[i] = 0.0;
   }
 }
+// f += m g (g along x and z, when Weight), then v += h f, w += h_I T, for n grains.
+template <bool Rotation, bool Weight>
+void weigh_kick(double* __restrict vx, double* __restrict vy, double* __restrict vz, double* __restrict wx,
+                double* __restrict wy, double* __restrict wz, double* __restrict fx, const double* __restrict fy,
+                double* __restrict fz, const double* __restrict tx, const double* __restrict ty,
+                const double* __restrict tz, const double* __restrict hm, const double* __restrict hi,
+                const double* __restrict m, double gx, double gz, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) {
+    double ax = fx[i], az = fz[i];
+    if constexpr (Weight) ax += m[i] * gx, az += m[i] * gz, fx[i] = ax, fz[i] = az;
+    vx[i] += hm[i] * ax, vy[i] += hm[i] * fy[i], vz[i] += hm[i] * az;
+    if constexpr (Rotation) wx[i] += hi[i] * tx[i], wy[i] += hi[i] * ty[i], wz[i] += hi[i] * tz[i];
+  }
+}
+}  // namespace detail
 
-// Each grain's updates are independent, so kicking all grains and then drifting them gives the
-// same numbers as nve/sphere's per-grain order.
+// The loops below take a range of slots [b, e) (clipped to the flowing grains for the updates), so
+// a team can share them: each grain's update is independent of every other's, so updating grain by
+// grain gives the same numbers as nve/sphere's loop by loop.
+
+// The first half of a step: v += dt/2 F/m, x += dt v and, with rotation, w += dt/2 T/I; then the
+// forces and torques of slots [b, e) (base grains too) are zeroed for the force loop: they are not
+// needed again this step.
 template <bool Rotation>
 void initial_integrate(Grains& g, const IntegrationFactors& k, double dt, std::size_t b = 0, std::size_t e = SIZE_MAX) {
-  half_kick<Rotation>(g, k, b, e);
-  e = std::min(e, g.n_flowing);
-  if (b >= e) return;
-  const std::size_t n = e - b;
-  detail::drift(g.x.data() + b, g.vx.data() + b, dt, n);
-  detail::drift(g.y.data() + b, g.vy.data() + b, dt, n);
-  detail::drift(g.z.data() + b, g.vz.data() + b, dt, n);
+  e = std::min(e, g.size());
+  const std::size_t f = std::min(e, g.n_flowing);
+  if (b < f)
+    detail::kick_drift_zero<Rotation>(g.x.data() + b, g.y.data() + b, g.z.data() + b, g.vx.data() + b,
+                                      g.vy.data() + b, g.vz.data() + b, g.wx.data() + b, g.wy.data() + b,
+                                      g.wz.data() + b, g.fx.data() + b, g.fy.data() + b, g.fz.data() + b,
+                                      g.tx.data() + b, g.ty.data() + b, g.tz.data() + b,
+                                      k.half_dt_over_mass.data() + b, k.half_dt_over_inertia.data() + b, dt, f - b);
+  g.zero_forces(std::max(b, f), e);
 }
 
-template <bool Rotation>
-void final_integrate(Grains& g, const IntegrationFactors& k, std::size_t b = 0, std::size_t e = SIZE_MAX) {
-  half_kick<Rotation>(g, k, b, e);
+// The second half kick: v += dt/2 F/m and, with rotation, w += dt/2 T/I; with Weight, the weight
+// m (gx, 0, gz) is first added to F (fix gravity) in the same pass.
+template <bool Rotation, bool Weight = false>
+void final_integrate(Grains& g, const IntegrationFactors& k, std::size_t b = 0, std::size_t e = SIZE_MAX,
+                     double gx = 0.0, double gz = 0.0) {
+  e = std::min(e, g.n_flowing);
+  if (b >= e) return;
+  detail::weigh_kick<Rotation, Weight>(g.vx.data() + b, g.vy.data() + b, g.vz.data() + b, g.wx.data() + b,
+                                       g.wy.data() + b, g.wz.data() + b, g.fx.data() + b, g.fy.data() + b,
+                                       g.fz.data() + b, g.tx.data() + b, g.ty.data() + b, g.tz.data() + b,
+                                       k.half_dt_over_mass.data() + b, k.half_dt_over_inertia.data() + b,
+                                       g.mass.data() + b, gx, gz, e - b);
 }
 
 }  // namespace vibrochute

@@ -88,18 +88,29 @@ bool NeighborList::build(Grains& g, bool renumber) {
   // out ordered by (i, j), a deterministic, cache-friendly order independent of the column layout.
   std::swap(old_, pairs_);
   pairs_.clear();
+  // Room for the pairs, written by index (grown if a list outgrows the last one by more than a quarter).
+  std::size_t written = 0, room = old_.size() + old_.size() / 4 + 64;
+  pairs_.resize(room);
   const std::size_t n_flowing = g.n_flowing;
   partners_.resize(n + 1);  // a grain's windows hold each other grain at most once
+  // The scan's arrays and constants as locals: through members, the compiler reloads them after
+  // every store to partners.
+  const double skin = skin_;
+  const double *zs = zsorted_.data(), *xyr = sorted_xyr_.data();
+  const std::uint32_t *order = order_.data(), *window = window_.data(), *start = start_.data();
+  std::uint64_t* partners = partners_.data();
   for (std::size_t a = 0; a < n; ++a) {
     const int ca = column_[a];
     const int cx = ca % nx_, cy = ca / nx_;
     const double xa = g.x[a], ya = g.y[a], za = g.z[a], ra = g.radius[a];
     const bool a_is_base = g.is_base(a);
+    double shifts_x[9], shifts_y[9];  // shift added to x_a - x_b, per stencil column
     std::size_t np = 0;
     for (int oy = -1; oy <= 1; ++oy) {
       for (int ox = -1; ox <= 1; ++ox) {
+        const auto s = static_cast<std::size_t>((oy + 1) * 3 + ox + 1);
         int bx = cx + ox, by = cy + oy;
-        double shift_x = 0, shift_y = 0;  // shift added to x_a - x_b
+        double shift_x = 0, shift_y = 0;
         if (bx < 0) {
           bx += nx_;
           shift_x = box_.length;
@@ -116,26 +127,31 @@ bool NeighborList::build(Grains& g, bool renumber) {
           by -= ny_;
           shift_y = -box_.width;
         }
+        shifts_x[s] = shift_x, shifts_y[s] = shift_y;
         const int cb = bx + nx_ * by;
-        const std::size_t last = start_[cb + 1];
-        std::size_t k = window_[9 * a + static_cast<std::size_t>((oy + 1) * 3 + ox + 1)];
+        const std::size_t last = start[cb + 1];
+        std::size_t k = window[9 * a + s];
         // Branch-free: every grain of the window is written, kept only when it is a partner.
-        for (; k < last && zsorted_[k] <= za + cut; ++k) {
-          const std::uint32_t b = order_[k];
-          const double dx = xa - sorted_xyr_[3 * k] + shift_x, dy = ya - sorted_xyr_[3 * k + 1] + shift_y;
-          const double dz = za - zsorted_[k];
-          const double rc = ra + sorted_xyr_[3 * k + 2] + skin_;
+        for (; k < last && zs[k] <= za + cut; ++k) {
+          const std::uint32_t b = order[k];
+          const double dx = xa - xyr[3 * k] + shift_x, dy = ya - xyr[3 * k + 1] + shift_y;
+          const double dz = za - zs[k];
+          const double rc = ra + xyr[3 * k + 2] + skin;
           const bool keep = (b > a) & !(a_is_base & (b >= n_flowing)) & (dx * dx + dy * dy + dz * dz < rc * rc);
-          partners_[np] = {b, shift_x, shift_y};
+          partners[np] = (std::uint64_t{b} << 4) | s;
           np += keep ? 1 : 0;
         }
       }
     }
-    std::sort(partners_.begin(), partners_.begin() + static_cast<std::ptrdiff_t>(np),
-              [](const Partner& u, const Partner& v) { return u.j < v.j; });
-    for (std::size_t q = 0; q < np; ++q)
-      pairs_.add(static_cast<std::uint32_t>(a), partners_[q].j, partners_[q].sx, partners_[q].sy);
+    std::sort(partners, partners + np);
+    if (written + np > room) pairs_.resize(room = 2 * (written + np));
+    for (std::size_t q = 0; q < np; ++q, ++written) {
+      const std::uint64_t key = partners[q];
+      pairs_.i[written] = static_cast<std::uint32_t>(a), pairs_.j[written] = static_cast<std::uint32_t>(key >> 4);
+      pairs_.sx[written] = shifts_x[key & 15], pairs_.sy[written] = shifts_y[key & 15];
+    }
   }
+  pairs_.resize(written);
 
   // Carry the contact history: both lists are ordered by (i, j) and slots are grain identities
   // within a simulation, so one merge pass finds every open contact again.

@@ -73,11 +73,9 @@ class NeighborList {
   std::vector<int> column_scratch_;
   std::vector<double> permute_scratch_;
   std::vector<std::int64_t> permute_id_scratch_;
-  struct Partner {
-    std::uint32_t j;
-    double sx, sy;
-  };
-  std::vector<Partner> partners_;  // one grain's partners while its pairs are generated
+  // One grain's partners while its pairs are generated: (partner << 4) | stencil column, so sorting
+  // the keys sorts by partner, and the image shift is the stencil column's.
+  std::vector<std::uint64_t> partners_;
   std::size_t builds_ = 0;
 };
 

@@ -30,4 +30,9 @@ void PairList::add(std::uint32_t a, std::uint32_t b, double shift_x, double shif
   hz.push_back(0.0);
 }
 
+void PairList::resize(std::size_t n) {
+  for (auto* v : {&i, &j}) v->resize(n);
+  for (auto* v : {&sx, &sy, &hx, &hy, &hz}) v->resize(n);
+}
+
 }  // namespace vibrochute

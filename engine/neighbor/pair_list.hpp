@@ -18,6 +18,8 @@ struct PairList {
   std::size_t size() const { return i.size(); }
   void clear();
   void add(std::uint32_t a, std::uint32_t b, double shift_x, double shift_y);
+  // n pairs, every field zero: a builder's room, written by index, then cut to size.
+  void resize(std::size_t n);
   // Call after setting springs from outside the force loop (restarts, tests).
   void edit_history() { generation = next_generation(); }
   static std::uint64_t next_generation();

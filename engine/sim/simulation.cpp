@@ -196,12 +196,10 @@ void Simulation::step_impl(Simulation& s) {
   const double dt = s.physics_.dt;
   Team* team = s.team_.get();
   const int members = vibrochute::members(team);
-  // The first half kick and drift, then the forces are zeroed for the force loop (they are not needed
-  // again this step): each member its share of the slots.
+  // The first half kick and drift, the forces zeroed for the force loop: each member its share of the slots.
   run_members(team, [&](int t) {
     const Range r = share(g.size(), t, members);
     initial_integrate<rotation>(g, s.factors_, dt, r.begin, r.end);
-    g.zero_forces(r.begin, r.end);
   });
   ++s.steps_;
   if constexpr (Moving) s.physics_.motion.apply(g, s.time());
@@ -215,8 +213,12 @@ void Simulation::step_impl(Simulation& s) {
   // barrier between): gravity and the second half kick of those grains. So the step's second half
   // runs inside the force call, here.
   const auto gravity_and_second_half_kick = [&](int, std::size_t b, std::size_t e) {
-    add_body_forces(g, s.gx_, s.gz_, s.physics_.floor, s.physics_.contact, b, e);
-    final_integrate<rotation>(g, s.factors_, b, e);
+    if (s.physics_.floor) {
+      add_body_forces(g, s.gx_, s.gz_, true, s.physics_.contact, b, e);
+      final_integrate<rotation>(g, s.factors_, b, e);
+    } else {
+      final_integrate<rotation, true>(g, s.factors_, b, e, s.gx_, s.gz_);  // the weight added in the kick's pass
+    }
   };
   s.stats_ = add_pair_forces<Normal, Tangential, Ledger>(g, s.neighbors_.pairs(), s.physics_.contact, dt, true,
                                                          s.workspace_, team, gravity_and_second_half_kick);

@@ -208,8 +208,7 @@ TEST(PairForces, OwnedAccumulationSplitEqualsOneMemberAndAPlantedReorderingIsCau
     reordered.zero_forces();
     for (int t = 0; t < members; ++t) {
       const Range r = share(g.size(), t, members);
-      detail::accumulate_owned<HistoryTangential>(split, nl.pairs(), ws.touching.data(), ws.count, ws.batch, r.begin,
-                                                  r.end);
+      detail::accumulate_owned<HistoryTangential>(split, ws.count, ws.batch, r.begin, r.end);
       accumulate_owned_reordered<HistoryTangential>(reordered, nl.pairs(), ws.touching.data(), ws.count, ws.batch,
                                                     r.begin, r.end);
     }
