@@ -65,93 +65,90 @@ bool NeighborList::build(Grains& g, bool renumber) {
     sorted_xyr_[3 * k + 2] = g.radius[b];
   }
 
-  // Where each grain's z window starts in each of its 9 neighbour columns, by a merge-like sweep of
-  // the columns in z order (binary searches per grain would mispredict most of their branches).
+  // Candidates by a half stencil: each column with itself (partners later in z order) and with 4 of
+  // its 8 neighbours, so every pair of grains in neighbouring columns is looked at once. A pair is
+  // kept by the tests a scan from its lower slot i makes (z window, then distance, with i's image
+  // shift), written exactly as the full stencil wrote them, so the list is the same to the bit
+  // whichever grain's scan finds it. The scan's window is a little wider than `cut`, so that it
+  // holds every pair those tests can keep. Branch-free: every pair looked at is written, kept when
+  // it passes.
   const double cut = reach_ + skin_;
-  window_.resize(9 * n);
+  const double wide = cut * (1 + 1e-9) + 1e-12;
+  const double skin = skin_;
+  const std::size_t n_flowing = g.n_flowing;
+  const double *zs = zsorted_.data(), *xyr = sorted_xyr_.data();
+  const std::uint32_t *order = order_.data(), *start = start_.data();
+  // The image shift added to x_a - x_b for a grain b of column (cx + ox, cy + oy) seen from column
+  // (cx, cy), and that column's index.
+  const auto neighbour = [&](int cx, int cy, int ox, int oy, double& shift_x, double& shift_y) {
+    int bx = cx + ox, by = cy + oy;
+    shift_x = 0, shift_y = 0;
+    if (bx < 0) bx += nx_, shift_x = box_.length;  // b's image lies at x_b - L
+    if (bx >= nx_) bx -= nx_, shift_x = -box_.length;
+    if (by < 0) by += ny_, shift_y = box_.width;
+    if (by >= ny_) by -= ny_, shift_y = -box_.width;
+    return bx + nx_ * by;
+  };
+  static constexpr int kHalf[5][2] = {{0, 0}, {1, 0}, {-1, 1}, {0, 1}, {1, 1}};
+  std::size_t found = 0, room = found_.size();
   for (int ca = 0; ca < ncol; ++ca) {
     const int cx = ca % nx_, cy = ca / nx_;
-    for (int s = 0; s < 9; ++s) {
-      const int bx = (cx + s % 3 - 1 + nx_) % nx_, by = (cy + s / 3 - 1 + ny_) % ny_;
-      const int cb = bx + nx_ * by;
-      std::size_t k = start_[cb];
-      const std::size_t last = start_[cb + 1];
-      for (std::size_t q = start_[ca]; q < start_[ca + 1]; ++q) {
-        const double lo = zsorted_[q] - cut;
-        while (k < last && zsorted_[k] < lo) ++k;
-        window_[9 * order_[q] + s] = static_cast<std::uint32_t>(k);
+    for (const auto& o : kHalf) {
+      double fx, fy, bx, by;  // shifts seen from ca's grains, and from cb's
+      const int cb = neighbour(cx, cy, o[0], o[1], fx, fy);
+      neighbour(cb % nx_, cb / nx_, -o[0], -o[1], bx, by);
+      const bool same = o[0] == 0 && o[1] == 0;
+      std::size_t k0 = start[cb];
+      const std::size_t last = start[cb + 1];
+      // Room for every grain of cb per grain of ca: a scan never writes past it.
+      const std::size_t need = found + (start[ca + 1] - start[ca]) * (last - k0);
+      if (need > room) found_.resize(room = need + need / 4 + 64);
+      Found* out = found_.data();
+      for (std::size_t q = start[ca]; q < start[ca + 1]; ++q) {
+        const std::uint32_t a = order[q];
+        const double za = zs[q];
+        if (same)
+          k0 = q + 1;
+        else
+          while (k0 < last && zs[k0] < za - wide) ++k0;
+        for (std::size_t k = k0; k < last && zs[k] <= za + wide; ++k) {
+          const std::uint32_t b = order[k];
+          const bool a_first = a < b;
+          const std::size_t qi = a_first ? q : k, qj = a_first ? k : q;
+          const std::uint32_t i = a_first ? a : b, j = a_first ? b : a;
+          const double sx = a_first ? fx : bx, sy = a_first ? fy : by;
+          const double zi = zs[qi], zj = zs[qj];
+          const double dx = xyr[3 * qi] - xyr[3 * qj] + sx, dy = xyr[3 * qi + 1] - xyr[3 * qj + 1] + sy;
+          const double dz = zi - zj;
+          const double rc = xyr[3 * qi + 2] + xyr[3 * qj + 2] + skin;
+          const bool keep = !(zj < zi - cut) & (zj <= zi + cut) & !((i >= n_flowing) & (j >= n_flowing)) &
+                            (dx * dx + dy * dy + dz * dz < rc * rc);
+          out[found] = {(std::uint64_t{i} << 32) | j, sx, sy};
+          found += keep ? 1 : 0;
+        }
       }
     }
   }
-
-  // Pairs generated grain by grain (i ascending), each grain's partners sorted by j: the list comes
-  // out ordered by (i, j), a deterministic, cache-friendly order independent of the column layout.
+  // Counted into order by i, then each grain's partners sorted by j: the list ordered by (i, j), a
+  // deterministic, cache-friendly order independent of the column layout.
+  count_.assign(n + 1, 0);
+  for (std::size_t f = 0; f < found; ++f) ++count_[(found_[f].key >> 32) + 1];
+  std::partial_sum(count_.begin(), count_.end(), count_.begin());
+  by_i_.resize(found);
+  for (std::size_t f = 0; f < found; ++f) by_i_[count_[found_[f].key >> 32]++] = found_[f];
   std::swap(old_, pairs_);
   pairs_.clear();
-  // Room for the pairs, written by index (grown if a list outgrows the last one by more than a quarter).
-  std::size_t written = 0, room = old_.size() + old_.size() / 4 + 64;
-  pairs_.resize(room);
-  const std::size_t n_flowing = g.n_flowing;
-  partners_.resize(n + 1);  // a grain's windows hold each other grain at most once
-  // The scan's arrays and constants as locals: through members, the compiler reloads them after
-  // every store to partners.
-  const double skin = skin_;
-  const double *zs = zsorted_.data(), *xyr = sorted_xyr_.data();
-  const std::uint32_t *order = order_.data(), *window = window_.data(), *start = start_.data();
-  std::uint64_t* partners = partners_.data();
-  for (std::size_t a = 0; a < n; ++a) {
-    const int ca = column_[a];
-    const int cx = ca % nx_, cy = ca / nx_;
-    const double xa = g.x[a], ya = g.y[a], za = g.z[a], ra = g.radius[a];
-    const bool a_is_base = g.is_base(a);
-    double shifts_x[9], shifts_y[9];  // shift added to x_a - x_b, per stencil column
-    std::size_t np = 0;
-    for (int oy = -1; oy <= 1; ++oy) {
-      for (int ox = -1; ox <= 1; ++ox) {
-        const auto s = static_cast<std::size_t>((oy + 1) * 3 + ox + 1);
-        int bx = cx + ox, by = cy + oy;
-        double shift_x = 0, shift_y = 0;
-        if (bx < 0) {
-          bx += nx_;
-          shift_x = box_.length;
-        }  // b's image lies at x_b - L
-        if (bx >= nx_) {
-          bx -= nx_;
-          shift_x = -box_.length;
-        }
-        if (by < 0) {
-          by += ny_;
-          shift_y = box_.width;
-        }
-        if (by >= ny_) {
-          by -= ny_;
-          shift_y = -box_.width;
-        }
-        shifts_x[s] = shift_x, shifts_y[s] = shift_y;
-        const int cb = bx + nx_ * by;
-        const std::size_t last = start[cb + 1];
-        std::size_t k = window[9 * a + s];
-        // Branch-free: every grain of the window is written, kept only when it is a partner.
-        for (; k < last && zs[k] <= za + cut; ++k) {
-          const std::uint32_t b = order[k];
-          const double dx = xa - xyr[3 * k] + shift_x, dy = ya - xyr[3 * k + 1] + shift_y;
-          const double dz = za - zs[k];
-          const double rc = ra + xyr[3 * k + 2] + skin;
-          const bool keep = (b > a) & !(a_is_base & (b >= n_flowing)) & (dx * dx + dy * dy + dz * dz < rc * rc);
-          partners[np] = (std::uint64_t{b} << 4) | s;
-          np += keep ? 1 : 0;
-        }
-      }
-    }
-    std::sort(partners, partners + np);
-    if (written + np > room) pairs_.resize(room = 2 * (written + np));
-    for (std::size_t q = 0; q < np; ++q, ++written) {
-      const std::uint64_t key = partners[q];
-      pairs_.i[written] = static_cast<std::uint32_t>(a), pairs_.j[written] = static_cast<std::uint32_t>(key >> 4);
-      pairs_.sx[written] = shifts_x[key & 15], pairs_.sy[written] = shifts_y[key & 15];
+  pairs_.resize(found);
+  for (std::size_t a = 0, f = 0; a < n; ++a) {
+    const std::size_t end = count_[a];  // after the scatter: where grain a's partners end
+    std::sort(by_i_.begin() + static_cast<std::ptrdiff_t>(f), by_i_.begin() + static_cast<std::ptrdiff_t>(end),
+              [](const Found& u, const Found& v) { return u.key < v.key; });
+    for (; f < end; ++f) {
+      pairs_.i[f] = static_cast<std::uint32_t>(by_i_[f].key >> 32);
+      pairs_.j[f] = static_cast<std::uint32_t>(by_i_[f].key);
+      pairs_.sx[f] = by_i_[f].sx, pairs_.sy[f] = by_i_[f].sy;
     }
   }
-  pairs_.resize(written);
 
   // Carry the contact history: both lists are ordered by (i, j) and slots are grain identities
   // within a simulation, so one merge pass finds every open contact again.

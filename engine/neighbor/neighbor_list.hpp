@@ -61,7 +61,6 @@ class NeighborList {
   std::vector<std::uint32_t> start_;  // column c holds order_[start_[c] .. start_[c+1])
   std::vector<double> zsorted_;
   std::vector<double> sorted_xyr_;        // x, y, radius in (column, z) order
-  std::vector<std::uint32_t> window_;     // per grain and stencil column: first index of its z window
   std::vector<int> column_;               // column of each grain
   std::vector<std::uint32_t> fill_;       // counting-sort cursor per column
   std::vector<std::uint32_t> from_, to_;  // renumbering: new slot -> old slot, old slot -> new
@@ -73,9 +72,14 @@ class NeighborList {
   std::vector<int> column_scratch_;
   std::vector<double> permute_scratch_;
   std::vector<std::int64_t> permute_id_scratch_;
-  // One grain's partners while its pairs are generated: (partner << 4) | stencil column, so sorting
-  // the keys sorts by partner, and the image shift is the stencil column's.
-  std::vector<std::uint64_t> partners_;
+  // The pairs as the half-stencil scan finds them (i << 32 | j, the shift added to x_i - x_j), then
+  // counted into order by i (count_), each grain's partners sorted by j.
+  struct Found {
+    std::uint64_t key;
+    double sx, sy;
+  };
+  std::vector<Found> found_, by_i_;
+  std::vector<std::uint32_t> count_;
   std::size_t builds_ = 0;
 };
 
