@@ -1,5 +1,6 @@
 // Google Benchmark cases of the engine on the paper's scene in steady flow: the cost of each effect
 // and of the unoptimised path. Counters: ns per particle-step.
+#include <algorithm>
 #include <benchmark/benchmark.h>
 
 #include "bench/flow_state.hpp"
@@ -21,15 +22,29 @@ void report(benchmark::State& state, const Simulation& sim) {
       benchmark::Counter(static_cast<double>(sim.grains().size()), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["contacts"] = static_cast<double>(sim.stats().contacts);
   state.counters["candidates"] = static_cast<double>(sim.neighbors().pairs().size());
+  state.counters["near"] = static_cast<double>(sim.workspace().near.pairs.size());
 }
+
+// Builds of the neighbour list and of the near list per 1000 steps of the timed loop.
+struct BuildRates {
+  std::size_t builds, near_builds;
+  explicit BuildRates(const Simulation& sim) : builds(sim.neighbors().builds()), near_builds(sim.workspace().near.builds) {}
+  void report(benchmark::State& state, const Simulation& sim) const {
+    const double per = 1000.0 / static_cast<double>(std::max<benchmark::IterationCount>(state.iterations(), 1));
+    state.counters["builds_per_1000"] = per * static_cast<double>(sim.neighbors().builds() - builds);
+    state.counters["near_builds_per_1000"] = per * static_cast<double>(sim.workspace().near.builds - near_builds);
+  }
+};
 
 // With `ledger`, the same state stepped with the energy ledger kept (sim/energy_ledger.hpp), as
 // `vibrochute run` steps it: BM_Step*Ledger / BM_Step* is the ledger's cost.
 void step_scene(benchmark::State& state, const std::vector<std::string>& sets, bool ledger = false, int threads = 1) {
   auto sim = bench::flowing_state(VIBROCHUTE_SOURCE_DIR, sets, 20.0, ledger);
   sim->set_threads(threads);
+  const BuildRates rates(*sim);
   for (auto _ : state) sim->step();
   report(state, *sim);
+  rates.report(state, *sim);
 }
 
 void BM_StepFixed(benchmark::State& s) { step_scene(s, kFixed); }

@@ -71,6 +71,7 @@ class Simulation {
   const ContactStats& stats() const { return stats_; }
   NeighborList& neighbors() { return neighbors_; }
   const NeighborList& neighbors() const { return neighbors_; }
+  const ContactWorkspace& workspace() const { return workspace_; }  // the force loop's scratch (benchmarks read it)
   // After grains' masses or radii change (restarts): recomputes the cached integration factors.
   void refresh_integration_factors();
   // Sets the step count (restarts): the base phase follows from it.
