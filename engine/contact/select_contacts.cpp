@@ -24,42 +24,53 @@ VIBROCHUTE_SCALAR void flag_all(const Grains& g, const PairList& pl, double near
   }
 }
 
-// Near pairs [begin, end): the pairs in contact, ascending, written from out[0]; returns how many.
-// PairView::separation's operations, on the near list's own copies of the pairs' grains and shifts.
-// Branch-free: every pair is written and the count advances by the test (a quarter of the near pairs
-// touch, unpredictably: a branch, or a flag per pair compacted afterwards, cost more).
-VIBROCHUTE_SCALAR std::size_t select_near(const Grains& g, const NearList& nl, std::size_t begin, std::size_t end,
-                                          std::uint32_t* __restrict out) {
-  const double *x = g.x.data(), *y = g.y.data(), *z = g.z.data(), *rad = g.radius.data();
-  const std::uint32_t *ni = nl.i.data(), *nj = nl.j.data(), *pairs = nl.pairs.data();
-  const double *sx = nl.sx.data(), *sy = nl.sy.data();
-  std::size_t m = 0;
+// Near pairs [begin, end): contact flags (1 = touching). PairView::separation's operations, on the
+// near list's own copies of the pairs' grains and shifts, against its (R_i + R_j)^2 (the same
+// product of the same sum). A flag a pair, compacted afterwards: writing each pair's index where the
+// count of contacts so far says (branch-free) made every store wait on the comparisons before it
+// (2.07 against 1.46 ns a pair, measured alone).
+VIBROCHUTE_SCALAR void flag_near(const Grains& g, const NearList& nl, std::size_t begin, std::size_t end,
+                                 std::uint8_t* __restrict flags) {
+  const double *x = g.x.data(), *y = g.y.data(), *z = g.z.data();
+  const std::uint32_t *ni = nl.i.data(), *nj = nl.j.data();
+  const double *sx = nl.sx.data(), *sy = nl.sy.data(), *touch_sq = nl.touch_sq.data();
   for (std::size_t k = begin; k < end; ++k) {
     const std::uint32_t i = ni[k], j = nj[k];
     const double dx = x[i] - x[j] + sx[k];
     const double dy = y[i] - y[j] + sy[k];
     const double dz = z[i] - z[j];
-    const double rsq = dx * dx + dy * dy + dz * dz, radsum = rad[i] + rad[j];
-    out[m] = pairs[k];
-    m += rsq < radsum * radsum ? 1 : 0;
+    const double rsq = dx * dx + dy * dy + dz * dz;
+    flags[k] = rsq < touch_sq[k] ? 1 : 0;
   }
-  return m;
 }
 
+// Per 8-bit mask, the positions of its set bits, ascending (the rest zero).
+struct SetBits {
+  std::uint8_t at[256][8] = {};
+  constexpr SetBits() {
+    for (int mask = 0; mask < 256; ++mask)
+      for (int b = 0, n = 0; b < 8; ++b)
+        if (mask >> b & 1) at[mask][n++] = static_cast<std::uint8_t>(b);
+  }
+};
+constexpr SetBits kSetBits;
+
 // The indices in [begin, end) whose flag has `bit`, ascending, written from out[0]; eight flags a
-// word (begin is a multiple of 8 and the flags are zero-padded to whole words): most words hold none.
+// word (begin is a multiple of 8 and the flags are zero-padded to whole words). Branch-free: a word's
+// flags become an 8-bit mask (one multiply), whose set bits' positions a table gives; all eight are
+// written and the count advances by the mask's popcount, so out must hold 8 past the last word's
+// first index (a member's share, whole words, never writes into the next one's).
 std::size_t compact(const std::uint8_t* flags, std::size_t begin, std::size_t end, std::uint8_t bit,
                     std::uint32_t* __restrict out) {
-  const std::uint64_t mask = 0x0101010101010101ULL * bit;
+  const int shift = std::countr_zero(static_cast<unsigned>(bit));
   std::size_t m = 0;
   for (std::size_t w = begin; w < end; w += 8) {
     std::uint64_t bits;
     std::memcpy(&bits, flags + w, 8);
-    bits &= mask;
-    while (bits) {
-      out[m++] = static_cast<std::uint32_t>(w + (std::countr_zero(bits) >> 3));
-      bits &= bits - 1;
-    }
+    const auto mask = static_cast<unsigned>((((bits >> shift) & 0x0101010101010101ULL) * 0x0102040810204080ULL) >> 56);
+    const std::uint8_t* at = kSetBits.at[mask];
+    for (int u = 0; u < 8; ++u) out[m + static_cast<std::size_t>(u)] = static_cast<std::uint32_t>(w + at[u]);
+    m += static_cast<std::size_t>(std::popcount(mask));
   }
   return m;
 }
@@ -84,21 +95,21 @@ bool prepare_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws
   const std::size_t n = pl.size();
   const bool full = ws.near.skin <= 0.0 || near_list_stale(g, pl, ws);
   const std::size_t tested = full ? n : ws.near.pairs.size();
-  if (full) {
-    // Flags padded to whole 8-byte words, the padding zero, so the compaction reads a word at a time.
-    const std::size_t padded = (tested + 7) / 8 * 8;
-    grow_to(ws.touch, padded);
-    std::fill(ws.touch.begin() + static_cast<std::ptrdiff_t>(tested),
-              ws.touch.begin() + static_cast<std::ptrdiff_t>(padded), std::uint8_t{0});
-  }
-  grow_to(ws.selected, tested);
+  // Flags padded to whole 8-byte words, the padding zero, so the compaction reads a word at a time
+  // (and writes up to 8 indices past the contacts).
+  std::vector<std::uint8_t>& flags = full ? ws.touch : ws.near.touch;
+  const std::size_t padded = (tested + 7) / 8 * 8;
+  grow_to(flags, padded);
+  std::fill(flags.begin() + static_cast<std::ptrdiff_t>(tested), flags.begin() + static_cast<std::ptrdiff_t>(padded),
+            std::uint8_t{0});
+  grow_to(ws.selected, padded + 8);
   grow_to(ws.touching, tested);
   if (full && ws.near.skin > 0.0) {
-    grow_to(ws.near_selected, n);
+    grow_to(ws.near_selected, padded + 8);
     if (ws.near.pairs.capacity() < n) {  // finish_selection fills them up to n
       const std::size_t room = n + n / 4 + 16;
       ws.near.pairs.reserve(room), ws.near.i.reserve(room), ws.near.j.reserve(room);
-      ws.near.sx.reserve(room), ws.near.sy.reserve(room);
+      ws.near.sx.reserve(room), ws.near.sy.reserve(room), ws.near.touch_sq.reserve(room);
     }
   }
   ws.batch.reserve(tested);
@@ -122,8 +133,12 @@ Range select_share(const Grains& g, const PairList& pl, ContactWorkspace& ws, bo
   }
   // The near list only. Flags of candidates are not rewritten here: the spring reset compares the
   // contact lists of consecutive calls instead (reset_springs_share).
-  const Range r = share(ws.near.pairs.size(), t, members);
-  const std::size_t m = select_near(g, ws.near, r.begin, r.end, ws.selected.data() + r.begin);
+  const Range r = word_share(ws.near.pairs.size(), t, members);
+  flag_near(g, ws.near, r.begin, r.end, ws.near.touch.data());
+  std::uint32_t* __restrict out = ws.selected.data() + r.begin;
+  const std::size_t m = compact(ws.near.touch.data(), r.begin, (r.end + 7) / 8 * 8, 1, out);
+  const std::uint32_t* __restrict near = ws.near.pairs.data();
+  for (std::size_t k = 0; k < m; ++k) out[k] = near[out[k]];  // near index -> pair
   ws.member_contacts[member] = m;
   return {r.begin, r.begin + m};
 }
@@ -142,10 +157,12 @@ void finish_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws,
   }
   ws.near.pairs.resize(k);
   NearList& nl = ws.near;
-  nl.i.resize(k), nl.j.resize(k), nl.sx.resize(k), nl.sy.resize(k);
+  nl.i.resize(k), nl.j.resize(k), nl.sx.resize(k), nl.sy.resize(k), nl.touch_sq.resize(k);
+  const PairView v(g, pl);
   for (std::size_t q = 0; q < k; ++q) {
     const std::uint32_t p = nl.pairs[q];
-    nl.i[q] = pl.i[p], nl.j[q] = pl.j[p], nl.sx[q] = pl.sx[p], nl.sy[q] = pl.sy[p];
+    const double radsum = v.radsum(p);
+    nl.i[q] = pl.i[p], nl.j[q] = pl.j[p], nl.sx[q] = pl.sx[p], nl.sy[q] = pl.sy[p], nl.touch_sq[q] = radsum * radsum;
   }
   ws.near.x0.assign(g.x.begin(), g.x.end());
   ws.near.y0.assign(g.y.begin(), g.y.end());
