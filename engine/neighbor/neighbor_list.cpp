@@ -129,25 +129,24 @@ bool NeighborList::build(Grains& g, bool renumber) {
       }
     }
   }
-  // Counted into order by i, then each grain's partners sorted by j: the list ordered by (i, j), a
-  // deterministic, cache-friendly order independent of the column layout.
-  count_.assign(n + 1, 0);
-  for (std::size_t f = 0; f < found; ++f) ++count_[(found_[f].key >> 32) + 1];
-  std::partial_sum(count_.begin(), count_.end(), count_.begin());
+  // Sorted by (i, j) in two stable counting passes, by j and then by i (no comparison sort: their
+  // branches mispredicted): a deterministic, cache-friendly order independent of the column layout.
+  const auto counting_pass = [&](const Found* from, Found* to, int shift) {
+    count_.assign(n + 1, 0);
+    for (std::size_t f = 0; f < found; ++f) ++count_[((from[f].key >> shift) & 0xffffffffu) + 1];
+    std::partial_sum(count_.begin(), count_.end(), count_.begin());
+    for (std::size_t f = 0; f < found; ++f) to[count_[(from[f].key >> shift) & 0xffffffffu]++] = from[f];
+  };
   by_i_.resize(found);
-  for (std::size_t f = 0; f < found; ++f) by_i_[count_[found_[f].key >> 32]++] = found_[f];
+  counting_pass(found_.data(), by_i_.data(), 0);   // by j
+  counting_pass(by_i_.data(), found_.data(), 32);  // by i, stable: (i, j)
   std::swap(old_, pairs_);
   pairs_.clear();
   pairs_.resize(found);
-  for (std::size_t a = 0, f = 0; a < n; ++a) {
-    const std::size_t end = count_[a];  // after the scatter: where grain a's partners end
-    std::sort(by_i_.begin() + static_cast<std::ptrdiff_t>(f), by_i_.begin() + static_cast<std::ptrdiff_t>(end),
-              [](const Found& u, const Found& v) { return u.key < v.key; });
-    for (; f < end; ++f) {
-      pairs_.i[f] = static_cast<std::uint32_t>(by_i_[f].key >> 32);
-      pairs_.j[f] = static_cast<std::uint32_t>(by_i_[f].key);
-      pairs_.sx[f] = by_i_[f].sx, pairs_.sy[f] = by_i_[f].sy;
-    }
+  for (std::size_t f = 0; f < found; ++f) {
+    pairs_.i[f] = static_cast<std::uint32_t>(found_[f].key >> 32);
+    pairs_.j[f] = static_cast<std::uint32_t>(found_[f].key);
+    pairs_.sx[f] = found_[f].sx, pairs_.sy[f] = found_[f].sy;
   }
 
   // Carry the contact history: both lists are ordered by (i, j) and slots are grain identities

@@ -73,7 +73,7 @@ class NeighborList {
   std::vector<double> permute_scratch_;
   std::vector<std::int64_t> permute_id_scratch_;
   // The pairs as the half-stencil scan finds them (i << 32 | j, the shift added to x_i - x_j), then
-  // counted into order by i (count_), each grain's partners sorted by j.
+  // sorted by two counting passes (count_) through by_i_ and back.
   struct Found {
     std::uint64_t key;
     double sx, sy;
