@@ -1,7 +1,8 @@
 // Google Benchmark cases of the engine on the paper's scene in steady flow: the cost of each effect
 // and of the unoptimised path. Counters: ns per particle-step.
-#include <algorithm>
 #include <benchmark/benchmark.h>
+
+#include <algorithm>
 
 #include "bench/flow_state.hpp"
 #include "contact/pair_forces.hpp"
@@ -28,7 +29,8 @@ void report(benchmark::State& state, const Simulation& sim) {
 // Builds of the neighbour list and of the near list per 1000 steps of the timed loop.
 struct BuildRates {
   std::size_t builds, near_builds;
-  explicit BuildRates(const Simulation& sim) : builds(sim.neighbors().builds()), near_builds(sim.workspace().near.builds) {}
+  explicit BuildRates(const Simulation& sim)
+      : builds(sim.neighbors().builds()), near_builds(sim.workspace().near.builds) {}
   void report(benchmark::State& state, const Simulation& sim) const {
     const double per = 1000.0 / static_cast<double>(std::max<benchmark::IterationCount>(state.iterations(), 1));
     state.counters["builds_per_1000"] = per * static_cast<double>(sim.neighbors().builds() - builds);

@@ -17,25 +17,25 @@ namespace vibrochute {
 
 // Grows v to at least n elements, with headroom: sizes that creep up (contacts, pairs) then reach a
 // capacity that lasts, and the step loop stops allocating.
-template <class T>
-void grow_to(std::vector<T> &v, std::size_t n) {
+template <class T, class A>
+void grow_to(std::vector<T, A> &v, std::size_t n) {
   if (v.size() < n) v.resize(n + n / 4 + 16);
 }
 
 struct ContactBatch {
-  std::vector<double> dx, dy, dz, rsq;  // separation x_i - x_j (periodic image), |.|^2
-  std::vector<double> ri, rj;           // radii
-  std::vector<double> vrx, vry, vrz;    // v_i - v_j
-  std::vector<double> wsx, wsy, wsz;    // R_i w_i + R_j w_j
-  std::vector<double> pimi, pimj;       // the inverse masses entering m_eff
-  std::vector<double> hx, hy, hz;       // the spring: read, advanced, written back
-  std::vector<double> fx, fy, fz;       // out: force on i (j gets the opposite)
-  std::vector<double> lx, ly, lz;       // out: torque lever n x F_t (grain k gets -R_k l)
-  std::vector<double> overlap;          // out
-  std::vector<double> damp;             // out, ledger only: normal damping force on i = damp (dx, dy, dz)
-  std::vector<double> ftx, fty, ftz;    // out, ledger only: tangential force on i
-  std::vector<double> power_damping, power_tangential;  // contact_power's scratch
-  std::vector<std::uint32_t> gi, gj;                    // ledger only: the contact's grains (contact_power reads them)
+  Column dx, dy, dz, rsq;                  // separation x_i - x_j (periodic image), |.|^2
+  Column ri, rj;                           // radii
+  Column vrx, vry, vrz;                    // v_i - v_j
+  Column wsx, wsy, wsz;                    // R_i w_i + R_j w_j
+  Column pimi, pimj;                       // the inverse masses entering m_eff
+  Column hx, hy, hz;                       // the spring: read, advanced, written back
+  Column fx, fy, fz;                       // out: force on i (j gets the opposite)
+  Column lx, ly, lz;                       // out: torque lever n x F_t (grain k gets -R_k l)
+  Column overlap;                          // out
+  Column damp;                             // out, ledger only: normal damping force on i = damp (dx, dy, dz)
+  Column ftx, fty, ftz;                    // out, ledger only: tangential force on i
+  Column power_damping, power_tangential;  // contact_power's scratch
+  std::vector<std::uint32_t> gi, gj;       // ledger only: the contact's grains (contact_power reads them)
   void reserve_power(std::size_t n) { grow_to(power_damping, n), grow_to(power_tangential, n); }
   void reserve(std::size_t n) {
     if (dx.size() >= n) return;

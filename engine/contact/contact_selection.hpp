@@ -27,7 +27,7 @@ struct NearList {
   std::vector<double> sx, sy;       // pairs' image shifts
   std::vector<double> touch_sq;     // pairs' (R_i + R_j)^2: in contact below it (radii never change within a list)
   std::vector<std::uint8_t> touch;  // per near pair: 1 when in contact
-  std::vector<double> x0, y0, z0;   // the positions it was made at
+  Column x0, y0, z0;                // the positions it was made at
   std::uint64_t generation = 0;     // the pair list's it was made from
   std::size_t builds = 0;
 };

@@ -6,7 +6,7 @@
 
 namespace vibrochute {
 
-std::array<std::vector<double>*, 21> Grains::columns() {
+std::array<Column*, 21> Grains::columns() {
   return {&x,
           &y,
           &z,
@@ -52,13 +52,12 @@ std::size_t Grains::add(double px, double py, double pz, double r, double m, std
 }
 
 void Grains::permute(const std::vector<std::uint32_t>& from) {
-  std::vector<double> scratch;
+  Column scratch;
   std::vector<std::int64_t> id_scratch;
   permute(from, scratch, id_scratch);
 }
 
-void Grains::permute(const std::vector<std::uint32_t>& from, std::vector<double>& scratch,
-                     std::vector<std::int64_t>& id_scratch) {
+void Grains::permute(const std::vector<std::uint32_t>& from, Column& scratch, std::vector<std::int64_t>& id_scratch) {
   const std::size_t n = size();
   if (from.size() != n) throw std::invalid_argument("Grains::permute: a permutation of another size");
   scratch.resize(n);

@@ -22,8 +22,8 @@ H5Object link_props() {
 }
 
 template <class T>
-void write_impl(const H5File& f, const std::string& name, const std::vector<T>& data,
-                const std::vector<std::size_t>& dims, const std::string& unit, hid_t type) {
+void write_impl(const H5File& f, const std::string& name, std::span<const T> data, const std::vector<std::size_t>& dims,
+                const std::string& unit, hid_t type) {
   std::size_t count = 1;
   std::vector<hsize_t> hd(dims.begin(), dims.end());
   for (auto d : dims) count *= d;
@@ -138,13 +138,13 @@ void H5File::group(const std::string& path) {
   if (g.id() < 0) fail(path_, "cannot create group " + path);
 }
 
-void H5File::write(const std::string& dataset, const std::vector<double>& data, const std::vector<std::size_t>& dims,
+void H5File::write(const std::string& dataset, std::span<const double> data, const std::vector<std::size_t>& dims,
                    const std::string& unit) {
   write_impl(*this, dataset, data, dims, unit, H5T_NATIVE_DOUBLE);
 }
 
-void H5File::write(const std::string& dataset, const std::vector<std::int64_t>& data,
-                   const std::vector<std::size_t>& dims, const std::string& unit) {
+void H5File::write(const std::string& dataset, std::span<const std::int64_t> data, const std::vector<std::size_t>& dims,
+                   const std::string& unit) {
   write_impl(*this, dataset, data, dims, unit, H5T_NATIVE_INT64);
 }
 

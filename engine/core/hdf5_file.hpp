@@ -4,6 +4,7 @@
 #include <hdf5.h>
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -34,9 +35,9 @@ class H5File {
   hid_t id() const { return file_.id(); }
 
   bool exists(const std::string& object) const;
-  void write(const std::string& dataset, const std::vector<double>& data, const std::vector<std::size_t>& dims,
+  void write(const std::string& dataset, std::span<const double> data, const std::vector<std::size_t>& dims,
              const std::string& unit = "");
-  void write(const std::string& dataset, const std::vector<std::int64_t>& data, const std::vector<std::size_t>& dims,
+  void write(const std::string& dataset, std::span<const std::int64_t> data, const std::vector<std::size_t>& dims,
              const std::string& unit = "");
   // A dataset of doubles written in slabs along its first dimension (frames): chunked by `chunk`,
   // shuffled and deflated. write_rows writes rows [first, first + data.size() / row size).

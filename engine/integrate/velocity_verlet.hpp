@@ -13,7 +13,7 @@ namespace vibrochute {
 // dt/2 / m and dt/2 / I per flowing grain, computed once with the same operations nve/sphere
 // performs every step (dtf / m; dtf / 0.4 / (r^2 m)), so caching them changes no bit.
 struct IntegrationFactors {
-  std::vector<double> half_dt_over_mass, half_dt_over_inertia;
+  Column half_dt_over_mass, half_dt_over_inertia;
   IntegrationFactors() = default;
   IntegrationFactors(const Grains& g, double dt) { assign(g, dt); }
   // In place: a refresh after a renumbering rebuild (run.reorder) allocates nothing.
@@ -38,8 +38,8 @@ template <bool Rotation>
 void kick_drift_zero(double* __restrict x, double* __restrict y, double* __restrict z, double* __restrict vx,
                      double* __restrict vy, double* __restrict vz, double* __restrict wx, double* __restrict wy,
                      double* __restrict wz, double* __restrict fx, double* __restrict fy, double* __restrict fz,
-                     double* __restrict tx, double* __restrict ty, double* __restrict tz,
-                     const double* __restrict hm, const double* __restrict hi, double dt, std::size_t n) {
+                     double* __restrict tx, double* __restrict ty, double* __restrict tz, const double* __restrict hm,
+                     const double* __restrict hi, double dt, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) {
     const double ux = vx[i] + hm[i] * fx[i], uy = vy[i] + hm[i] * fy[i], uz = vz[i] + hm[i] * fz[i];
     vx[i] = ux, vy[i] = uy, vz[i] = uz;
@@ -76,11 +76,11 @@ void initial_integrate(Grains& g, const IntegrationFactors& k, double dt, std::s
   e = std::min(e, g.size());
   const std::size_t f = std::min(e, g.n_flowing);
   if (b < f)
-    detail::kick_drift_zero<Rotation>(g.x.data() + b, g.y.data() + b, g.z.data() + b, g.vx.data() + b,
-                                      g.vy.data() + b, g.vz.data() + b, g.wx.data() + b, g.wy.data() + b,
-                                      g.wz.data() + b, g.fx.data() + b, g.fy.data() + b, g.fz.data() + b,
-                                      g.tx.data() + b, g.ty.data() + b, g.tz.data() + b,
-                                      k.half_dt_over_mass.data() + b, k.half_dt_over_inertia.data() + b, dt, f - b);
+    detail::kick_drift_zero<Rotation>(g.x.data() + b, g.y.data() + b, g.z.data() + b, g.vx.data() + b, g.vy.data() + b,
+                                      g.vz.data() + b, g.wx.data() + b, g.wy.data() + b, g.wz.data() + b,
+                                      g.fx.data() + b, g.fy.data() + b, g.fz.data() + b, g.tx.data() + b,
+                                      g.ty.data() + b, g.tz.data() + b, k.half_dt_over_mass.data() + b,
+                                      k.half_dt_over_inertia.data() + b, dt, f - b);
   g.zero_forces(std::max(b, f), e);
 }
 
@@ -91,11 +91,10 @@ void final_integrate(Grains& g, const IntegrationFactors& k, std::size_t b = 0, 
                      double gx = 0.0, double gz = 0.0) {
   e = std::min(e, g.n_flowing);
   if (b >= e) return;
-  detail::weigh_kick<Rotation, Weight>(g.vx.data() + b, g.vy.data() + b, g.vz.data() + b, g.wx.data() + b,
-                                       g.wy.data() + b, g.wz.data() + b, g.fx.data() + b, g.fy.data() + b,
-                                       g.fz.data() + b, g.tx.data() + b, g.ty.data() + b, g.tz.data() + b,
-                                       k.half_dt_over_mass.data() + b, k.half_dt_over_inertia.data() + b,
-                                       g.mass.data() + b, gx, gz, e - b);
+  detail::weigh_kick<Rotation, Weight>(
+      g.vx.data() + b, g.vy.data() + b, g.vz.data() + b, g.wx.data() + b, g.wy.data() + b, g.wz.data() + b,
+      g.fx.data() + b, g.fy.data() + b, g.fz.data() + b, g.tx.data() + b, g.ty.data() + b, g.tz.data() + b,
+      k.half_dt_over_mass.data() + b, k.half_dt_over_inertia.data() + b, g.mass.data() + b, gx, gz, e - b);
 }
 
 }  // namespace vibrochute

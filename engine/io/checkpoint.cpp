@@ -5,8 +5,8 @@
 
 namespace vibrochute {
 namespace {
-using Column = std::vector<double> Grains::*;
-const std::pair<const char*, Column> kColumns[] = {
+using ColumnOf = Column Grains::*;
+const std::pair<const char*, ColumnOf> kColumns[] = {
     {"x", &Grains::x},       {"y", &Grains::y},          {"z", &Grains::z},   {"vx", &Grains::vx},
     {"vy", &Grains::vy},     {"vz", &Grains::vz},        {"wx", &Grains::wx}, {"wy", &Grains::wy},
     {"wz", &Grains::wz},     {"fx", &Grains::fx},        {"fy", &Grains::fy}, {"fz", &Grains::fz},
@@ -89,7 +89,7 @@ void read_simulation_state(const H5File& f, const std::string& group, Simulation
     auto v = f.read_doubles(group + "/grains/" + name);
     if (v.size() != g.size())
       throw std::runtime_error(f.path() + ": checkpoint column " + name + " has the wrong size");
-    g.*col = std::move(v);
+    (g.*col).assign(v.begin(), v.end());
   }
   sim.set_steps(f.read_int_attr(group, "step"));
   if (f.has_attr(group, "switch_step")) {

@@ -10,10 +10,10 @@
 namespace vibrochute {
 namespace {
 
-using Column = std::vector<double> Grains::*;
+using ColumnOf = Column Grains::*;
 
 // Interleaves three columns of the flowing grains as an n x 3 array.
-std::vector<double> xyz(const Grains& g, Column a, Column b, Column c) {
+std::vector<double> xyz(const Grains& g, ColumnOf a, ColumnOf b, ColumnOf c) {
   const std::size_t n = g.n_flowing;
   std::vector<double> out(3 * n);
   for (std::size_t k = 0; k < n; ++k) {
@@ -67,7 +67,7 @@ std::string write_final_state(H5File& f, const Simulation& sim) {
   const auto by_id = slots_by_id(sim.grains());
   Grains copy;
   const Grains& g = in_id_order(sim.grains(), by_id, copy);  // in id order, whatever the slots (run.reorder)
-  const auto reference = [&](const std::vector<double>& v) {
+  const auto reference = [&](const Column& v) {
     std::vector<double> out(v.size());
     for (std::size_t q = 0; q < v.size(); ++q) out[q] = v[slot_at(by_id, q)];
     return out;

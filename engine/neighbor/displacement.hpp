@@ -9,8 +9,8 @@
 namespace vibrochute {
 
 inline bool any_displaced_beyond(const double* __restrict x, const double* __restrict y, const double* __restrict z,
-                                 const double* __restrict x0, const double* __restrict y0,
-                                 const double* __restrict z0, std::size_t n, double limit_sq) {
+                                 const double* __restrict x0, const double* __restrict y0, const double* __restrict z0,
+                                 std::size_t n, double limit_sq) {
   std::size_t beyond = 0;
   for (std::size_t k = 0; k < n; ++k) {
     const double dx = x[k] - x0[k], dy = y[k] - y0[k], dz = z[k] - z0[k];

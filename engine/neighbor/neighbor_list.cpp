@@ -137,7 +137,7 @@ bool NeighborList::build(Grains& g, bool renumber) {
     std::partial_sum(count_.begin(), count_.end(), count_.begin());
     for (std::size_t f = 0; f < found; ++f) to[count_[(from[f].key >> shift) & 0xffffffffu]++] = from[f];
   };
-  by_i_.resize(found);
+  if (by_i_.size() < found) by_i_.resize(found + found / 4 + 64);
   counting_pass(found_.data(), by_i_.data(), 0);   // by j
   counting_pass(by_i_.data(), found_.data(), 32);  // by i, stable: (i, j)
   std::swap(old_, pairs_);
@@ -216,7 +216,7 @@ void NeighborList::rebuild_from_reference(Grains& g, const std::vector<double>& 
                                           const std::vector<double>& z0) {
   if (x0.size() != g.size() || y0.size() != g.size() || z0.size() != g.size())
     throw std::runtime_error("neighbour list: reference positions for another number of grains");
-  std::vector<double> x = x0, y = y0, z = z0;
+  Column x(x0.begin(), x0.end()), y(y0.begin(), y0.end()), z(z0.begin(), z0.end());
   std::swap(g.x, x);
   std::swap(g.y, y);
   std::swap(g.z, z);

@@ -35,9 +35,9 @@ class NeighborList {
 
   // The positions of the last build, the rebuild test's reference. Checkpoints keep them: a run
   // resumed at any step then rebuilds (and wraps) on the uninterrupted run's schedule.
-  const std::vector<double>& reference_x() const { return x0_; }
-  const std::vector<double>& reference_y() const { return y0_; }
-  const std::vector<double>& reference_z() const { return z0_; }
+  const Column& reference_x() const { return x0_; }
+  const Column& reference_y() const { return y0_; }
+  const Column& reference_z() const { return z0_; }
   // The list as its last build made it from those positions, and them as the reference; the grains
   // stay where they are (not wrapped). Springs start at zero (restore_contacts sets them).
   void rebuild_from_reference(Grains& g, const std::vector<double>& x0, const std::vector<double>& y0,
@@ -56,7 +56,7 @@ class NeighborList {
   double reach_, skin_;
   int nx_, ny_;
   PairList pairs_, old_;
-  std::vector<double> x0_, y0_, z0_;
+  Column x0_, y0_, z0_;
   std::vector<std::uint32_t> order_;  // grains sorted by (column, z)
   std::vector<std::uint32_t> start_;  // column c holds order_[start_[c] .. start_[c+1])
   std::vector<double> zsorted_;
@@ -70,7 +70,7 @@ class NeighborList {
   };
   std::vector<Open> open_;
   std::vector<int> column_scratch_;
-  std::vector<double> permute_scratch_;
+  Column permute_scratch_;
   std::vector<std::int64_t> permute_id_scratch_;
   // The pairs as the half-stencil scan finds them (i << 32 | j, the shift added to x_i - x_j), then
   // sorted by two counting passes (count_) through by_i_ and back.

@@ -31,8 +31,16 @@ void PairList::add(std::uint32_t a, std::uint32_t b, double shift_x, double shif
 }
 
 void PairList::resize(std::size_t n) {
-  for (auto* v : {&i, &j}) v->resize(n);
-  for (auto* v : {&sx, &sy, &hx, &hy, &hz}) v->resize(n);
+  // With headroom when it grows, as push_back would give: lists that creep up stop reallocating.
+  const std::size_t room = i.capacity() < n ? n + n / 4 + 64 : 0;
+  for (auto* v : {&i, &j}) {
+    if (room) v->reserve(room);
+    v->resize(n);
+  }
+  for (auto* v : {&sx, &sy, &hx, &hy, &hz}) {
+    if (room) v->reserve(room);
+    v->resize(n);
+  }
 }
 
 }  // namespace vibrochute

@@ -78,9 +78,9 @@ SettledBed pour_bed(const Scene& scene, const PourProgress& progress) {
   sim.neighbors().build(sim.grains());  // wraps x, y into the box
   const Grains& s = sim.grains();
   SettledBed bed;
-  bed.x = s.x;
-  bed.y = s.y;
-  bed.z = s.z;
+  bed.x.assign(s.x.begin(), s.x.end());
+  bed.y.assign(s.y.begin(), s.y.end());
+  bed.z.assign(s.z.begin(), s.z.end());
   bed.radius = radius;
   bed.pour_time = sim.time();
   bed.max_speed = max_speed;

@@ -48,7 +48,7 @@ void add_weight(double* __restrict f, const double* __restrict m, double g, std:
 }
 
 // sum of m q over the flowing grains (q: a coordinate).
-double mass_moment(const Grains& g, const std::vector<double>& q) {
+double mass_moment(const Grains& g, const Column& q) {
   double s = 0;
   for (std::size_t i = 0; i < g.n_flowing; ++i) s += g.mass[i] * q[i];
   return s;
