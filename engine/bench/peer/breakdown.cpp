@@ -16,11 +16,14 @@ Breakdown breakdown(const Simulation& start, const Scene& scene, std::int64_t st
   {
     Simulation s = start;
     const auto builds0 = s.neighbors().builds();
+    const auto near_builds0 = s.workspace().near.builds;
     const auto t0 = Clock::now();
     s.run(steps);
     b.step = 1e6 * seconds_since(t0) / static_cast<double>(steps);
     b.rebuild_rate = static_cast<double>(s.neighbors().builds() - builds0) / static_cast<double>(steps);
+    b.near_rebuild_rate = static_cast<double>(s.workspace().near.builds - near_builds0) / static_cast<double>(steps);
     b.candidates = s.neighbors().pairs().size();
+    b.near = s.workspace().near.pairs.size();
     b.contacts = s.stats().contacts;
   }
   {
@@ -108,18 +111,19 @@ Machine measure_machine() {
 }
 
 Work step_work(const Breakdown& b, std::size_t grains) {
-  // Selection: 2 indices, 2 shifts, 8 doubles of positions and radii, 1 flag; ~12 flops.
+  // Selection: per near pair 2 indices, 2 shifts, the contact distance, 6 doubles of positions and
+  // a flag, ~12 flops; at each near-list remake the same over every candidate (with radii, 2 flags).
   // Law: gather ~27 loads + 17 stores, law ~120 flops (divisions and roots counted once), scatter
   // ~40 memory operations. Per grain: integration (2 kicks x 6 + drift 3 components) ~ 40 loads and
-  // stores, ~30 flops; rebuild check 6 loads, 9 flops.
-  const double c = static_cast<double>(b.candidates), m = static_cast<double>(b.contacts),
-               n = static_cast<double>(grains);
+  // stores, ~30 flops; rebuild checks 2 x 6 loads, 9 flops.
+  const double c = static_cast<double>(b.candidates), q = static_cast<double>(b.near),
+               m = static_cast<double>(b.contacts), n = static_cast<double>(grains), r = b.near_rebuild_rate;
   Work w;
-  w.flops = 12 * c + 120 * m + 39 * n;
-  w.bytes = (8 + 16 + 64 + 1) * c + 84 * 8 * m + 46 * 8 * n;
+  w.flops = 12 * q + 14 * c * r + 120 * m + 48 * n;
+  w.bytes = (8 + 16 + 8 + 48 + 1) * q + (8 + 16 + 64 + 2) * c * r + 84 * 8 * m + 52 * 8 * n;
   // Resident: 23 columns a grain (core/grains.hpp), a candidate's indices, shifts and spring (48 B)
-  // and its flag, a contact's batch row (~30 doubles).
-  w.resident = 23 * 8 * n + 49 * c + 30 * 8 * m;
+  // and its flag, a near pair's copy (37 B), a contact's batch row (~30 doubles).
+  w.resident = 23 * 8 * n + 49 * c + 37 * q + 30 * 8 * m;
   return w;
 }
 

@@ -11,7 +11,10 @@ namespace vibrochute::bench {
 
 struct Breakdown {
   double step = 0, forces = 0, build = 0, rebuild_rate = 0, integrate = 0, observe = 0;  // us per step
-  std::size_t candidates = 0, contacts = 0;
+  // `forces` is timed on a still state, whose near list stays valid: the step's near-list remakes
+  // (a test of every candidate, near_rebuild_rate per step) fall in the rest.
+  double near_rebuild_rate = 0;
+  std::size_t candidates = 0, near = 0, contacts = 0;
 };
 Breakdown breakdown(const Simulation& start, const Scene& scene, std::int64_t steps);
 

@@ -134,8 +134,10 @@ int main(int argc, char** argv) {
         "observe (at the paper's rates) %.3f\n",
         b.step, b.forces, build_per_step, b.build, b.rebuild_rate > 0 ? 1 / b.rebuild_rate : 0.0, b.integrate,
         b.step - b.forces - build_per_step - b.integrate, b.observe);
-    std::printf("  candidates %zu, contacts %zu, peak RSS of the bench so far %.1f MiB\n", b.candidates, b.contacts,
-                peak_rss_mib());
+    std::printf(
+        "  candidates %zu, near pairs %zu (the near list remade every %.0f steps, in the rest), contacts %zu, peak RSS "
+        "of the bench so far %.1f MiB\n",
+        b.candidates, b.near, b.near_rebuild_rate > 0 ? 1 / b.near_rebuild_rate : 0.0, b.contacts, peak_rss_mib());
     if (sc.name == "fixed") fixed_breakdown = b, fixed_grains = start.grains().size();
     {
       const ThreadsResult t = compare_threads(start, steps / 2, reps);
