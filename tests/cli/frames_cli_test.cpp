@@ -39,7 +39,7 @@ std::vector<std::string> run_args(const std::string& out, double checkpoint_ever
           "--set",
           "grains.count=300",
           "--set",
-          "run.duration=8",
+          "run.duration=12",
           "--set",
           "steady.mode=off",
           "--set",
@@ -109,16 +109,17 @@ void expect_refused(const Result& r, std::initializer_list<const char*> words) {
 
 TEST_F(FramesCli, KilledRunResumesToTheSameFrames) {
   const std::string out = kTmp + "/killed.h5";
-  const pid_t pid = spawn(run_args(out, 0.3));
+  // A checkpoint every 0.05 s of a run of ~0.4 s (2026-12-24, 2.4e8 particle-steps/s): killed well before its end.
+  const pid_t pid = spawn(run_args(out, 0.05));
   ASSERT_TRUE(wait_for(out + ".checkpoint", 60)) << "no checkpoint appeared";
   ASSERT_TRUE(fs::exists(out + ".frames")) << "the checkpoint committed the frames taken so far to a segment";
   kill(pid, SIGKILL);
   wait_exit(pid);
   ASSERT_FALSE(fs::exists(out)) << "the run finished before it could be killed: make it longer";
-  EXPECT_EQ(wait_exit(spawn(run_args(out, 0.3))), 0);
+  EXPECT_EQ(wait_exit(spawn(run_args(out, 0.05))), 0);
   EXPECT_FALSE(fs::exists(out + ".frames")) << "a finished run removes its frame segments";
   const auto a = H5File::open(kTmp + "/straight.h5"), b = H5File::open(out);
-  EXPECT_EQ(a.read_int_attr("/frames", "count"), 401);
+  EXPECT_EQ(a.read_int_attr("/frames", "count"), 601);
   for (const char* d : {"/frames/t", "/frames/base_offset", "/frames/flowing/position", "/frames/flowing/velocity",
                         "/frames/flowing/angular_velocity", "/frames/base/position", "/frames/base/velocity",
                         "/frames/flowing/radius", "/final/position"})
@@ -158,9 +159,9 @@ TEST_F(FramesCli, ExportWritesEveryKthFrame) {
   const std::string straight = kTmp + "/straight.h5";
   const auto r = run("export-frames " + straight + " --format extxyz --every 100 --out " + kTmp + "/every.extxyz");
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("5 frames"), std::string::npos) << r.output;  // frames 0, 100, 200, 300, 400
+  EXPECT_NE(r.output.find("7 frames"), std::string::npos) << r.output;  // frames 0, 100, ..., 600
   std::ifstream in(kTmp + "/every.extxyz");
   int headers = 0;
   for (std::string line; std::getline(in, line);) headers += line.rfind("Lattice=", 0) == 0;
-  EXPECT_EQ(headers, 5);
+  EXPECT_EQ(headers, 7);
 }
