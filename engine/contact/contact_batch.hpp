@@ -35,7 +35,7 @@ struct ContactBatch {
   Column damp;                             // out, ledger only: normal damping force on i = damp (dx, dy, dz)
   Column ftx, fty, ftz;                    // out, ledger only: tangential force on i
   Column power_damping, power_tangential;  // contact_power's scratch
-  std::vector<std::uint32_t> gi, gj;       // ledger only: the contact's grains (contact_power reads them)
+  std::vector<std::uint32_t> gi, gj;       // the contact's grains (the accumulation and contact_power read them)
   void reserve_power(std::size_t n) { grow_to(power_damping, n), grow_to(power_tangential, n); }
   void reserve(std::size_t n) {
     if (dx.size() >= n) return;
