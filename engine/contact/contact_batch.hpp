@@ -94,11 +94,6 @@ struct BatchView {
     return ContactInput{dx[k],  dy[k],  dz[k],  rsq[k], ri[k],  rj[k],   vrx[k],
                         vry[k], vrz[k], wsx[k], wsy[k], wsz[k], pimi[k], pimj[k]};
   }
-  [[gnu::always_inline]] void set_input(std::size_t k, const ContactInput &in) const {
-    dx[k] = in.dx, dy[k] = in.dy, dz[k] = in.dz, rsq[k] = in.rsq, ri[k] = in.ri, rj[k] = in.rj;
-    vrx[k] = in.vrx, vry[k] = in.vry, vrz[k] = in.vrz;
-    wsx[k] = in.wsx, wsy[k] = in.wsy, wsz[k] = in.wsz, pimi[k] = in.pimi, pimj[k] = in.pimj;
-  }
   // What accumulation reads (forces, levers) and the overlap; with Ledger the ledger's parts too.
   template <class Tangential, bool Ledger>
   [[gnu::always_inline]] void set_output(std::size_t k, const ContactOutput &o) const {
@@ -113,7 +108,8 @@ struct BatchView {
 // Gathers contacts' state into the batch at [out, out + count): contact k is pair selected[k]. Two
 // passes: what is read through the pair (its grains, image shift, spring), then what is read
 // through the grains. Each loop is short, so the core keeps many of its independent loads in
-// flight (one pass was latency-bound: ~30 cycles a contact). The values are gather_contact's.
+// flight (one pass was latency-bound: ~30 cycles a contact). The values are gather_contact's
+// (grain_inputs is its second part).
 template <class Tangential, bool Ledger>
 VIBROCHUTE_SCALAR void gather_batch(const Grains &g, const PairList &pl, const std::uint32_t *selected,
                                     std::size_t count, std::uint32_t *touching, ContactBatch &b, std::size_t out) {
@@ -128,16 +124,10 @@ VIBROCHUTE_SCALAR void gather_batch(const Grains &g, const PairList &pl, const s
     v.dx[k] = s.dx, v.dy[k] = s.dy, v.dz[k] = s.dz, v.rsq[k] = s.rsq;
     if constexpr (Tangential::needs_history) v.hx[k] = pl.hx[p], v.hy[k] = pl.hy[p], v.hz[k] = pl.hz[p];
   }
-  const double *rad = g.radius.data(), *pim = g.pair_inv_mass.data();
-  const double *vx = g.vx.data(), *vy = g.vy.data(), *vz = g.vz.data();
-  const double *wx = g.wx.data(), *wy = g.wy.data(), *wz = g.wz.data();
   for (std::size_t k = out; k < out + count; ++k) {
-    const std::uint32_t i = v.gi[k], j = v.gj[k];
-    const double ri = rad[i], rj = rad[j];
-    v.ri[k] = ri, v.rj[k] = rj;
-    v.vrx[k] = vx[i] - vx[j], v.vry[k] = vy[i] - vy[j], v.vrz[k] = vz[i] - vz[j];
-    v.wsx[k] = ri * wx[i] + rj * wx[j], v.wsy[k] = ri * wy[i] + rj * wy[j], v.wsz[k] = ri * wz[i] + rj * wz[j];
-    v.pimi[k] = pim[i], v.pimj[k] = pim[j];
+    const GrainInputs q = grain_inputs(g, v.gi[k], v.gj[k]);
+    v.ri[k] = q.ri, v.rj[k] = q.rj, v.vrx[k] = q.vrx, v.vry[k] = q.vry, v.vrz[k] = q.vrz;
+    v.wsx[k] = q.wsx, v.wsy[k] = q.wsy, v.wsz[k] = q.wsz, v.pimi[k] = q.pimi, v.pimj[k] = q.pimj;
   }
 }
 

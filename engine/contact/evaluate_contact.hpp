@@ -11,28 +11,34 @@
 
 namespace vibrochute::detail {
 
-// One contact's inputs, as the gather writes them (the same operations in both loops).
+// What one contact's inputs read through its grains (the same operations in both loops).
+struct GrainInputs {
+  double ri, rj, vrx, vry, vrz, wsx, wsy, wsz, pimi, pimj;
+};
+
+[[gnu::always_inline]] inline GrainInputs grain_inputs(const Grains& g, std::uint32_t i, std::uint32_t j) {
+  const double ri = g.radius[i], rj = g.radius[j];
+  return GrainInputs{ri,
+                     rj,
+                     g.vx[i] - g.vx[j],
+                     g.vy[i] - g.vy[j],
+                     g.vz[i] - g.vz[j],
+                     ri * g.wx[i] + rj * g.wx[j],
+                     ri * g.wy[i] + rj * g.wy[j],
+                     ri * g.wz[i] + rj * g.wz[j],
+                     g.pair_inv_mass[i],
+                     g.pair_inv_mass[j]};
+}
+
+// One contact's inputs, as the gather writes them: its separation, then what its grains give.
 struct ContactInput {
   double dx, dy, dz, rsq, ri, rj, vrx, vry, vrz, wsx, wsy, wsz, pimi, pimj;
 };
 
 [[gnu::always_inline]] inline ContactInput gather_contact(const Grains& g, std::uint32_t i, std::uint32_t j,
                                                           const Separation& s) {
-  const double ri = g.radius[i], rj = g.radius[j];
-  return ContactInput{s.dx,
-                      s.dy,
-                      s.dz,
-                      s.rsq,
-                      ri,
-                      rj,
-                      g.vx[i] - g.vx[j],
-                      g.vy[i] - g.vy[j],
-                      g.vz[i] - g.vz[j],
-                      ri * g.wx[i] + rj * g.wx[j],
-                      ri * g.wy[i] + rj * g.wy[j],
-                      ri * g.wz[i] + rj * g.wz[j],
-                      g.pair_inv_mass[i],
-                      g.pair_inv_mass[j]};
+  const GrainInputs q = grain_inputs(g, i, j);
+  return ContactInput{s.dx, s.dy, s.dz, s.rsq, q.ri, q.rj, q.vrx, q.vry, q.vrz, q.wsx, q.wsy, q.wsz, q.pimi, q.pimj};
 }
 
 // What the laws read, derived from the inputs.

@@ -16,15 +16,11 @@ struct Separation {
 struct PairView {
   const double *x, *y, *z, *rad, *sx, *sy;
   const std::uint32_t *pi, *pj;
-  PairView(const Grains& g, const PairList& pl)
-      : x(g.x.data()),
-        y(g.y.data()),
-        z(g.z.data()),
-        rad(g.radius.data()),
-        sx(pl.sx.data()),
-        sy(pl.sy.data()),
-        pi(pl.i.data()),
-        pj(pl.j.data()) {}
+  PairView(const Grains& g, const PairList& pl) : PairView(g, pl.i.data(), pl.j.data(), pl.sx.data(), pl.sy.data()) {}
+  // Pairs held elsewhere in the pair list's form (the near list's copies).
+  PairView(const Grains& g, const std::uint32_t* i, const std::uint32_t* j, const double* shift_x,
+           const double* shift_y)
+      : x(g.x.data()), y(g.y.data()), z(g.z.data()), rad(g.radius.data()), sx(shift_x), sy(shift_y), pi(i), pj(j) {}
   [[gnu::always_inline]] Separation separation(std::size_t p) const {
     const std::uint32_t i = pi[p], j = pj[p];
     const double dx = x[i] - x[j] + sx[p];

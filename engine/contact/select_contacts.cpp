@@ -24,24 +24,16 @@ VIBROCHUTE_SCALAR void flag_all(const Grains& g, const PairList& pl, double near
   }
 }
 
-// Near pairs [begin, end): contact flags (1 = touching). PairView::separation's operations, on the
-// near list's own copies of the pairs' grains and shifts, against its (R_i + R_j)^2 (the same
-// product of the same sum). A flag a pair, compacted afterwards: writing each pair's index where the
-// count of contacts so far says (branch-free) made every store wait on the comparisons before it
-// (2.07 against 1.46 ns a pair, measured alone).
+// Near pairs [begin, end): contact flags (1 = touching), through the near list's own copies of the
+// pairs' grains and shifts, against its (R_i + R_j)^2 (the same product of the same sum). A flag a
+// pair, compacted afterwards: writing each pair's index where the count of contacts so far says
+// (branch-free) made every store wait on the comparisons before it (2.07 against 1.46 ns a pair,
+// measured alone).
 VIBROCHUTE_SCALAR void flag_near(const Grains& g, const NearList& nl, std::size_t begin, std::size_t end,
                                  std::uint8_t* __restrict flags) {
-  const double *x = g.x.data(), *y = g.y.data(), *z = g.z.data();
-  const std::uint32_t *ni = nl.i.data(), *nj = nl.j.data();
-  const double *sx = nl.sx.data(), *sy = nl.sy.data(), *touch_sq = nl.touch_sq.data();
-  for (std::size_t k = begin; k < end; ++k) {
-    const std::uint32_t i = ni[k], j = nj[k];
-    const double dx = x[i] - x[j] + sx[k];
-    const double dy = y[i] - y[j] + sy[k];
-    const double dz = z[i] - z[j];
-    const double rsq = dx * dx + dy * dy + dz * dz;
-    flags[k] = rsq < touch_sq[k] ? 1 : 0;
-  }
+  const PairView v(g, nl.i.data(), nl.j.data(), nl.sx.data(), nl.sy.data());
+  const double* touch_sq = nl.touch_sq.data();
+  for (std::size_t k = begin; k < end; ++k) flags[k] = v.separation(k).rsq < touch_sq[k] ? 1 : 0;
 }
 
 // Per 8-bit mask, the positions of its set bits, ascending (the rest zero).
