@@ -63,11 +63,17 @@ namespace detail {
 //  - select_share (member t of `members`): its share of the tested pairs; returns where its
 //    contacts lie, ascending, in ws.selected;
 //  - finish_selection (one thread): on a full pass, joins the members' near pairs into the near list.
+// prepare_selection sizes the batch for batch_contacts contacts at most (the one-thread loop's chunks).
 // select_contacts is the three for one thread, the contacts in ws.touching.
 inline constexpr std::uint8_t kTouchFlag = 2;
-bool prepare_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws, int members);
+bool prepare_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws, int members,
+                       std::size_t batch_contacts = SIZE_MAX);
 Range select_share(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int t, int members);
 void finish_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int members);
+// The near pairs [begin, end) in contact (begin a multiple of 8), tested and compacted: their near
+// indices, ascending, from out[0] (out holds end - begin + 8); returns how many. For one thread after
+// prepare_selection chose the near list.
+std::size_t select_near(const Grains& g, ContactWorkspace& ws, std::size_t begin, std::size_t end, std::uint32_t* out);
 std::size_t select_contacts(const Grains& g, const PairList& pl, ContactWorkspace& ws);
 
 // Zeroes the springs of the pairs that stopped touching, member t's share: the previous call's

@@ -37,7 +37,7 @@ namespace detail {
 // ordered by (i, j)), and j > i: before the first contact with i >= g0 only j sides can be ours,
 // and from the first with i >= g1 none.
 template <class Tangential>
-VIBROCHUTE_SCALAR void accumulate_owned(Grains& g, std::size_t m, const ContactBatch& b, std::size_t g0,
+VIBROCHUTE_SCALAR void accumulate_owned(Grains &g, std::size_t m, const ContactBatch &b, std::size_t g0,
                                         std::size_t g1) {
   const std::uint32_t *gi = b.gi.data(), *gj = b.gj.data();
   const auto first_with_i_from = [&](std::size_t grain) {
@@ -57,6 +57,118 @@ VIBROCHUTE_SCALAR void accumulate_owned(Grains& g, std::size_t m, const ContactB
   }
 }
 
+// Contacts and near pairs a chunk of the one-thread loop (add_pair_forces): a chunk's batch (at most
+// kChunk + 8 contacts, ~120 KiB) stays in L2 from its gather to its accumulation, where the whole
+// step's batch of a big scene streams from memory twice.
+inline constexpr std::size_t kChunk = 512;
+
+// Gathers the contacts of near pairs: contact c is near pair near_index[c] (the separation through
+// the near list's own copies of the grains and image shifts, the springs through the pair), its
+// pair written to touching[c]. The same values as gather_batch's.
+template <class Tangential>
+VIBROCHUTE_SCALAR void gather_near(const Grains &g, const PairList &pl, const NearList &nl,
+                                   const std::uint32_t *near_index, std::size_t count, std::uint32_t *touching,
+                                   ContactBatch &b) {
+  const PairView near(g, nl.i.data(), nl.j.data(), nl.sx.data(), nl.sy.data());
+  const BatchView v(b);
+  const std::uint32_t *pairs = nl.pairs.data();
+  for (std::size_t c = 0; c < count; ++c) {
+    const std::uint32_t q = near_index[c], p = pairs[q];
+    touching[c] = p;
+    v.gi[c] = nl.i[q], v.gj[c] = nl.j[q];
+    const Separation s = near.separation(q);
+    v.dx[c] = s.dx, v.dy[c] = s.dy, v.dz[c] = s.dz, v.rsq[c] = s.rsq;
+    if constexpr (Tangential::needs_history) v.hx[c] = pl.hx[p], v.hy[c] = pl.hy[p], v.hz[c] = pl.hz[p];
+  }
+  for (std::size_t c = 0; c < count; ++c) {
+    const GrainInputs q = grain_inputs(g, v.gi[c], v.gj[c]);
+    v.ri[c] = q.ri, v.rj[c] = q.rj, v.vrx[c] = q.vrx, v.vry[c] = q.vry, v.vrz[c] = q.vrz;
+    v.wsx[c] = q.wsx, v.wsy[c] = q.wsy, v.wsz[c] = q.wsz, v.pimi[c] = q.pimi, v.pimj[c] = q.pimj;
+  }
+}
+
+// One chunk of gathered contacts [0, count) (pairs touching[0, count)): the law, the springs written
+// back, and the forces added to the grains in the contacts' order (as accumulate_owned does for one
+// member). Returns the chunk's largest overlap.
+template <class Normal, class Tangential>
+VIBROCHUTE_SCALAR double finish_chunk(Grains &g, PairList &pl, ContactBatch &b, const std::uint32_t *touching,
+                                      std::size_t count, const ContactParams &c, double dt, bool update_history,
+                                      bool tangential_damping) {
+  if (update_history)
+    batch_law<Normal, Tangential, true, false>(b, 0, count, c, dt, tangential_damping);
+  else
+    batch_law<Normal, Tangential, false, false>(b, 0, count, c, dt, tangential_damping);
+  double max_overlap = 0.0;
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::uint32_t p = touching[k];
+    if constexpr (Tangential::needs_history) pl.hx[p] = b.hx[k], pl.hy[p] = b.hy[k], pl.hz[p] = b.hz[k];
+    max_overlap = std::max(max_overlap, b.overlap[k]);
+  }
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::uint32_t i = b.gi[k], j = b.gj[k];
+    accumulate_side<Tangential, true>(g, i, b.fx[k], b.fy[k], b.fz[k], b.lx[k], b.ly[k], b.lz[k]);
+    accumulate_side<Tangential, false>(g, j, b.fx[k], b.fy[k], b.fz[k], b.lx[k], b.ly[k], b.lz[k]);
+  }
+  return max_overlap;
+}
+
+// add_pair_forces on one thread without the ledger, chunk by chunk: on the near list, each chunk of
+// near pairs is tested, compacted, gathered, evaluated and added while its data is in cache; on a
+// full pass (every candidate tested), the contacts are processed in chunks of kChunk. The same
+// operations in the same order as the team loop, so the same bits.
+template <class Normal, class Tangential, class GrainHook>
+ContactStats add_pair_forces_in_chunks(Grains &g, PairList &pl, const ContactParams &c, double dt, bool update_history,
+                                       ContactWorkspace &ws, const GrainHook &after_contacts) {
+  const bool full = prepare_selection(g, pl, ws, 1, kChunk + 8);
+  const bool tangential_damping = c.gamma_t != 0.0;
+  const bool same_list = ws.was.generation == pl.generation;
+  ContactBatch &b = ws.batch;
+  std::uint32_t *touching = ws.touching.data();
+  std::size_t m = 0;
+  double max_overlap = 0.0;
+  if (full) {
+    const Range sel = select_share(g, pl, ws, true, 0, 1);
+    const std::uint32_t *selected = ws.selected.data() + sel.begin;
+    const std::size_t contacts = sel.end - sel.begin;
+    for (std::size_t k0 = 0; k0 < contacts; k0 += kChunk) {
+      const std::size_t count = std::min(kChunk, contacts - k0);
+      gather_batch<Tangential, false>(g, pl, selected + k0, count, touching + k0, b, 0);
+      max_overlap = std::max(max_overlap, finish_chunk<Normal, Tangential>(g, pl, b, touching + k0, count, c, dt,
+                                                                           update_history, tangential_damping));
+    }
+    m = contacts;
+  } else {
+    const std::size_t near = ws.near.pairs.size();
+    std::uint32_t *chosen = ws.selected.data();
+    for (std::size_t q0 = 0; q0 < near; q0 += kChunk) {
+      const std::size_t count = select_near(g, ws, q0, std::min(q0 + kChunk, near), chosen);
+      gather_near<Tangential>(g, pl, ws.near, chosen, count, touching + m, b);
+      max_overlap = std::max(max_overlap, finish_chunk<Normal, Tangential>(g, pl, b, touching + m, count, c, dt,
+                                                                           update_history, tangential_damping));
+      m += count;
+    }
+  }
+  if constexpr (Tangential::needs_history) {
+    if (same_list)
+      reset_springs_share(pl, ws, m, 0, 1);
+    else {
+      const std::uint8_t *touch = ws.touch.data();
+      for (std::size_t p = 0; p < pl.size(); ++p)
+        if (!(touch[p] & kTouchFlag)) pl.hx[p] = pl.hy[p] = pl.hz[p] = 0.0;
+    }
+  }
+  after_contacts(0, std::size_t{0}, g.size());
+  finish_selection(g, pl, ws, full, 1);
+  ws.count = m;
+  if constexpr (Tangential::needs_history) {
+    grow_to(ws.was.pairs, m);
+    std::copy_n(ws.touching.begin(), m, ws.was.pairs.begin());
+    ws.was.count = m;
+    ws.was.generation = pl.generation;
+  }
+  return ContactStats{max_overlap, m};
+}
+
 }  // namespace detail
 
 // Does nothing with a member's grains (add_pair_forces' default hook).
@@ -71,8 +183,8 @@ struct NoGrainHook {
 // `record` receives what the production loop keeps in its workspace (the contacts in order, their
 // separation, damping and tangential forces, torque levers), so contact_power reads either alike.
 template <class Normal, class Tangential, bool Ledger = false>
-ContactStats add_pair_forces_reference(Grains& g, PairList& pl, const ContactParams& c, double dt, bool update_history,
-                                       ContactWorkspace* record = nullptr) {
+ContactStats add_pair_forces_reference(Grains &g, PairList &pl, const ContactParams &c, double dt, bool update_history,
+                                       ContactWorkspace *record = nullptr) {
   ContactStats stats;
   const bool tangential_damping = c.gamma_t != 0.0;
   const std::size_t n = pl.size();
@@ -120,13 +232,16 @@ ContactStats add_pair_forces_reference(Grains& g, PairList& pl, const ContactPar
 // previous call's contact list instead of a sweep over every candidate; after a rebuild (a new list
 // generation) the sweep is done once.
 template <class Normal, class Tangential, bool Ledger = false, class GrainHook = NoGrainHook>
-ContactStats add_pair_forces(Grains& g, PairList& pl, const ContactParams& c, double dt, bool update_history,
-                             ContactWorkspace& ws, Team* team = nullptr, const GrainHook& after_contacts = {}) {
+ContactStats add_pair_forces(Grains &g, PairList &pl, const ContactParams &c, double dt, bool update_history,
+                             ContactWorkspace &ws, Team *team = nullptr, const GrainHook &after_contacts = {}) {
   const int members = vibrochute::members(team);
+  if constexpr (!Ledger)
+    if (members == 1)
+      return detail::add_pair_forces_in_chunks<Normal, Tangential>(g, pl, c, dt, update_history, ws, after_contacts);
   const bool full = detail::prepare_selection(g, pl, ws, members);
   const bool tangential_damping = c.gamma_t != 0.0;
   const bool same_list = ws.was.generation == pl.generation;
-  ContactBatch& b = ws.batch;
+  ContactBatch &b = ws.batch;
   run_members(team, [&](int t) {
     const auto member = static_cast<std::size_t>(t);
     const Range sel = detail::select_share(g, pl, ws, full, t, members);
@@ -155,7 +270,7 @@ ContactStats add_pair_forces(Grains& g, PairList& pl, const ContactParams& c, do
         detail::reset_springs_share(pl, ws, m, t, members);
       else {
         const Range r = share(pl.size(), t, members);
-        const std::uint8_t* touch = ws.touch.data();
+        const std::uint8_t *touch = ws.touch.data();
         for (std::size_t p = r.begin; p < r.end; ++p)
           if (!(touch[p] & detail::kTouchFlag)) pl.hx[p] = pl.hy[p] = pl.hz[p] = 0.0;
       }

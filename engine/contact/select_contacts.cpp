@@ -83,7 +83,8 @@ Range word_share(std::size_t n, int t, int members) {
 
 }  // namespace
 
-bool prepare_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws, int members) {
+bool prepare_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws, int members,
+                       std::size_t batch_contacts) {
   const std::size_t n = pl.size();
   const bool full = ws.near.skin <= 0.0 || near_list_stale(g, pl, ws);
   const std::size_t tested = full ? n : ws.near.pairs.size();
@@ -104,7 +105,7 @@ bool prepare_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws
       ws.near.sx.reserve(room), ws.near.sy.reserve(room), ws.near.touch_sq.reserve(room);
     }
   }
-  ws.batch.reserve(tested);
+  ws.batch.reserve(std::min(tested, batch_contacts));
   ws.member_contacts.assign(static_cast<std::size_t>(members), 0);
   ws.member_near.assign(static_cast<std::size_t>(members), 0);
   ws.member_max_overlap.assign(static_cast<std::size_t>(members), 0.0);
@@ -133,6 +134,12 @@ Range select_share(const Grains& g, const PairList& pl, ContactWorkspace& ws, bo
   for (std::size_t k = 0; k < m; ++k) out[k] = near[out[k]];  // near index -> pair
   ws.member_contacts[member] = m;
   return {r.begin, r.begin + m};
+}
+
+std::size_t select_near(const Grains& g, ContactWorkspace& ws, std::size_t begin, std::size_t end,
+                        std::uint32_t* __restrict out) {
+  flag_near(g, ws.near, begin, end, ws.near.touch.data());
+  return compact(ws.near.touch.data(), begin, (end + 7) / 8 * 8, 1, out);
 }
 
 void finish_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int members) {

@@ -201,7 +201,8 @@ TEST(PairForces, OwnedAccumulationSplitEqualsOneMemberAndAPlantedReorderingIsCau
   ContactWorkspace ws;
   Grains one = g;
   one.zero_forces();
-  add_pair_forces<HookeNormal, HistoryTangential>(one, nl.pairs(), paper_contact(), 5e-5, true, ws);
+  // With the ledger the batch keeps every contact (on one thread without it, only the last chunk).
+  add_pair_forces<HookeNormal, HistoryTangential, true>(one, nl.pairs(), paper_contact(), 5e-5, true, ws);
   ASSERT_GT(ws.count, 500u);
   for (int members : {2, 3, 5}) {
     Grains split = g, reordered = g;

@@ -20,6 +20,7 @@ void scaling_table(const std::string& source, const std::string& dir, const std:
   for (const auto& p : all_peers) std::printf(" %11s %22s", p.name.c_str(), ("ratio " + p.name + "/engine").c_str());
   std::printf(" %10s %9s %12s %10s\n", "per grain", "B/grain", "bound us", "engine/bound");
   double first_ns = 0;
+  std::vector<std::string> parts;  // each row's breakdown, printed under the table
   for (int t : o.tiles) {
     std::vector<std::string> sets = o.sets;
     const double side = 10.0 * t;
@@ -85,8 +86,22 @@ void scaling_table(const std::string& source, const std::string& dir, const std:
                 bound.by);
     std::fflush(stdout);
     line << ", per-grain cost x" << own / first_ns;
+    {
+      const double ns = 1e3 / n, build = b.build * b.rebuild_rate;
+      char row[256];
+      std::snprintf(row, sizeof row, "  %7.0f %7.1f = %7.1f + %7.1f + %9.1f + %5.1f   %8zu %8.0f  %8zu\n", n,
+                    b.step * ns, b.forces * ns, build * ns, b.integrate * ns,
+                    (b.step - b.forces - build - b.integrate) * ns, b.near,
+                    b.near_rebuild_rate > 0 ? 1 / b.near_rebuild_rate : 0.0, b.contacts);
+      parts.emplace_back(row);
+    }
     summary.push_back("scaling " + line.str());
   }
+  std::printf(
+      "  the engine's step per grain, part by part (ns per particle-step, each part timed alone, cells order):\n");
+  std::printf("  %7s %7s   %7s   %7s   %9s   %5s   %8s %8s  %8s\n", "N", "step", "forces", "build", "integrate", "rest",
+              "near", "remade/", "contacts");
+  for (const auto& r : parts) std::printf("%s", r.c_str());
   std::printf(
       "  vibrochute: run.reorder = cells; creation order/cells: the engine in the order the grains were made (the "
       "paper's runs) against it; speed-up on 2 threads: the cells engine on one thread against two (the same bits); "
