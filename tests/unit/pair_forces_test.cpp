@@ -56,6 +56,7 @@ void expect_identical_over_steps(std::uint64_t seed, const ContactParams& c, std
   ContactWorkspace ws, ws_ledger, record;
   ws.near.skin = ws_ledger.near.skin = 0.1;  // grains move ~0.017 a call: a wider near list than the default's
   Rng rng(seed + 100);
+  std::size_t most_near = 0, most_contacts = 0;
   for (int step = 0; step < 60; ++step) {
     Grains a = g, b = g, al = g, bl = g;
     for (Grains* x : {&a, &b, &al, &bl}) x->zero_forces();
@@ -83,6 +84,7 @@ void expect_identical_over_steps(std::uint64_t seed, const ContactParams& c, std
     const ContactPower pr = contact_power<Tangential>(a, record), pp = contact_power<Tangential>(a, ws_ledger);
     ASSERT_EQ(std::memcmp(&pr, &pp, sizeof pr), 0) << "ledger powers differ at step " << step;
     *contacts_seen += sp.contacts;
+    most_near = std::max(most_near, ws.near.pairs.size()), most_contacts = std::max(most_contacts, sp.contacts);
     // Move every flowing grain so contacts open and close; rebuild now and then.
     for (std::size_t k = 0; k < g.n_flowing; ++k) {
       g.x[k] += rng.uniform(-0.01, 0.01);
@@ -98,6 +100,10 @@ void expect_identical_over_steps(std::uint64_t seed, const ContactParams& c, std
   // Grains move ~0.017 a step: the near list (skin 0.1) was remade every few calls, and used between.
   EXPECT_GT(ws.near.builds, 5u);
   EXPECT_LT(ws.near.builds, 45u);
+  // The one-thread loop works in chunks (of near pairs, or of contacts on a full pass): both cross a
+  // chunk's end here.
+  EXPECT_GT(most_near, detail::kChunk);
+  EXPECT_GT(most_contacts, detail::kChunk);
 }
 
 }  // namespace
