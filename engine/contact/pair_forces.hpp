@@ -63,12 +63,11 @@ VIBROCHUTE_SCALAR void accumulate_owned(Grains &g, std::size_t m, const ContactB
 inline constexpr std::size_t kChunk = 512;
 
 // Gathers the contacts of near pairs: contact c is near pair near_index[c] (the separation through
-// the near list's own copies of the grains and image shifts, the springs through the pair), its
+// the near list's own copies of the grains and image shifts, the springs it holds while lent), its
 // pair written to touching[c]. The same values as gather_batch's.
 template <class Tangential>
-VIBROCHUTE_SCALAR void gather_near(const Grains &g, const PairList &pl, const NearList &nl,
-                                   const std::uint32_t *near_index, std::size_t count, std::uint32_t *touching,
-                                   ContactBatch &b) {
+VIBROCHUTE_SCALAR void gather_near(const Grains &g, const NearList &nl, const std::uint32_t *near_index,
+                                   std::size_t count, std::uint32_t *touching, ContactBatch &b) {
   const PairView near(g, nl.i.data(), nl.j.data(), nl.sx.data(), nl.sy.data());
   const BatchView v(b);
   const std::uint32_t *pairs = nl.pairs.data();
@@ -78,7 +77,7 @@ VIBROCHUTE_SCALAR void gather_near(const Grains &g, const PairList &pl, const Ne
     v.gi[c] = nl.i[q], v.gj[c] = nl.j[q];
     const Separation s = near.separation(q);
     v.dx[c] = s.dx, v.dy[c] = s.dy, v.dz[c] = s.dz, v.rsq[c] = s.rsq;
-    if constexpr (Tangential::needs_history) v.hx[c] = pl.hx[p], v.hy[c] = pl.hy[p], v.hz[c] = pl.hz[p];
+    if constexpr (Tangential::needs_history) v.hx[c] = nl.hx[q], v.hy[c] = nl.hy[q], v.hz[c] = nl.hz[q];
   }
   for (std::size_t c = 0; c < count; ++c) {
     const GrainInputs q = grain_inputs(g, v.gi[c], v.gj[c]);
@@ -87,21 +86,27 @@ VIBROCHUTE_SCALAR void gather_near(const Grains &g, const PairList &pl, const Ne
   }
 }
 
-// One chunk of gathered contacts [0, count) (pairs touching[0, count)): the law, the springs written
-// back, and the forces added to the grains in the contacts' order (as accumulate_owned does for one
-// member). Returns the chunk's largest overlap.
+// Where a chunk's springs go back: contact k's to hx[at[k]] (the pair list by pair, or the near list
+// by near pair).
+struct SpringHome {
+  double *hx, *hy, *hz;
+  const std::uint32_t *at;
+};
+
+// One chunk of gathered contacts [0, count): the law, the springs written back, and the forces added
+// to the grains in the contacts' order (as accumulate_owned does for one member). Returns the
+// chunk's largest overlap.
 template <class Normal, class Tangential>
-VIBROCHUTE_SCALAR double finish_chunk(Grains &g, PairList &pl, ContactBatch &b, const std::uint32_t *touching,
-                                      std::size_t count, const ContactParams &c, double dt, bool update_history,
-                                      bool tangential_damping) {
+VIBROCHUTE_SCALAR double finish_chunk(Grains &g, ContactBatch &b, const SpringHome &home, std::size_t count,
+                                      const ContactParams &c, double dt, bool update_history, bool tangential_damping) {
   if (update_history)
     batch_law<Normal, Tangential, true, false>(b, 0, count, c, dt, tangential_damping);
   else
     batch_law<Normal, Tangential, false, false>(b, 0, count, c, dt, tangential_damping);
   double max_overlap = 0.0;
   for (std::size_t k = 0; k < count; ++k) {
-    const std::uint32_t p = touching[k];
-    if constexpr (Tangential::needs_history) pl.hx[p] = b.hx[k], pl.hy[p] = b.hy[k], pl.hz[p] = b.hz[k];
+    const std::uint32_t h = home.at[k];
+    if constexpr (Tangential::needs_history) home.hx[h] = b.hx[k], home.hy[h] = b.hy[k], home.hz[h] = b.hz[k];
     max_overlap = std::max(max_overlap, b.overlap[k]);
   }
   for (std::size_t k = 0; k < count; ++k) {
@@ -113,59 +118,67 @@ VIBROCHUTE_SCALAR double finish_chunk(Grains &g, PairList &pl, ContactBatch &b, 
 }
 
 // add_pair_forces on one thread without the ledger, chunk by chunk: on the near list, each chunk of
-// near pairs is tested, compacted, gathered, evaluated and added while its data is in cache; on a
-// full pass (every candidate tested), the contacts are processed in chunks of kChunk. The same
+// near pairs is tested, compacted, gathered, evaluated and added while its data is in cache, the
+// springs lent to the near list (read and written in its order, streaming); on a full pass (every
+// candidate tested), the contacts are processed in chunks of kChunk through the pair list. The same
 // operations in the same order as the team loop, so the same bits.
 template <class Normal, class Tangential, class GrainHook>
 ContactStats add_pair_forces_in_chunks(Grains &g, PairList &pl, const ContactParams &c, double dt, bool update_history,
                                        ContactWorkspace &ws, const GrainHook &after_contacts) {
   const bool full = prepare_selection(g, pl, ws, 1, kChunk + 8);
   const bool tangential_damping = c.gamma_t != 0.0;
-  const bool same_list = ws.was.generation == pl.generation;
   ContactBatch &b = ws.batch;
   std::uint32_t *touching = ws.touching.data();
   std::size_t m = 0;
   double max_overlap = 0.0;
   if (full) {
+    return_springs(pl, ws);  // a full pass reads and writes them through the pairs
+    const bool same_list = ws.was.generation == pl.generation;
     const Range sel = select_share(g, pl, ws, true, 0, 1);
     const std::uint32_t *selected = ws.selected.data() + sel.begin;
-    const std::size_t contacts = sel.end - sel.begin;
-    for (std::size_t k0 = 0; k0 < contacts; k0 += kChunk) {
-      const std::size_t count = std::min(kChunk, contacts - k0);
+    m = sel.end - sel.begin;
+    for (std::size_t k0 = 0; k0 < m; k0 += kChunk) {
+      const std::size_t count = std::min(kChunk, m - k0);
       gather_batch<Tangential, false>(g, pl, selected + k0, count, touching + k0, b, 0);
-      max_overlap = std::max(max_overlap, finish_chunk<Normal, Tangential>(g, pl, b, touching + k0, count, c, dt,
-                                                                           update_history, tangential_damping));
+      const SpringHome home{pl.hx.data(), pl.hy.data(), pl.hz.data(), touching + k0};
+      max_overlap = std::max(
+          max_overlap, finish_chunk<Normal, Tangential>(g, b, home, count, c, dt, update_history, tangential_damping));
     }
-    m = contacts;
+    if constexpr (Tangential::needs_history) {
+      if (same_list)
+        reset_springs_share(pl, ws, m, 0, 1);
+      else {
+        const std::uint8_t *touch = ws.touch.data();
+        for (std::size_t p = 0; p < pl.size(); ++p)
+          if (!(touch[p] & kTouchFlag)) pl.hx[p] = pl.hy[p] = pl.hz[p] = 0.0;
+      }
+      grow_to(ws.was.pairs, m);
+      std::copy_n(ws.touching.begin(), m, ws.was.pairs.begin());
+      ws.was.count = m;
+      ws.was.generation = pl.generation;
+      ws.was_near.valid = false;
+    }
   } else {
     const std::size_t near = ws.near.pairs.size();
-    std::uint32_t *chosen = ws.selected.data();
+    if constexpr (Tangential::needs_history)
+      if (!pl.springs_lent) lend_springs(pl, ws);
+    grow_to(ws.near_touching, near);
+    std::uint32_t *chosen = ws.selected.data(), *near_touching = ws.near_touching.data();
+    NearList &nl = ws.near;
     for (std::size_t q0 = 0; q0 < near; q0 += kChunk) {
       const std::size_t count = select_near(g, ws, q0, std::min(q0 + kChunk, near), chosen);
-      gather_near<Tangential>(g, pl, ws.near, chosen, count, touching + m, b);
-      max_overlap = std::max(max_overlap, finish_chunk<Normal, Tangential>(g, pl, b, touching + m, count, c, dt,
-                                                                           update_history, tangential_damping));
+      gather_near<Tangential>(g, nl, chosen, count, touching + m, b);
+      std::copy_n(chosen, count, near_touching + m);
+      const SpringHome home{nl.hx.data(), nl.hy.data(), nl.hz.data(), chosen};
+      max_overlap = std::max(
+          max_overlap, finish_chunk<Normal, Tangential>(g, b, home, count, c, dt, update_history, tangential_damping));
       m += count;
     }
-  }
-  if constexpr (Tangential::needs_history) {
-    if (same_list)
-      reset_springs_share(pl, ws, m, 0, 1);
-    else {
-      const std::uint8_t *touch = ws.touch.data();
-      for (std::size_t p = 0; p < pl.size(); ++p)
-        if (!(touch[p] & kTouchFlag)) pl.hx[p] = pl.hy[p] = pl.hz[p] = 0.0;
-    }
+    if constexpr (Tangential::needs_history) reset_near_springs(pl, ws, m);
   }
   after_contacts(0, std::size_t{0}, g.size());
   finish_selection(g, pl, ws, full, 1);
   ws.count = m;
-  if constexpr (Tangential::needs_history) {
-    grow_to(ws.was.pairs, m);
-    std::copy_n(ws.touching.begin(), m, ws.was.pairs.begin());
-    ws.was.count = m;
-    ws.was.generation = pl.generation;
-  }
   return ContactStats{max_overlap, m};
 }
 
@@ -185,6 +198,7 @@ struct NoGrainHook {
 template <class Normal, class Tangential, bool Ledger = false>
 ContactStats add_pair_forces_reference(Grains &g, PairList &pl, const ContactParams &c, double dt, bool update_history,
                                        ContactWorkspace *record = nullptr) {
+  pl.require_springs_home("reference force loop");
   ContactStats stats;
   const bool tangential_damping = c.gamma_t != 0.0;
   const std::size_t n = pl.size();
@@ -238,6 +252,7 @@ ContactStats add_pair_forces(Grains &g, PairList &pl, const ContactParams &c, do
   if constexpr (!Ledger)
     if (members == 1)
       return detail::add_pair_forces_in_chunks<Normal, Tangential>(g, pl, c, dt, update_history, ws, after_contacts);
+  detail::return_springs(pl, ws);  // this loop reads and writes them through the pairs
   const bool full = detail::prepare_selection(g, pl, ws, members);
   const bool tangential_damping = c.gamma_t != 0.0;
   const bool same_list = ws.was.generation == pl.generation;
@@ -290,6 +305,7 @@ ContactStats add_pair_forces(Grains &g, PairList &pl, const ContactParams &c, do
     std::copy_n(ws.touching.begin(), m, ws.was.pairs.begin());
     ws.was.count = m;
     ws.was.generation = pl.generation;
+    ws.was_near.valid = false;
   }
   return ContactStats{max_overlap, m};
 }

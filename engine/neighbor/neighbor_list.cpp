@@ -24,6 +24,7 @@ bool NeighborList::needs_rebuild(const Grains& g) const {
 }
 
 bool NeighborList::build(Grains& g, bool renumber) {
+  pairs_.require_springs_home("neighbour list build");
   const std::size_t n = g.size();
   for (std::size_t k = 0; k < n; ++k) {
     g.x[k] = box_.wrap_x(g.x[k]);
@@ -216,6 +217,7 @@ void NeighborList::rebuild_from_reference(Grains& g, const std::vector<double>& 
                                           const std::vector<double>& z0) {
   if (x0.size() != g.size() || y0.size() != g.size() || z0.size() != g.size())
     throw std::runtime_error("neighbour list: reference positions for another number of grains");
+  pairs_.require_springs_home("neighbour list rebuild from a reference");
   Column x(x0.begin(), x0.end()), y(y0.begin(), y0.end()), z(z0.begin(), z0.end());
   std::swap(g.x, x);
   std::swap(g.y, y);
@@ -228,6 +230,7 @@ void NeighborList::rebuild_from_reference(Grains& g, const std::vector<double>& 
 }
 
 std::vector<NeighborList::OpenContact> NeighborList::open_contacts(const Grains& g) const {
+  pairs_.require_springs_home("open contacts");
   std::vector<OpenContact> out;
   for (std::size_t p = 0; p < pairs_.size(); ++p) {
     if (pairs_.hx[p] == 0.0 && pairs_.hy[p] == 0.0 && pairs_.hz[p] == 0.0) continue;
@@ -241,6 +244,7 @@ std::vector<NeighborList::OpenContact> NeighborList::open_contacts(const Grains&
 }
 
 void NeighborList::restore_contacts(const Grains& g, const std::vector<OpenContact>& contacts) {
+  pairs_.require_springs_home("restore contacts");
   std::size_t restored = 0;
   for (std::size_t p = 0; p < pairs_.size(); ++p) {
     const std::int64_t a = g.id[pairs_.i[p]], b = g.id[pairs_.j[p]];

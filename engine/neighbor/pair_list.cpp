@@ -1,6 +1,8 @@
 #include "neighbor/pair_list.hpp"
 
 #include <atomic>
+#include <stdexcept>
+#include <string>
 
 namespace vibrochute {
 
@@ -9,8 +11,15 @@ std::uint64_t PairList::next_generation() {
   return ++counter;
 }
 
+void PairList::require_springs_home(const char* who) const {
+  if (springs_lent)
+    throw std::logic_error(std::string(who) +
+                           ": the pair list's springs are lent to the near list (detail::return_springs first)");
+}
+
 void PairList::clear() {
   generation = next_generation();
+  springs_lent = false;
   i.clear();
   j.clear();
   sx.clear();

@@ -206,6 +206,7 @@ void Simulation::step_impl(Simulation& s) {
   if (s.neighbors_.needs_rebuild(g)) {
     // The rebuild wraps positions into the box: gravity's reference moves with them.
     if constexpr (Ledger) s.ledger_.mass_x0 -= mass_moment(g, g.x);
+    s.springs_home();
     if (s.neighbors_.build(g, s.physics_.reorder)) s.refresh_integration_factors();  // slots renumbered
     if constexpr (Ledger) s.ledger_.mass_x0 += mass_moment(g, g.x);
   }
@@ -235,7 +236,10 @@ void Simulation::step_impl(Simulation& s) {
   }
 }
 
+void Simulation::springs_home() const { detail::return_springs(neighbors_.pairs(), workspace_); }
+
 MechanicalEnergy Simulation::mechanical_energy() const {
+  springs_home();
   MechanicalEnergy e;
   const Grains& g = grains_;
   for (std::size_t k = 0; k < g.n_flowing; ++k) {
@@ -267,6 +271,7 @@ void Simulation::add_elastic_energy(const Simulation& s, MechanicalEnergy& e) {
 
 void Simulation::setup() {
   if (physics_.motion.moving()) physics_.motion.apply(grains_, time());
+  springs_home();
   if (neighbors_.build(grains_, physics_.reorder)) refresh_integration_factors();
   setup_keeping_list();
 }

@@ -69,8 +69,16 @@ class Simulation {
   const Grains& grains() const { return grains_; }
   const Physics& physics() const { return physics_; }
   const ContactStats& stats() const { return stats_; }
-  NeighborList& neighbors() { return neighbors_; }
-  const NeighborList& neighbors() const { return neighbors_; }
+  // The springs home in the pair list first (the force loop lends them to its near list between
+  // steps, contact_selection.hpp), so whoever reads or rebuilds the list sees them all.
+  NeighborList& neighbors() {
+    springs_home();
+    return neighbors_;
+  }
+  const NeighborList& neighbors() const {
+    springs_home();
+    return neighbors_;
+  }
   const ContactWorkspace& workspace() const { return workspace_; }  // the force loop's scratch (benchmarks read it)
   // After grains' masses or radii change (restarts): recomputes the cached integration factors.
   void refresh_integration_factors();
@@ -121,9 +129,12 @@ class Simulation {
 
   Grains grains_;
   Physics physics_;
-  NeighborList neighbors_;
+  // mutable: springs_home() moves springs from the workspace's near list back to the pair list,
+  // which changes where they are kept, not what they are.
+  void springs_home() const;
+  mutable NeighborList neighbors_;
   ContactStats stats_;
-  ContactWorkspace workspace_;
+  mutable ContactWorkspace workspace_;
   TeamHandle team_;  // no team: one thread
   EnergyLedger ledger_;
   IntegrationFactors factors_;

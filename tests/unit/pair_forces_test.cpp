@@ -76,8 +76,13 @@ void expect_identical_over_steps(std::uint64_t seed, const ContactParams& c, std
       ASSERT_TRUE(same_bits(a.*m, al.*m)) << "the ledger changed the reference's forces at step " << step;
       ASSERT_TRUE(same_bits(a.*m, bl.*m)) << "the ledger changed the production forces at step " << step;
     }
+    // The one-thread loop lends the near pairs' springs to its near list: home first, as the
+    // simulation does before anyone reads them (half of the calls, so the loop also runs lent).
+    if (step % 2 == 0) detail::return_springs(nl.pairs(), ws);
     for (auto m : {&PairList::hx, &PairList::hy, &PairList::hz}) {
-      ASSERT_TRUE(same_bits(ref.*m, nl.pairs().*m)) << "springs differ at step " << step;
+      if (!nl.pairs().springs_lent) {
+        ASSERT_TRUE(same_bits(ref.*m, nl.pairs().*m)) << "springs differ at step " << step;
+      }
       ASSERT_TRUE(same_bits(ref.*m, ref_ledger.*m) && same_bits(ref.*m, prod_ledger.*m)) << "step " << step;
     }
     // Both loops hand the ledger the same contacts and parts: the powers agree bit for bit.
@@ -92,6 +97,10 @@ void expect_identical_over_steps(std::uint64_t seed, const ContactParams& c, std
       g.z[k] += rng.uniform(-0.01, 0.01);
     }
     if (nl.needs_rebuild(g) || step % 20 == 19) {
+      detail::return_springs(nl.pairs(), ws);
+      ASSERT_TRUE(same_bits(ref.hx, nl.pairs().hx) && same_bits(ref.hy, nl.pairs().hy) &&
+                  same_bits(ref.hz, nl.pairs().hz))
+          << "springs differ at step " << step;
       nl.pairs() = ref;  // the rebuild carries the springs, identical in every list
       nl.build(g);
       ref = ref_ledger = prod_ledger = nl.pairs();
