@@ -2,7 +2,6 @@
 // Which candidate pairs touch: the selection the production force loop starts with, the near list
 // that keeps it short, and the contacts of the previous call (whose springs are zeroed when they
 // part). Implemented in select_contacts.cpp; nothing here depends on a law.
-#include <climits>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -28,11 +27,8 @@ struct NearList {
   std::vector<double> sx, sy;       // pairs' image shifts
   std::vector<double> touch_sq;     // pairs' (R_i + R_j)^2: in contact below it (radii never change within a list)
   std::vector<std::uint8_t> touch;  // per near pair: 1 when in contact
-  // Per near pair, its spring while the pair list has lent them (PairList::springs_lent): the
-  // one-thread loop reads and writes them here, streaming, instead of through each pair's index.
-  Column hx, hy, hz;
-  Column x0, y0, z0;             // the positions it was made at
-  std::uint64_t generation = 0;  // the pair list's it was made from
+  Column x0, y0, z0;                // the positions it was made at
+  std::uint64_t generation = 0;     // the pair list's it was made from
   std::size_t builds = 0;
 };
 
@@ -43,13 +39,15 @@ struct PreviousContacts {
   std::uint64_t generation = 0;
 };
 
-// The previous call's contacts as near pairs (was.pairs[k] is near pair pairs[k], or kNotNear),
-// valid while `valid` and the near list is the one of `builds`.
-struct PreviousNearContacts {
-  static constexpr std::uint32_t kNotNear = UINT32_MAX;
-  std::vector<std::uint32_t> pairs;
-  std::size_t builds = 0;
-  bool valid = false;
+// The springs of the open contacts while the pair list has lent them (PairList::springs_lent):
+// contact k is near pair near[k] (ascending) with spring (hx, hy, hz)[k]; every other pair's spring
+// is zero, in the pair list too. The one-thread loop reads the previous call's by a merge and
+// writes this call's beside them, then swaps the two: a step moves the contacts' springs, streaming,
+// not one cache line of each of hx, hy, hz per contact through the pair list.
+struct ContactSprings {
+  std::vector<std::uint32_t> near;
+  Column hx, hy, hz;
+  std::size_t count = 0;
 };
 
 // Scratch of the force loop, owned by the simulation so the step loop never allocates.
@@ -63,9 +61,8 @@ struct ContactWorkspace {
   std::vector<double> member_max_overlap;
   NearList near;
   PreviousContacts was;
-  std::vector<std::uint32_t> near_touching;  // the one-thread loop's contacts as near pairs, ascending
-  PreviousNearContacts was_near;
-  std::size_t count = 0;  // contacts in touching[0, count) and batch, last call
+  ContactSprings lent, lent_next;  // the lent springs: the previous call's, and this call's being written
+  std::size_t count = 0;           // contacts in touching[0, count) and batch, last call
   ContactBatch batch;
 };
 
@@ -96,15 +93,12 @@ std::size_t select_contacts(const Grains& g, const PairList& pl, ContactWorkspac
 // the pairs whose springs the law advances.
 void reset_springs_share(PairList& pl, const ContactWorkspace& ws, std::size_t m, int t, int members);
 
-// The springs of the near list's pairs: lent to it (copied there, pl.springs_lent set), and
-// returned (copied back; nothing to do when not lent). return_springs throws std::logic_error when
-// the list changed while they were lent (they would be lost).
+// The open contacts' springs lent to the force loop (ws.lent: the previous call's contacts, ws.was,
+// as near pairs; their springs zeroed in the pair list; pl.springs_lent set) and returned (written
+// back; nothing to do when not lent). return_springs throws std::logic_error when the list changed
+// while they were lent (they would be lost).
 void lend_springs(PairList& pl, ContactWorkspace& ws);
 void return_springs(PairList& pl, ContactWorkspace& ws);
-
-// With the springs lent: zeroes those of the previous call's contacts that are not among this
-// call's (ws.near_touching[0, m)), then records this call's as the previous (ws.was, ws.was_near).
-void reset_near_springs(PairList& pl, ContactWorkspace& ws, std::size_t m);
 
 }  // namespace detail
 }  // namespace vibrochute

@@ -62,23 +62,33 @@ VIBROCHUTE_SCALAR void accumulate_owned(Grains &g, std::size_t m, const ContactB
 // step's batch of a big scene streams from memory twice.
 inline constexpr std::size_t kChunk = 512;
 
-// Gathers the contacts of near pairs: contact c is near pair near_index[c] (the separation through
-// the near list's own copies of the grains and image shifts, the springs it holds while lent), its
-// pair written to touching[c]. The same values as gather_batch's.
+// Gathers the contacts of near pairs: contact c is near pair near_index[c] (ascending; the
+// separation through the near list's own copies of the grains and image shifts), its pair written
+// to touching[c]; its spring is the previous call's when it was a contact then (found by a merge
+// from `cursor`, which advances), zero when not. The same values as gather_batch's.
 template <class Tangential>
 VIBROCHUTE_SCALAR void gather_near(const Grains &g, const NearList &nl, const std::uint32_t *near_index,
-                                   std::size_t count, std::uint32_t *touching, ContactBatch &b) {
+                                   std::size_t count, std::uint32_t *touching, ContactBatch &b,
+                                   const ContactSprings &was, std::size_t &cursor) {
   const PairView near(g, nl.i.data(), nl.j.data(), nl.sx.data(), nl.sy.data());
   const BatchView v(b);
-  const std::uint32_t *pairs = nl.pairs.data();
+  const std::uint32_t *pairs = nl.pairs.data(), *was_near = was.near.data();
+  std::size_t u = cursor;
   for (std::size_t c = 0; c < count; ++c) {
     const std::uint32_t q = near_index[c], p = pairs[q];
     touching[c] = p;
     v.gi[c] = nl.i[q], v.gj[c] = nl.j[q];
     const Separation s = near.separation(q);
     v.dx[c] = s.dx, v.dy[c] = s.dy, v.dz[c] = s.dz, v.rsq[c] = s.rsq;
-    if constexpr (Tangential::needs_history) v.hx[c] = nl.hx[q], v.hy[c] = nl.hy[q], v.hz[c] = nl.hz[q];
+    if constexpr (Tangential::needs_history) {
+      while (u < was.count && was_near[u] < q) ++u;
+      if (u < was.count && was_near[u] == q)
+        v.hx[c] = was.hx[u], v.hy[c] = was.hy[u], v.hz[c] = was.hz[u];
+      else
+        v.hx[c] = v.hy[c] = v.hz[c] = 0.0;
+    }
   }
+  cursor = u;
   for (std::size_t c = 0; c < count; ++c) {
     const GrainInputs q = grain_inputs(g, v.gi[c], v.gj[c]);
     v.ri[c] = q.ri, v.rj[c] = q.rj, v.vrx[c] = q.vrx, v.vry[c] = q.vry, v.vrz[c] = q.vrz;
@@ -86,29 +96,18 @@ VIBROCHUTE_SCALAR void gather_near(const Grains &g, const NearList &nl, const st
   }
 }
 
-// Where a chunk's springs go back: contact k's to hx[at[k]] (the pair list by pair, or the near list
-// by near pair).
-struct SpringHome {
-  double *hx, *hy, *hz;
-  const std::uint32_t *at;
-};
-
-// One chunk of gathered contacts [0, count): the law, the springs written back, and the forces added
-// to the grains in the contacts' order (as accumulate_owned does for one member). Returns the
-// chunk's largest overlap.
+// One chunk of gathered contacts [0, count): the law (springs advanced in the batch), and the
+// forces added to the grains in the contacts' order (as accumulate_owned does for one member).
+// Returns the chunk's largest overlap.
 template <class Normal, class Tangential>
-VIBROCHUTE_SCALAR double finish_chunk(Grains &g, ContactBatch &b, const SpringHome &home, std::size_t count,
-                                      const ContactParams &c, double dt, bool update_history, bool tangential_damping) {
+VIBROCHUTE_SCALAR double finish_chunk(Grains &g, ContactBatch &b, std::size_t count, const ContactParams &c, double dt,
+                                      bool update_history, bool tangential_damping) {
   if (update_history)
     batch_law<Normal, Tangential, true, false>(b, 0, count, c, dt, tangential_damping);
   else
     batch_law<Normal, Tangential, false, false>(b, 0, count, c, dt, tangential_damping);
   double max_overlap = 0.0;
-  for (std::size_t k = 0; k < count; ++k) {
-    const std::uint32_t h = home.at[k];
-    if constexpr (Tangential::needs_history) home.hx[h] = b.hx[k], home.hy[h] = b.hy[k], home.hz[h] = b.hz[k];
-    max_overlap = std::max(max_overlap, b.overlap[k]);
-  }
+  for (std::size_t k = 0; k < count; ++k) max_overlap = std::max(max_overlap, b.overlap[k]);
   for (std::size_t k = 0; k < count; ++k) {
     const std::uint32_t i = b.gi[k], j = b.gj[k];
     accumulate_side<Tangential, true>(g, i, b.fx[k], b.fy[k], b.fz[k], b.lx[k], b.ly[k], b.lz[k]);
@@ -119,9 +118,9 @@ VIBROCHUTE_SCALAR double finish_chunk(Grains &g, ContactBatch &b, const SpringHo
 
 // add_pair_forces on one thread without the ledger, chunk by chunk: on the near list, each chunk of
 // near pairs is tested, compacted, gathered, evaluated and added while its data is in cache, the
-// springs lent to the near list (read and written in its order, streaming); on a full pass (every
-// candidate tested), the contacts are processed in chunks of kChunk through the pair list. The same
-// operations in the same order as the team loop, so the same bits.
+// springs lent to the loop (the contacts', in contact order: ContactSprings); on a full pass (every
+// candidate tested), the contacts are processed in chunks of kChunk, springs through the pair list.
+// The same operations in the same order as the team loop, so the same bits.
 template <class Normal, class Tangential, class GrainHook>
 ContactStats add_pair_forces_in_chunks(Grains &g, PairList &pl, const ContactParams &c, double dt, bool update_history,
                                        ContactWorkspace &ws, const GrainHook &after_contacts) {
@@ -140,9 +139,13 @@ ContactStats add_pair_forces_in_chunks(Grains &g, PairList &pl, const ContactPar
     for (std::size_t k0 = 0; k0 < m; k0 += kChunk) {
       const std::size_t count = std::min(kChunk, m - k0);
       gather_batch<Tangential, false>(g, pl, selected + k0, count, touching + k0, b, 0);
-      const SpringHome home{pl.hx.data(), pl.hy.data(), pl.hz.data(), touching + k0};
-      max_overlap = std::max(
-          max_overlap, finish_chunk<Normal, Tangential>(g, b, home, count, c, dt, update_history, tangential_damping));
+      max_overlap = std::max(max_overlap,
+                             finish_chunk<Normal, Tangential>(g, b, count, c, dt, update_history, tangential_damping));
+      if constexpr (Tangential::needs_history)
+        for (std::size_t k = 0; k < count; ++k) {
+          const std::uint32_t p = touching[k0 + k];
+          pl.hx[p] = b.hx[k], pl.hy[p] = b.hy[k], pl.hz[p] = b.hz[k];
+        }
     }
     if constexpr (Tangential::needs_history) {
       if (same_list)
@@ -152,29 +155,40 @@ ContactStats add_pair_forces_in_chunks(Grains &g, PairList &pl, const ContactPar
         for (std::size_t p = 0; p < pl.size(); ++p)
           if (!(touch[p] & kTouchFlag)) pl.hx[p] = pl.hy[p] = pl.hz[p] = 0.0;
       }
-      grow_to(ws.was.pairs, m);
-      std::copy_n(ws.touching.begin(), m, ws.was.pairs.begin());
-      ws.was.count = m;
-      ws.was.generation = pl.generation;
-      ws.was_near.valid = false;
     }
   } else {
     const std::size_t near = ws.near.pairs.size();
-    if constexpr (Tangential::needs_history)
+    ContactSprings &now = ws.lent_next;
+    if constexpr (Tangential::needs_history) {
       if (!pl.springs_lent) lend_springs(pl, ws);
-    grow_to(ws.near_touching, near);
-    std::uint32_t *chosen = ws.selected.data(), *near_touching = ws.near_touching.data();
-    NearList &nl = ws.near;
+      grow_to(now.near, near), grow_to(now.hx, near), grow_to(now.hy, near), grow_to(now.hz, near);
+    }
+    std::uint32_t *chosen = ws.selected.data();
+    std::size_t cursor = 0;
     for (std::size_t q0 = 0; q0 < near; q0 += kChunk) {
       const std::size_t count = select_near(g, ws, q0, std::min(q0 + kChunk, near), chosen);
-      gather_near<Tangential>(g, nl, chosen, count, touching + m, b);
-      std::copy_n(chosen, count, near_touching + m);
-      const SpringHome home{nl.hx.data(), nl.hy.data(), nl.hz.data(), chosen};
-      max_overlap = std::max(
-          max_overlap, finish_chunk<Normal, Tangential>(g, b, home, count, c, dt, update_history, tangential_damping));
+      gather_near<Tangential>(g, ws.near, chosen, count, touching + m, b, ws.lent, cursor);
+      max_overlap = std::max(max_overlap,
+                             finish_chunk<Normal, Tangential>(g, b, count, c, dt, update_history, tangential_damping));
+      if constexpr (Tangential::needs_history) {
+        std::copy_n(chosen, count, now.near.begin() + static_cast<std::ptrdiff_t>(m));
+        std::copy_n(b.hx.begin(), count, now.hx.begin() + static_cast<std::ptrdiff_t>(m));
+        std::copy_n(b.hy.begin(), count, now.hy.begin() + static_cast<std::ptrdiff_t>(m));
+        std::copy_n(b.hz.begin(), count, now.hz.begin() + static_cast<std::ptrdiff_t>(m));
+      }
       m += count;
     }
-    if constexpr (Tangential::needs_history) reset_near_springs(pl, ws, m);
+    if constexpr (Tangential::needs_history) {
+      // The previous call's contacts that are not among these dropped out: their springs are zero.
+      now.count = m;
+      std::swap(ws.lent, ws.lent_next);
+    }
+  }
+  if constexpr (Tangential::needs_history) {
+    grow_to(ws.was.pairs, m);
+    std::copy_n(ws.touching.begin(), m, ws.was.pairs.begin());
+    ws.was.count = m;
+    ws.was.generation = pl.generation;
   }
   after_contacts(0, std::size_t{0}, g.size());
   finish_selection(g, pl, ws, full, 1);
@@ -305,7 +319,6 @@ ContactStats add_pair_forces(Grains &g, PairList &pl, const ContactParams &c, do
     std::copy_n(ws.touching.begin(), m, ws.was.pairs.begin());
     ws.was.count = m;
     ws.was.generation = pl.generation;
-    ws.was_near.valid = false;
   }
   return ContactStats{max_overlap, m};
 }

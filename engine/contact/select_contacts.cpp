@@ -104,7 +104,6 @@ bool prepare_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws
       const std::size_t room = n + n / 4 + 16;
       ws.near.pairs.reserve(room), ws.near.i.reserve(room), ws.near.j.reserve(room);
       ws.near.sx.reserve(room), ws.near.sy.reserve(room), ws.near.touch_sq.reserve(room);
-      ws.near.hx.reserve(room), ws.near.hy.reserve(room), ws.near.hz.reserve(room);
     }
   }
   ws.batch.reserve(std::min(tested, batch_contacts));
@@ -186,13 +185,25 @@ void reset_springs_share(PairList& pl, const ContactWorkspace& ws, std::size_t m
 }
 
 void lend_springs(PairList& pl, ContactWorkspace& ws) {
-  NearList& nl = ws.near;
-  const std::size_t k = nl.pairs.size();
-  nl.hx.resize(k), nl.hy.resize(k), nl.hz.resize(k);
-  for (std::size_t q = 0; q < k; ++q) {
-    const std::uint32_t p = nl.pairs[q];
-    nl.hx[q] = pl.hx[p], nl.hy[q] = pl.hy[p], nl.hz[q] = pl.hz[p];
+  const NearList& nl = ws.near;
+  if (nl.generation != pl.generation || ws.was.generation != pl.generation)
+    throw std::logic_error("force loop: springs lent against another pair list");
+  ContactSprings& lent = ws.lent;
+  const std::size_t m = ws.was.count;
+  grow_to(lent.near, m), grow_to(lent.hx, m), grow_to(lent.hy, m), grow_to(lent.hz, m);
+  std::size_t q = 0, k = 0;
+  for (std::size_t u = 0; u < m; ++u) {
+    const std::uint32_t p = ws.was.pairs[u];
+    while (q < nl.pairs.size() && nl.pairs[q] < p) ++q;
+    // A contact is a near pair while the near list is valid; were one not, it cannot touch now
+    // and its spring is zeroed, as the reference loop would.
+    if (q < nl.pairs.size() && nl.pairs[q] == p) {
+      lent.near[k] = static_cast<std::uint32_t>(q), lent.hx[k] = pl.hx[p], lent.hy[k] = pl.hy[p], lent.hz[k] = pl.hz[p];
+      ++k;
+    }
+    pl.hx[p] = pl.hy[p] = pl.hz[p] = 0.0;
   }
+  lent.count = k;
   pl.springs_lent = true;
 }
 
@@ -200,48 +211,13 @@ void return_springs(PairList& pl, ContactWorkspace& ws) {
   if (!pl.springs_lent) return;
   const NearList& nl = ws.near;
   if (nl.generation != pl.generation)
-    throw std::logic_error("force loop: the pair list changed while the near list held its springs");
-  for (std::size_t q = 0; q < nl.pairs.size(); ++q) {
-    const std::uint32_t p = nl.pairs[q];
-    pl.hx[p] = nl.hx[q], pl.hy[p] = nl.hy[q], pl.hz[p] = nl.hz[q];
+    throw std::logic_error("force loop: the pair list changed while the force loop held its springs");
+  const ContactSprings& lent = ws.lent;
+  for (std::size_t k = 0; k < lent.count; ++k) {
+    const std::uint32_t p = nl.pairs[lent.near[k]];
+    pl.hx[p] = lent.hx[k], pl.hy[p] = lent.hy[k], pl.hz[p] = lent.hz[k];
   }
   pl.springs_lent = false;
-}
-
-void reset_near_springs(PairList& pl, ContactWorkspace& ws, std::size_t m) {
-  NearList& nl = ws.near;
-  PreviousNearContacts& was = ws.was_near;
-  const std::size_t n_was = ws.was.count;
-  grow_to(was.pairs, std::max(n_was, m));
-  if (!was.valid || was.builds != nl.builds) {
-    // The previous contacts were found on another path: as near pairs (both lists ascend).
-    std::size_t q = 0;
-    for (std::size_t k = 0; k < n_was; ++k) {
-      const std::uint32_t p = ws.was.pairs[k];
-      while (q < nl.pairs.size() && nl.pairs[q] < p) ++q;
-      was.pairs[k] =
-          q < nl.pairs.size() && nl.pairs[q] == p ? static_cast<std::uint32_t>(q) : PreviousNearContacts::kNotNear;
-    }
-  }
-  const std::uint32_t* now = ws.near_touching.data();
-  std::size_t k = 0;
-  for (std::size_t u = 0; u < n_was; ++u) {
-    const std::uint32_t q = was.pairs[u];
-    if (q == PreviousNearContacts::kNotNear) {  // not near, so not touching: its spring is the pair list's
-      const std::uint32_t p = ws.was.pairs[u];
-      pl.hx[p] = pl.hy[p] = pl.hz[p] = 0.0;
-      continue;
-    }
-    while (k < m && now[k] < q) ++k;
-    if (k == m || now[k] != q) nl.hx[q] = nl.hy[q] = nl.hz[q] = 0.0;
-  }
-  std::copy_n(now, m, was.pairs.begin());
-  was.builds = nl.builds;
-  was.valid = true;
-  grow_to(ws.was.pairs, m);
-  std::copy_n(ws.touching.begin(), m, ws.was.pairs.begin());
-  ws.was.count = m;
-  ws.was.generation = pl.generation;
 }
 
 std::size_t select_contacts(const Grains& g, const PairList& pl, ContactWorkspace& ws) {
