@@ -238,3 +238,24 @@ TEST(PairForces, OwnedAccumulationSplitEqualsOneMemberAndAPlantedReorderingIsCau
   accumulate_owned_reordered<HistoryTangential>(whole, nl.pairs(), ws.touching.data(), ws.count, ws.batch, 0, g.size());
   EXPECT_TRUE(same_forces(one, whole));
 }
+
+// On the near list the one-thread loop keeps the contacts' springs itself (lent): the pair list says
+// so, and what would read or rebuild its springs refuses until they are home.
+TEST(PairForces, LentSpringsMustComeHomeBeforeTheListIsRebuiltOrRead) {
+  const Box box{6, 6};
+  Grains g = dense_grains(5);
+  NeighborList nl(box, 1.1, 0.2);
+  nl.build(g);
+  ContactWorkspace ws;
+  for (int call = 0; call < 2; ++call) {  // a full pass makes the near list; the next call uses it
+    g.zero_forces();
+    add_pair_forces<HookeNormal, HistoryTangential>(g, nl.pairs(), paper_contact(), 5e-5, true, ws);
+  }
+  ASSERT_TRUE(nl.pairs().springs_lent);
+  EXPECT_THROW(nl.build(g), std::logic_error);
+  EXPECT_THROW((void)nl.open_contacts(g), std::logic_error);
+  detail::return_springs(nl.pairs(), ws);
+  EXPECT_FALSE(nl.pairs().springs_lent);
+  EXPECT_FALSE(nl.open_contacts(g).empty());
+  EXPECT_NO_THROW(nl.build(g));
+}
