@@ -98,9 +98,10 @@ void scaling_table(const std::string& source, const std::string& dir, const std:
     summary.push_back("scaling " + line.str());
   }
   std::printf(
-      "  the engine's step per grain, part by part (ns per particle-step, each part timed alone, cells order):\n");
+      "  the engine's step per grain, part by part (ns per particle-step, each part timed alone, cells order; near: "
+      "near pairs, remade every so many steps, their cost in the rest):\n");
   std::printf("  %7s %7s   %7s   %7s   %9s   %5s   %8s %8s  %8s\n", "N", "step", "forces", "build", "integrate", "rest",
-              "near", "remade/", "contacts");
+              "near", "every", "contacts");
   for (const auto& r : parts) std::printf("%s", r.c_str());
   std::printf(
       "  vibrochute: run.reorder = cells; creation order/cells: the engine in the order the grains were made (the "
