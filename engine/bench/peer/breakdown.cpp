@@ -113,17 +113,21 @@ Machine measure_machine() {
 Work step_work(const Breakdown& b, std::size_t grains) {
   // Selection: per near pair 2 indices, 2 shifts, the contact distance, 6 doubles of positions and
   // a flag, ~12 flops; at each near-list remake the same over every candidate (with radii, 2 flags).
-  // Law: gather ~27 loads + 17 stores, law ~120 flops (divisions and roots counted once), scatter
-  // ~40 memory operations. Per grain: integration (2 kicks x 6 + drift 3 components) ~ 40 loads and
-  // stores, ~30 flops; rebuild checks 2 x 6 loads, 9 flops.
+  // Law: ~120 flops (divisions and roots counted once); through the grains and springs, the gather's
+  // ~27 loads and the accumulation's 12 read-modify-writes (~51 memory operations); in the batch, the
+  // gather's 17 stores, the law's ~27 loads and stores, the accumulation's 7 loads (~51). Per grain:
+  // integration (2 kicks x 6 + drift 3 components) ~ 40 loads and stores, ~30 flops; rebuild checks
+  // 2 x 6 loads, 9 flops.
   const double c = static_cast<double>(b.candidates), q = static_cast<double>(b.near),
                m = static_cast<double>(b.contacts), n = static_cast<double>(grains), r = b.near_rebuild_rate;
   Work w;
   w.flops = 12 * q + 14 * c * r + 120 * m + 48 * n;
-  w.bytes = (8 + 16 + 8 + 48 + 1) * q + (8 + 16 + 64 + 2) * c * r + 84 * 8 * m + 52 * 8 * n;
+  w.bytes = (8 + 16 + 8 + 48 + 1) * q + (8 + 16 + 64 + 2) * c * r + 51 * 8 * m + 52 * 8 * n;
+  w.batch_bytes = 51 * 8 * m;
   // Resident: 23 columns a grain (core/grains.hpp), a candidate's indices, shifts and spring (48 B)
-  // and its flag, a near pair's copy (37 B), a contact's batch row (~30 doubles).
-  w.resident = 23 * 8 * n + 49 * c + 37 * q + 30 * 8 * m;
+  // and its flag, a near pair's copy (37 B), a contact's lent spring (two copies of 3 doubles) and
+  // pair; the batch is one chunk's (pair_forces.hpp), ~120 KiB whatever N.
+  w.resident = 23 * 8 * n + 49 * c + 37 * q + 52 * m + 120 * 1024.0;
   return w;
 }
 
@@ -131,7 +135,8 @@ Bound roofline_bound(const Work& w, const Machine& m) {
   const double kib = 1024.0;
   const bool l2 = w.resident <= 512 * kib, l3 = w.resident <= 16 * kib * kib;
   const double gbytes = l2 ? m.gbytes_l2 : l3 ? m.gbytes_l3 : m.gbytes_dram;
-  const double t_flops = w.flops / (m.gflops * 1e3), t_bytes = w.bytes / (gbytes * 1e3);  // us
+  const double t_flops = w.flops / (m.gflops * 1e3);  // us
+  const double t_bytes = w.bytes / (gbytes * 1e3) + w.batch_bytes / (m.gbytes_l2 * 1e3);
   if (t_flops > t_bytes) return {t_flops, "compute"};
   return {t_bytes, l2 ? "L2 bandwidth" : l3 ? "L3 bandwidth" : "DRAM bandwidth"};
 }

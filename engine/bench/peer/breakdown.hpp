@@ -25,7 +25,8 @@ Machine measure_machine();
 
 struct Work {
   double flops = 0, bytes = 0;  // per step
-  double resident = 0;          // bytes the step touches: where they live sets the bandwidth
+  double batch_bytes = 0;       // per step, the contact batch's rows: a chunk's batch stays in L2
+  double resident = 0;          // bytes the step touches: where they live sets the bandwidth of `bytes`
 };
 Work step_work(const Breakdown& b, std::size_t grains);
 

@@ -167,9 +167,11 @@ int main(int argc, char** argv) {
     const Work w = step_work(b, fixed_grains);
     const Bound bound = roofline_bound(w, m);
     std::printf(
-        "[fixed] roofline: %.0f kflop and %.0f KiB per step, %.0f KiB resident (counted from the source); this "
-        "core: %.1f Gflop/s, %.0f / %.0f / %.0f GB/s (L2 / L3 / DRAM-sized triads)\n",
-        w.flops / 1e3, w.bytes / 1024, w.resident / 1024, m.gflops, m.gbytes_l2, m.gbytes_l3, m.gbytes_dram);
+        "[fixed] roofline: %.0f kflop and %.0f KiB per step (%.0f of them in the contact batch, L2), %.0f KiB "
+        "resident (counted from the source); this core: %.1f Gflop/s, %.0f / %.0f / %.0f GB/s (L2 / L3 / "
+        "DRAM-sized triads)\n",
+        w.flops / 1e3, (w.bytes + w.batch_bytes) / 1024, w.batch_bytes / 1024, w.resident / 1024, m.gflops, m.gbytes_l2,
+        m.gbytes_l3, m.gbytes_dram);
     std::printf("  bound: %.2f us per step (%s-bound); the engine takes %.2f: %.1fx the bound\n\n", bound.us, bound.by,
                 b.step, b.step / bound.us);
   }
