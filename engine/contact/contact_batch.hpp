@@ -1,5 +1,6 @@
 #pragma once
-// The touching contacts of one force evaluation as a batch, one array per quantity: the gather fills
+// The touching contacts of one force evaluation (or of one chunk of it, pair_forces.hpp) as a batch,
+// one array per quantity: the gather fills
 // the inputs from the grains, the law's loop (unit stride, independent iterations, so it vectorises)
 // writes the outputs, the accumulation (pair_forces.hpp) and the contact power (contact_power.hpp)
 // read them.

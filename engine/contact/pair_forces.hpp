@@ -6,6 +6,8 @@
 //  - add_pair_forces (production): select the touching pairs (contact_selection.hpp), gather them
 //    into a batch and evaluate the law for all of them (contact_batch.hpp: independent iterations,
 //    no branches, no scattered stores), then add the batch to the grains in the reference's order.
+//    On one thread without the ledger it does so chunk by chunk, its springs lent to it between
+//    calls (add_pair_forces_in_chunks); a team, or the ledger, takes the whole step's batch.
 // Both take a Ledger flag (the energy ledger, sim/energy_ledger.hpp): when set, each contact's normal
 // damping force and tangential force are kept, so the ledger can take their power at the full-step
 // velocities once the step is done (contact_power.hpp). Off, the loops compile to what they were.
