@@ -42,6 +42,14 @@ Grains dense_grains(std::uint64_t seed) {
   return g;
 }
 
+// dense_grains(seed) with its neighbour list built and a fresh workspace.
+struct DenseScene {
+  Grains g;
+  NeighborList nl{Box{6, 6}, 1.1, 0.2};
+  ContactWorkspace ws;
+  explicit DenseScene(std::uint64_t seed) : g(dense_grains(seed)) { nl.build(g); }
+};
+
 bool same_bits(std::span<const double> a, std::span<const double> b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
@@ -209,11 +217,10 @@ bool same_forces(const Grains& a, const Grains& b) {
 // between 2, 3 or 5 members as add_pair_forces splits it, gives every grain the one-member bits;
 // and the bit comparison they make sees a planted reordering of it (the loops swapped).
 TEST(PairForces, OwnedAccumulationSplitEqualsOneMemberAndAPlantedReorderingIsCaught) {
-  const Box box{6, 6};
-  Grains g = dense_grains(5);
-  NeighborList nl(box, 1.1, 0.2);
-  nl.build(g);
-  ContactWorkspace ws;
+  DenseScene scene(5);
+  Grains& g = scene.g;
+  NeighborList& nl = scene.nl;
+  ContactWorkspace& ws = scene.ws;
   Grains one = g;
   one.zero_forces();
   // With the ledger the batch keeps every contact (on one thread without it, only the last chunk).
@@ -242,11 +249,10 @@ TEST(PairForces, OwnedAccumulationSplitEqualsOneMemberAndAPlantedReorderingIsCau
 // On the near list the one-thread loop keeps the contacts' springs itself (lent): the pair list says
 // so, and what would read or rebuild its springs refuses until they are home.
 TEST(PairForces, LentSpringsMustComeHomeBeforeTheListIsRebuiltOrRead) {
-  const Box box{6, 6};
-  Grains g = dense_grains(5);
-  NeighborList nl(box, 1.1, 0.2);
-  nl.build(g);
-  ContactWorkspace ws;
+  DenseScene scene(5);
+  Grains& g = scene.g;
+  NeighborList& nl = scene.nl;
+  ContactWorkspace& ws = scene.ws;
   for (int call = 0; call < 2; ++call) {  // a full pass makes the near list; the next call uses it
     g.zero_forces();
     add_pair_forces<HookeNormal, HistoryTangential>(g, nl.pairs(), paper_contact(), 5e-5, true, ws);
