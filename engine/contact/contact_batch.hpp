@@ -106,6 +106,17 @@ struct BatchView {
   }
 };
 
+// The second pass of a gather: what contacts [begin, end) read through their grains (gi, gj set).
+VIBROCHUTE_SCALAR inline void gather_grain_inputs(const Grains &g, ContactBatch &b, std::size_t begin,
+                                                  std::size_t end) {
+  const BatchView v(b);
+  for (std::size_t k = begin; k < end; ++k) {
+    const GrainInputs q = grain_inputs(g, v.gi[k], v.gj[k]);
+    v.ri[k] = q.ri, v.rj[k] = q.rj, v.vrx[k] = q.vrx, v.vry[k] = q.vry, v.vrz[k] = q.vrz;
+    v.wsx[k] = q.wsx, v.wsy[k] = q.wsy, v.wsz[k] = q.wsz, v.pimi[k] = q.pimi, v.pimj[k] = q.pimj;
+  }
+}
+
 // Gathers contacts' state into the batch at [out, out + count): contact k is pair selected[k]. Two
 // passes: what is read through the pair (its grains, image shift, spring), then what is read
 // through the grains. Each loop is short, so the core keeps many of its independent loads in
@@ -125,11 +136,7 @@ VIBROCHUTE_SCALAR void gather_batch(const Grains &g, const PairList &pl, const s
     v.dx[k] = s.dx, v.dy[k] = s.dy, v.dz[k] = s.dz, v.rsq[k] = s.rsq;
     if constexpr (Tangential::needs_history) v.hx[k] = pl.hx[p], v.hy[k] = pl.hy[p], v.hz[k] = pl.hz[p];
   }
-  for (std::size_t k = out; k < out + count; ++k) {
-    const GrainInputs q = grain_inputs(g, v.gi[k], v.gj[k]);
-    v.ri[k] = q.ri, v.rj[k] = q.rj, v.vrx[k] = q.vrx, v.vry[k] = q.vry, v.vrz[k] = q.vrz;
-    v.wsx[k] = q.wsx, v.wsy[k] = q.wsy, v.wsz[k] = q.wsz, v.pimi[k] = q.pimi, v.pimj[k] = q.pimj;
-  }
+  gather_grain_inputs(g, b, out, out + count);
 }
 
 // The law over the batch's contacts [begin, end): unit-stride arrays in, arrays out, independent

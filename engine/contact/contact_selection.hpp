@@ -62,7 +62,7 @@ struct ContactWorkspace {
   NearList near;
   PreviousContacts was;
   ContactSprings lent, lent_next;  // the lent springs: the previous call's, and this call's being written
-  std::size_t count = 0;           // contacts in touching[0, count) and batch, last call
+  std::size_t count = 0;           // contacts in touching[0, count), last call (and in batch, unless chunked)
   ContactBatch batch;
 };
 

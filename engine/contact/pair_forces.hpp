@@ -39,7 +39,7 @@ namespace detail {
 // ordered by (i, j)), and j > i: before the first contact with i >= g0 only j sides can be ours,
 // and from the first with i >= g1 none.
 template <class Tangential>
-VIBROCHUTE_SCALAR void accumulate_owned(Grains &g, std::size_t m, const ContactBatch &b, std::size_t g0,
+VIBROCHUTE_SCALAR void accumulate_owned(Grains& g, std::size_t m, const ContactBatch& b, std::size_t g0,
                                         std::size_t g1) {
   const std::uint32_t *gi = b.gi.data(), *gj = b.gj.data();
   const auto first_with_i_from = [&](std::size_t grain) {
@@ -69,9 +69,9 @@ inline constexpr std::size_t kChunk = 512;
 // to touching[c]; its spring is the previous call's when it was a contact then (found by a merge
 // from `cursor`, which advances), zero when not. The same values as gather_batch's.
 template <class Tangential>
-VIBROCHUTE_SCALAR void gather_near(const Grains &g, const NearList &nl, const std::uint32_t *near_index,
-                                   std::size_t count, std::uint32_t *touching, ContactBatch &b,
-                                   const ContactSprings &was, std::size_t &cursor) {
+VIBROCHUTE_SCALAR void gather_near(const Grains& g, const NearList& nl, const std::uint32_t* near_index,
+                                   std::size_t count, std::uint32_t* touching, ContactBatch& b,
+                                   const ContactSprings& was, std::size_t& cursor) {
   const PairView near(g, nl.i.data(), nl.j.data(), nl.sx.data(), nl.sy.data());
   const BatchView v(b);
   const std::uint32_t *pairs = nl.pairs.data(), *was_near = was.near.data();
@@ -91,18 +91,14 @@ VIBROCHUTE_SCALAR void gather_near(const Grains &g, const NearList &nl, const st
     }
   }
   cursor = u;
-  for (std::size_t c = 0; c < count; ++c) {
-    const GrainInputs q = grain_inputs(g, v.gi[c], v.gj[c]);
-    v.ri[c] = q.ri, v.rj[c] = q.rj, v.vrx[c] = q.vrx, v.vry[c] = q.vry, v.vrz[c] = q.vrz;
-    v.wsx[c] = q.wsx, v.wsy[c] = q.wsy, v.wsz[c] = q.wsz, v.pimi[c] = q.pimi, v.pimj[c] = q.pimj;
-  }
+  gather_grain_inputs(g, b, 0, count);
 }
 
 // One chunk of gathered contacts [0, count): the law (springs advanced in the batch), and the
 // forces added to the grains in the contacts' order (as accumulate_owned does for one member).
 // Returns the chunk's largest overlap.
 template <class Normal, class Tangential>
-VIBROCHUTE_SCALAR double finish_chunk(Grains &g, ContactBatch &b, std::size_t count, const ContactParams &c, double dt,
+VIBROCHUTE_SCALAR double finish_chunk(Grains& g, ContactBatch& b, std::size_t count, const ContactParams& c, double dt,
                                       bool update_history, bool tangential_damping) {
   if (update_history)
     batch_law<Normal, Tangential, true, false>(b, 0, count, c, dt, tangential_damping);
@@ -124,19 +120,19 @@ VIBROCHUTE_SCALAR double finish_chunk(Grains &g, ContactBatch &b, std::size_t co
 // candidate tested), the contacts are processed in chunks of kChunk, springs through the pair list.
 // The same operations in the same order as the team loop, so the same bits.
 template <class Normal, class Tangential, class GrainHook>
-ContactStats add_pair_forces_in_chunks(Grains &g, PairList &pl, const ContactParams &c, double dt, bool update_history,
-                                       ContactWorkspace &ws, const GrainHook &after_contacts) {
+ContactStats add_pair_forces_in_chunks(Grains& g, PairList& pl, const ContactParams& c, double dt, bool update_history,
+                                       ContactWorkspace& ws, const GrainHook& after_contacts) {
   const bool full = prepare_selection(g, pl, ws, 1, kChunk + 8);
   const bool tangential_damping = c.gamma_t != 0.0;
-  ContactBatch &b = ws.batch;
-  std::uint32_t *touching = ws.touching.data();
+  ContactBatch& b = ws.batch;
+  std::uint32_t* touching = ws.touching.data();
   std::size_t m = 0;
   double max_overlap = 0.0;
   if (full) {
     return_springs(pl, ws);  // a full pass reads and writes them through the pairs
     const bool same_list = ws.was.generation == pl.generation;
     const Range sel = select_share(g, pl, ws, true, 0, 1);
-    const std::uint32_t *selected = ws.selected.data() + sel.begin;
+    const std::uint32_t* selected = ws.selected.data() + sel.begin;
     m = sel.end - sel.begin;
     for (std::size_t k0 = 0; k0 < m; k0 += kChunk) {
       const std::size_t count = std::min(kChunk, m - k0);
@@ -153,19 +149,19 @@ ContactStats add_pair_forces_in_chunks(Grains &g, PairList &pl, const ContactPar
       if (same_list)
         reset_springs_share(pl, ws, m, 0, 1);
       else {
-        const std::uint8_t *touch = ws.touch.data();
+        const std::uint8_t* touch = ws.touch.data();
         for (std::size_t p = 0; p < pl.size(); ++p)
           if (!(touch[p] & kTouchFlag)) pl.hx[p] = pl.hy[p] = pl.hz[p] = 0.0;
       }
     }
   } else {
     const std::size_t near = ws.near.pairs.size();
-    ContactSprings &now = ws.lent_next;
+    ContactSprings& now = ws.lent_next;
     if constexpr (Tangential::needs_history) {
       if (!pl.springs_lent) lend_springs(pl, ws);
       grow_to(now.near, near), grow_to(now.hx, near), grow_to(now.hy, near), grow_to(now.hz, near);
     }
-    std::uint32_t *chosen = ws.selected.data();
+    std::uint32_t* chosen = ws.selected.data();
     std::size_t cursor = 0;
     for (std::size_t q0 = 0; q0 < near; q0 += kChunk) {
       const std::size_t count = select_near(g, ws, q0, std::min(q0 + kChunk, near), chosen);
@@ -212,8 +208,8 @@ struct NoGrainHook {
 // `record` receives what the production loop keeps in its workspace (the contacts in order, their
 // separation, damping and tangential forces, torque levers), so contact_power reads either alike.
 template <class Normal, class Tangential, bool Ledger = false>
-ContactStats add_pair_forces_reference(Grains &g, PairList &pl, const ContactParams &c, double dt, bool update_history,
-                                       ContactWorkspace *record = nullptr) {
+ContactStats add_pair_forces_reference(Grains& g, PairList& pl, const ContactParams& c, double dt, bool update_history,
+                                       ContactWorkspace* record = nullptr) {
   pl.require_springs_home("reference force loop");
   ContactStats stats;
   const bool tangential_damping = c.gamma_t != 0.0;
@@ -262,8 +258,8 @@ ContactStats add_pair_forces_reference(Grains &g, PairList &pl, const ContactPar
 // previous call's contact list instead of a sweep over every candidate; after a rebuild (a new list
 // generation) the sweep is done once.
 template <class Normal, class Tangential, bool Ledger = false, class GrainHook = NoGrainHook>
-ContactStats add_pair_forces(Grains &g, PairList &pl, const ContactParams &c, double dt, bool update_history,
-                             ContactWorkspace &ws, Team *team = nullptr, const GrainHook &after_contacts = {}) {
+ContactStats add_pair_forces(Grains& g, PairList& pl, const ContactParams& c, double dt, bool update_history,
+                             ContactWorkspace& ws, Team* team = nullptr, const GrainHook& after_contacts = {}) {
   const int members = vibrochute::members(team);
   if constexpr (!Ledger)
     if (members == 1)
@@ -272,7 +268,7 @@ ContactStats add_pair_forces(Grains &g, PairList &pl, const ContactParams &c, do
   const bool full = detail::prepare_selection(g, pl, ws, members);
   const bool tangential_damping = c.gamma_t != 0.0;
   const bool same_list = ws.was.generation == pl.generation;
-  ContactBatch &b = ws.batch;
+  ContactBatch& b = ws.batch;
   run_members(team, [&](int t) {
     const auto member = static_cast<std::size_t>(t);
     const Range sel = detail::select_share(g, pl, ws, full, t, members);
@@ -301,7 +297,7 @@ ContactStats add_pair_forces(Grains &g, PairList &pl, const ContactParams &c, do
         detail::reset_springs_share(pl, ws, m, t, members);
       else {
         const Range r = share(pl.size(), t, members);
-        const std::uint8_t *touch = ws.touch.data();
+        const std::uint8_t* touch = ws.touch.data();
         for (std::size_t p = r.begin; p < r.end; ++p)
           if (!(touch[p] & detail::kTouchFlag)) pl.hx[p] = pl.hy[p] = pl.hz[p] = 0.0;
       }

@@ -14,7 +14,7 @@ std::uint64_t PairList::next_generation() {
 void PairList::require_springs_home(const char* who) const {
   if (springs_lent)
     throw std::logic_error(std::string(who) +
-                           ": the pair list's springs are lent to the near list (detail::return_springs first)");
+                           ": the pair list's springs are lent to the force loop (detail::return_springs first)");
 }
 
 void PairList::clear() {

@@ -14,9 +14,9 @@ struct PairList {
   // A number no other list state had: drawn anew by clear() and by edit_history(), so scratch
   // indexed by pair (the force loop's contact list) knows when it no longer describes the list.
   std::uint64_t generation = next_generation();
-  // While set, the springs of the near list's pairs live in the near list (the force loop's
-  // ContactWorkspace, contact_selection.hpp) and hx, hy, hz hold stale values for them:
-  // detail::return_springs brings them back. What reads or rebuilds the springs requires them home.
+  // While set, the open contacts' springs live in the force loop's workspace (ContactSprings,
+  // contact_selection.hpp) and hx, hy, hz hold zero for them: detail::return_springs brings them
+  // back. What reads or rebuilds the springs requires them home.
   bool springs_lent = false;
   void require_springs_home(const char* who) const;
 

@@ -69,8 +69,8 @@ class Simulation {
   const Grains& grains() const { return grains_; }
   const Physics& physics() const { return physics_; }
   const ContactStats& stats() const { return stats_; }
-  // The springs home in the pair list first (the force loop lends them to its near list between
-  // steps, contact_selection.hpp), so whoever reads or rebuilds the list sees them all.
+  // The springs home in the pair list first (the one-thread force loop keeps the open contacts'
+  // between steps, contact_selection.hpp), so whoever reads or rebuilds the list sees them all.
   NeighborList& neighbors() {
     springs_home();
     return neighbors_;
@@ -129,8 +129,8 @@ class Simulation {
 
   Grains grains_;
   Physics physics_;
-  // mutable: springs_home() moves springs from the workspace's near list back to the pair list,
-  // which changes where they are kept, not what they are.
+  // mutable: springs_home() moves springs from the workspace back to the pair list, which changes
+  // where they are kept, not what they are.
   void springs_home() const;
   mutable NeighborList neighbors_;
   ContactStats stats_;

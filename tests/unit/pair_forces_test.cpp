@@ -84,8 +84,8 @@ void expect_identical_over_steps(std::uint64_t seed, const ContactParams& c, std
       ASSERT_TRUE(same_bits(a.*m, al.*m)) << "the ledger changed the reference's forces at step " << step;
       ASSERT_TRUE(same_bits(a.*m, bl.*m)) << "the ledger changed the production forces at step " << step;
     }
-    // The one-thread loop lends the near pairs' springs to its near list: home first, as the
-    // simulation does before anyone reads them (half of the calls, so the loop also runs lent).
+    // The one-thread loop keeps the open contacts' springs (lent): home first, as the simulation
+    // does before anyone reads them (half of the calls, so the loop also runs lent across calls).
     if (step % 2 == 0) detail::return_springs(nl.pairs(), ws);
     for (auto m : {&PairList::hx, &PairList::hy, &PairList::hz}) {
       if (!nl.pairs().springs_lent) {
