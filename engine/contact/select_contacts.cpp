@@ -68,14 +68,6 @@ std::size_t compact(const std::uint8_t* flags, std::size_t begin, std::size_t en
   return m;
 }
 
-bool near_list_stale(const Grains& g, const PairList& pl, const ContactWorkspace& ws) {
-  // Validity depends on the pairs and the positions only (radii never change within a list).
-  if (ws.near.generation != pl.generation || ws.near.x0.size() != g.size()) return true;
-  const double half = 0.5 * ws.near.skin;
-  return any_displaced_beyond(g.x.data(), g.y.data(), g.z.data(), ws.near.x0.data(), ws.near.y0.data(),
-                              ws.near.z0.data(), g.size(), half * half);
-}
-
 // Member t's share of n flags, in whole words of 8 (compact reads words).
 Range word_share(std::size_t n, int t, int members) {
   const Range w = share((n + 7) / 8, t, members);
@@ -84,10 +76,22 @@ Range word_share(std::size_t n, int t, int members) {
 
 }  // namespace
 
+bool near_list_holds(const Grains& g, const PairList& pl, const ContactWorkspace& ws) {
+  // Validity depends on the pairs and the positions only (radii never change within a list).
+  if (ws.near.skin <= 0.0 || ws.near.generation != pl.generation || ws.near.x0.size() != g.size()) return false;
+  const double half = 0.5 * ws.near.skin;
+  return !any_displaced_beyond(g.x.data(), g.y.data(), g.z.data(), ws.near.x0.data(), ws.near.y0.data(),
+                               ws.near.z0.data(), g.size(), half * half);
+}
+
 bool prepare_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws, int members,
                        std::size_t batch_contacts) {
   const std::size_t n = pl.size();
-  const bool full = ws.near.skin <= 0.0 || near_list_stale(g, pl, ws);
+  // The step's verdict stands while the list it was taken against does (a rebuild since makes the
+  // near list stale).
+  const bool known = ws.near_holds >= 0 && ws.near.generation == pl.generation;
+  const bool full = known ? ws.near_holds == 0 : !near_list_holds(g, pl, ws);
+  ws.near_holds = -1;
   const std::size_t tested = full ? n : ws.near.pairs.size();
   // Flags padded to whole 8-byte words, the padding zero, so the compaction reads a word at a time
   // (and writes up to 8 indices past the contacts).

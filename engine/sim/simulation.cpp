@@ -8,6 +8,7 @@
 #include "contact/contact_power.hpp"
 #include "contact/pair_view.hpp"
 #include "integrate/velocity_verlet.hpp"
+#include "neighbor/displacement.hpp"
 
 namespace vibrochute {
 
@@ -203,7 +204,7 @@ void Simulation::step_impl(Simulation& s) {
   });
   ++s.steps_;
   if constexpr (Moving) s.physics_.motion.apply(g, s.time());
-  if (s.neighbors_.needs_rebuild(g)) {
+  if (s.neighbour_list_outdated()) {
     // The rebuild wraps positions into the box: gravity's reference moves with them.
     if constexpr (Ledger) s.ledger_.mass_x0 -= mass_moment(g, g.x);
     s.springs_home();
@@ -234,6 +235,31 @@ void Simulation::step_impl(Simulation& s) {
     l.work_tangential += h * (l.power_tangential + tangential);
     l.power_base = base, l.power_normal_damping = damping, l.power_tangential = tangential;
   }
+}
+
+// While the near list holds (no grain has moved near skin / 2 since it was made, one pass over the
+// positions the force loop would make anyway) and the positions it was made at lie within `offset`
+// of the neighbour list's reference, no grain has moved offset + near skin / 2 from that reference
+// (the triangle inequality): below skin / 2, the neighbour list's own pass would say no rebuild, and
+// is skipped. The answer is the same, so the bits are; the force loop is told the near list's.
+bool Simulation::neighbour_list_outdated() {
+  const PairList& pl = neighbors_.pairs();
+  ContactWorkspace& ws = workspace_;
+  const Grains& g = grains_;
+  if (neighbors_.builds() == 0 || neighbors_.reference_x().size() != g.size()) return neighbors_.needs_rebuild(g);
+  const bool holds = detail::near_list_holds(g, pl, ws);
+  ws.near_holds = holds ? 1 : 0;
+  if (!holds) return neighbors_.needs_rebuild(g);
+  NearOffset& o = near_offset_;
+  if (o.generation != pl.generation || o.builds != ws.near.builds) {
+    o.sq = largest_offset_sq(ws.near.x0.data(), ws.near.y0.data(), ws.near.z0.data(), neighbors_.reference_x().data(),
+                             neighbors_.reference_y().data(), neighbors_.reference_z().data(), g.size());
+    o.generation = pl.generation, o.builds = ws.near.builds;
+  }
+  // A relative margin far above the round-off of either test's squared distances.
+  const double reach = std::sqrt(o.sq) + 0.5 * ws.near.skin;
+  if (reach < 0.5 * neighbors_.skin() * (1 - 1e-9)) return false;
+  return neighbors_.needs_rebuild(g);
 }
 
 void Simulation::springs_home() const { detail::return_springs(neighbors_.pairs(), workspace_); }

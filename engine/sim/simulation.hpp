@@ -132,6 +132,8 @@ class Simulation {
   // mutable: springs_home() moves springs from the workspace back to the pair list, which changes
   // where they are kept, not what they are.
   void springs_home() const;
+  // The neighbour list's rebuild test, answered by the near list's where it can (simulation.cpp).
+  bool neighbour_list_outdated();
   mutable NeighborList neighbors_;
   ContactStats stats_;
   mutable ContactWorkspace workspace_;
@@ -141,6 +143,13 @@ class Simulation {
   std::int64_t steps_ = 0;
   StepClock clock_;
   double gx_ = 0, gz_ = 0;
+  // The largest squared distance between the positions the near list was made at and the neighbour
+  // list's reference, for the near list of that pair-list generation and build count.
+  struct NearOffset {
+    double sq = 0;
+    std::uint64_t generation = 0;
+    std::size_t builds = 0;
+  } near_offset_;
   const Kernel* kernel_ = nullptr;
   std::string kernel_name_;
 };
