@@ -33,20 +33,30 @@ namespace detail {
 // aliasing checks (restrict on locals is lost when the caller is inlined). Each is one pass over the
 // grains' arrays: at the paper's scene they do not fit in L1, so every separate pass (a kick of v,
 // one of w, a drift per axis, zeroing the forces) streamed them from L2 again.
-// v += h f, w += h_I T, x += dt v, then f = T = 0, for n grains.
-template <bool Rotation>
-void kick_drift_zero(double* __restrict x, double* __restrict y, double* __restrict z, double* __restrict vx,
-                     double* __restrict vy, double* __restrict vz, double* __restrict wx, double* __restrict wy,
-                     double* __restrict wz, double* __restrict fx, double* __restrict fy, double* __restrict fz,
-                     double* __restrict tx, double* __restrict ty, double* __restrict tz, const double* __restrict hm,
-                     const double* __restrict hi, double dt, std::size_t n) {
+// v += h f, w += h_I T, x += dt v, then f = T = 0, for n grains; with Watch, returns how many end
+// further than sqrt(limit_sq) from (x0, y0, z0) (the count any_displaced_beyond would make).
+template <bool Rotation, bool Watch = false>
+std::size_t kick_drift_zero(double* __restrict x, double* __restrict y, double* __restrict z, double* __restrict vx,
+                            double* __restrict vy, double* __restrict vz, double* __restrict wx, double* __restrict wy,
+                            double* __restrict wz, double* __restrict fx, double* __restrict fy, double* __restrict fz,
+                            double* __restrict tx, double* __restrict ty, double* __restrict tz,
+                            const double* __restrict hm, const double* __restrict hi, double dt, std::size_t n,
+                            const double* __restrict x0 = nullptr, const double* __restrict y0 = nullptr,
+                            const double* __restrict z0 = nullptr, double limit_sq = 0.0) {
+  std::size_t beyond = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double ux = vx[i] + hm[i] * fx[i], uy = vy[i] + hm[i] * fy[i], uz = vz[i] + hm[i] * fz[i];
     vx[i] = ux, vy[i] = uy, vz[i] = uz;
-    x[i] += dt * ux, y[i] += dt * uy, z[i] += dt * uz;
+    const double px = x[i] + dt * ux, py = y[i] + dt * uy, pz = z[i] + dt * uz;
+    x[i] = px, y[i] = py, z[i] = pz;
     if constexpr (Rotation) wx[i] += hi[i] * tx[i], wy[i] += hi[i] * ty[i], wz[i] += hi[i] * tz[i];
     fx[i] = fy[i] = fz[i] = tx[i] = ty[i] = tz[i] = 0.0;
+    if constexpr (Watch) {
+      const double dx = px - x0[i], dy = py - y0[i], dz = pz - z0[i];
+      beyond += dx * dx + dy * dy + dz * dz > limit_sq ? 1 : 0;
+    }
   }
+  return beyond;
 }
 // f += m g (g along x and z, when Weight), then v += h f, w += h_I T, for n grains.
 template <bool Rotation, bool Weight>
@@ -68,20 +78,36 @@ void weigh_kick(double* __restrict vx, double* __restrict vy, double* __restrict
 // a team can share them: each grain's update is independent of every other's, so updating grain by
 // grain gives the same numbers as nve/sphere's loop by loop.
 
+// Reference positions (slot-indexed, every slot) the drift measures the grains it moves against,
+// so that a rebuild test needs no pass of its own over the positions.
+struct DriftWatch {
+  const double *x0, *y0, *z0;
+  double limit_sq;
+};
+
 // The first half of a step: v += dt/2 F/m, x += dt v and, with rotation, w += dt/2 T/I; then the
 // forces and torques of slots [b, e) (base grains too) are zeroed for the force loop: they are not
-// needed again this step.
+// needed again this step. With a watch, returns how many flowing grains of [b, e) end further than
+// sqrt(watch->limit_sq) from its positions (base grains are not moved here: not counted).
 template <bool Rotation>
-void initial_integrate(Grains& g, const IntegrationFactors& k, double dt, std::size_t b = 0, std::size_t e = SIZE_MAX) {
+std::size_t initial_integrate(Grains& g, const IntegrationFactors& k, double dt, std::size_t b = 0,
+                              std::size_t e = SIZE_MAX, const DriftWatch* watch = nullptr) {
   e = std::min(e, g.size());
   const std::size_t f = std::min(e, g.n_flowing);
-  if (b < f)
-    detail::kick_drift_zero<Rotation>(g.x.data() + b, g.y.data() + b, g.z.data() + b, g.vx.data() + b, g.vy.data() + b,
-                                      g.vz.data() + b, g.wx.data() + b, g.wy.data() + b, g.wz.data() + b,
-                                      g.fx.data() + b, g.fy.data() + b, g.fz.data() + b, g.tx.data() + b,
-                                      g.ty.data() + b, g.tz.data() + b, k.half_dt_over_mass.data() + b,
-                                      k.half_dt_over_inertia.data() + b, dt, f - b);
+  std::size_t beyond = 0;
+  if (b < f) {
+    const auto drift = [&]<bool Watch>(const DriftWatch& w) {
+      return detail::kick_drift_zero<Rotation, Watch>(
+          g.x.data() + b, g.y.data() + b, g.z.data() + b, g.vx.data() + b, g.vy.data() + b, g.vz.data() + b,
+          g.wx.data() + b, g.wy.data() + b, g.wz.data() + b, g.fx.data() + b, g.fy.data() + b, g.fz.data() + b,
+          g.tx.data() + b, g.ty.data() + b, g.tz.data() + b, k.half_dt_over_mass.data() + b,
+          k.half_dt_over_inertia.data() + b, dt, f - b, w.x0 ? w.x0 + b : nullptr, w.y0 ? w.y0 + b : nullptr,
+          w.z0 ? w.z0 + b : nullptr, w.limit_sq);
+    };
+    beyond = watch ? drift.template operator()<true>(*watch) : drift.template operator()<false>(DriftWatch{});
+  }
   g.zero_forces(std::max(b, f), e);
+  return beyond;
 }
 
 // The second half kick: v += dt/2 F/m and, with rotation, w += dt/2 T/I; with Weight, the weight

@@ -1,5 +1,6 @@
 #include "sim/simulation.hpp"
 
+#include <atomic>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -197,14 +198,30 @@ void Simulation::step_impl(Simulation& s) {
   const double dt = s.physics_.dt;
   Team* team = s.team_.get();
   const int members = vibrochute::members(team);
-  // The first half kick and drift, the forces zeroed for the force loop: each member its share of the slots.
+  // The first half kick and drift, the forces zeroed for the force loop: each member its share of
+  // the slots. While the near list is of the current pair list, the drift tests it too (the grains
+  // it leaves beyond near skin / 2; the base grains are tested after the base has moved).
+  const ContactWorkspace& ws = s.workspace_;
+  const bool watch =
+      ws.near.skin > 0.0 && ws.near.generation == s.neighbors_.pairs().generation && ws.near.x0.size() == g.size();
+  const double near_half = 0.5 * ws.near.skin;
+  const DriftWatch w{ws.near.x0.data(), ws.near.y0.data(), ws.near.z0.data(), near_half * near_half};
+  std::atomic<std::size_t> beyond{0};
   run_members(team, [&](int t) {
     const Range r = share(g.size(), t, members);
-    initial_integrate<rotation>(g, s.factors_, dt, r.begin, r.end);
+    const std::size_t b = initial_integrate<rotation>(g, s.factors_, dt, r.begin, r.end, watch ? &w : nullptr);
+    if (b != 0) beyond += b;
   });
   ++s.steps_;
   if constexpr (Moving) s.physics_.motion.apply(g, s.time());
-  if (s.neighbour_list_outdated()) {
+  int near_holds = -1;  // unknown
+  if (watch) {
+    const std::size_t f = g.n_flowing, n = g.size();
+    const bool base_moved = any_displaced_beyond(g.x.data() + f, g.y.data() + f, g.z.data() + f, w.x0 + f, w.y0 + f,
+                                                 w.z0 + f, n - f, w.limit_sq);
+    near_holds = beyond == 0 && !base_moved ? 1 : 0;
+  }
+  if (s.neighbour_list_outdated(near_holds)) {
     // The rebuild wraps positions into the box: gravity's reference moves with them.
     if constexpr (Ledger) s.ledger_.mass_x0 -= mass_moment(g, g.x);
     s.springs_home();
@@ -242,12 +259,12 @@ void Simulation::step_impl(Simulation& s) {
 // of the neighbour list's reference, no grain has moved offset + near skin / 2 from that reference
 // (the triangle inequality): below skin / 2, the neighbour list's own pass would say no rebuild, and
 // is skipped. The answer is the same, so the bits are; the force loop is told the near list's.
-bool Simulation::neighbour_list_outdated() {
+bool Simulation::neighbour_list_outdated(int near_holds) {
   const PairList& pl = neighbors_.pairs();
   ContactWorkspace& ws = workspace_;
   const Grains& g = grains_;
   if (neighbors_.builds() == 0 || neighbors_.reference_x().size() != g.size()) return neighbors_.needs_rebuild(g);
-  const bool holds = detail::near_list_holds(g, pl, ws);
+  const bool holds = near_holds >= 0 ? near_holds == 1 : detail::near_list_holds(g, pl, ws);
   ws.near_holds = holds ? 1 : 0;
   if (!holds) return neighbors_.needs_rebuild(g);
   NearOffset& o = near_offset_;

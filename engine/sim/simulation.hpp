@@ -132,8 +132,9 @@ class Simulation {
   // mutable: springs_home() moves springs from the workspace back to the pair list, which changes
   // where they are kept, not what they are.
   void springs_home() const;
-  // The neighbour list's rebuild test, answered by the near list's where it can (simulation.cpp).
-  bool neighbour_list_outdated();
+  // The neighbour list's rebuild test, answered by the near list's where it can (simulation.cpp);
+  // near_holds: detail::near_list_holds at the current positions when the step has it (1 or 0), -1 not.
+  bool neighbour_list_outdated(int near_holds);
   mutable NeighborList neighbors_;
   ContactStats stats_;
   mutable ContactWorkspace workspace_;

@@ -5,6 +5,8 @@
 // must say no rebuild.
 #include <gtest/gtest.h>
 
+#include <utility>
+
 #include "scene/scene.hpp"
 #include "setup/bumpy_base.hpp"
 #include "setup/initial_packing.hpp"
