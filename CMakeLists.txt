@@ -79,6 +79,17 @@ if(benchmark_FOUND)
   add_executable(vibrochute_bench ${BENCH_SOURCES})
   target_link_libraries(vibrochute_bench PRIVATE vibrochute_engine benchmark::benchmark)
   target_compile_definitions(vibrochute_bench PRIVATE VIBROCHUTE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  if(VIBROCHUTE_TESTS)
+    # The cases that drive the force loop outside a simulation's step run to the end (one whose own
+    # workspace held the springs when the simulation read its list aborted `make bench`); their
+    # flowing states are cached in the working directory (~30 s the first time).
+    set(BENCH_SMOKE_DIR ${CMAKE_BINARY_DIR}/tests/bench_smoke)
+    file(MAKE_DIRECTORY ${BENCH_SMOKE_DIR})
+    add_test(NAME bench.force_cases_run
+             COMMAND vibrochute_bench --benchmark_filter=BM_\(SelectContacts|Forces\) --benchmark_min_time=0.01
+             WORKING_DIRECTORY ${BENCH_SMOKE_DIR})
+    set_tests_properties(bench.force_cases_run PROPERTIES LABELS cli)
+  endif()
 endif()
 file(GLOB PEER_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/engine/bench/peer/*.cpp)
 add_executable(vibrochute_peer_bench ${PEER_BENCH_SOURCES})

@@ -109,19 +109,23 @@ void BM_StepFixedThroughMovingKernel(benchmark::State& s) { step_fixed_through(s
 template <class Normal, class Tangential, bool Reference>
 void forces(benchmark::State& state, const std::vector<std::string>& sets) {
   auto sim = bench::flowing_state(VIBROCHUTE_SOURCE_DIR, sets);
+  // The loop's own workspace: the production loop lends the springs to it between calls, so they
+  // come home from it before the simulation (and its workspace) reads the list again.
   ContactWorkspace ws;
   Grains& g = sim->grains();
+  PairList& pl = sim->neighbors().pairs();
   const ContactParams c = sim->physics().contact;
   for (auto _ : state) {
     g.zero_forces();
     ContactStats st;
     // Springs advanced, as in a step.
     if constexpr (Reference)
-      st = add_pair_forces_reference<Normal, Tangential>(g, sim->neighbors().pairs(), c, sim->physics().dt, true);
+      st = add_pair_forces_reference<Normal, Tangential>(g, pl, c, sim->physics().dt, true);
     else
-      st = add_pair_forces<Normal, Tangential>(g, sim->neighbors().pairs(), c, sim->physics().dt, true, ws);
+      st = add_pair_forces<Normal, Tangential>(g, pl, c, sim->physics().dt, true, ws);
     benchmark::DoNotOptimize(st);
   }
+  detail::return_springs(pl, ws);
   report(state, *sim);
 }
 void BM_SelectContacts(benchmark::State& state) {
