@@ -4,6 +4,7 @@
 // I = 0.4 m r^2 (solid sphere). Base grains (slots >= n_flowing) are never integrated.
 #include <algorithm>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "core/grains.hpp"
@@ -96,15 +97,16 @@ std::size_t initial_integrate(Grains& g, const IntegrationFactors& k, double dt,
   const std::size_t f = std::min(e, g.n_flowing);
   std::size_t beyond = 0;
   if (b < f) {
-    const auto drift = [&]<bool Watch>(const DriftWatch& w) {
+    const auto drift = [&]<bool Watch>(std::bool_constant<Watch>) {
+      const DriftWatch w = Watch ? *watch : DriftWatch{};
       return detail::kick_drift_zero<Rotation, Watch>(
           g.x.data() + b, g.y.data() + b, g.z.data() + b, g.vx.data() + b, g.vy.data() + b, g.vz.data() + b,
           g.wx.data() + b, g.wy.data() + b, g.wz.data() + b, g.fx.data() + b, g.fy.data() + b, g.fz.data() + b,
           g.tx.data() + b, g.ty.data() + b, g.tz.data() + b, k.half_dt_over_mass.data() + b,
-          k.half_dt_over_inertia.data() + b, dt, f - b, w.x0 ? w.x0 + b : nullptr, w.y0 ? w.y0 + b : nullptr,
-          w.z0 ? w.z0 + b : nullptr, w.limit_sq);
+          k.half_dt_over_inertia.data() + b, dt, f - b, Watch ? w.x0 + b : nullptr, Watch ? w.y0 + b : nullptr,
+          Watch ? w.z0 + b : nullptr, w.limit_sq);
     };
-    beyond = watch ? drift.template operator()<true>(*watch) : drift.template operator()<false>(DriftWatch{});
+    beyond = watch ? drift(std::true_type{}) : drift(std::false_type{});
   }
   g.zero_forces(std::max(b, f), e);
   return beyond;
