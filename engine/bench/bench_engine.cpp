@@ -115,9 +115,9 @@ void forces(benchmark::State& state, const std::vector<std::string>& sets) {
   Grains& g = sim->grains();
   PairList& pl = sim->neighbors().pairs();
   const ContactParams c = sim->physics().contact;
+  ContactStats st;
   for (auto _ : state) {
     g.zero_forces();
-    ContactStats st;
     // Springs advanced, as in a step.
     if constexpr (Reference)
       st = add_pair_forces_reference<Normal, Tangential>(g, pl, c, sim->physics().dt, true);
@@ -127,6 +127,9 @@ void forces(benchmark::State& state, const std::vector<std::string>& sets) {
   }
   detail::return_springs(pl, ws);
   report(state, *sim);
+  // This loop's own counts, not the simulation's (whose step did not run here).
+  state.counters["contacts"] = static_cast<double>(st.contacts);
+  state.counters["near"] = static_cast<double>(ws.near.pairs.size());
 }
 void BM_SelectContacts(benchmark::State& state) {
   auto sim = bench::flowing_state(VIBROCHUTE_SOURCE_DIR, kFixed);
