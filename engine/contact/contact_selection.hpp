@@ -64,8 +64,8 @@ struct ContactWorkspace {
   ContactSprings lent, lent_next;  // the lent springs: the previous call's, and this call's being written
   std::size_t count = 0;           // contacts in touching[0, count), last call (and in batch, unless chunked)
   ContactBatch batch;
-  // The step's own near_list_holds at the positions the next call sees, when the step took it (with
-  // the neighbour list's rebuild test, sim/simulation.cpp): 1 holds, 0 stale, -1 not taken. The next
+  // The step's own near_list_holds at the positions the next call sees, when the step took it (its
+  // drift counts the grains beyond near skin / 2, sim/simulation.cpp): 1 holds, 0 stale, -1 not taken. The next
   // prepare_selection answers from it instead of passing over the positions again, and resets it.
   int near_holds = -1;
 };
@@ -82,8 +82,10 @@ namespace detail {
 // prepare_selection sizes the batch for batch_contacts contacts at most (the one-thread loop's chunks).
 // select_contacts is the three for one thread, the contacts in ws.touching.
 inline constexpr std::uint8_t kTouchFlag = 2;
-// Whether the near list holds every pair in contact at g's positions: made from pl's list, and no
-// grain has moved near skin / 2 since (one pass over the positions). False with the near list off.
+// Whether the near list was made from pl's list for these grains (on, and perhaps stale); and
+// whether it holds every pair in contact at g's positions: that, and no grain has moved near skin / 2
+// since (one pass over the positions).
+bool near_list_of(const Grains& g, const PairList& pl, const ContactWorkspace& ws);
 bool near_list_holds(const Grains& g, const PairList& pl, const ContactWorkspace& ws);
 bool prepare_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws, int members,
                        std::size_t batch_contacts = SIZE_MAX);

@@ -76,9 +76,13 @@ Range word_share(std::size_t n, int t, int members) {
 
 }  // namespace
 
+bool near_list_of(const Grains& g, const PairList& pl, const ContactWorkspace& ws) {
+  return ws.near.skin > 0.0 && ws.near.generation == pl.generation && ws.near.x0.size() == g.size();
+}
+
 bool near_list_holds(const Grains& g, const PairList& pl, const ContactWorkspace& ws) {
   // Validity depends on the pairs and the positions only (radii never change within a list).
-  if (ws.near.skin <= 0.0 || ws.near.generation != pl.generation || ws.near.x0.size() != g.size()) return false;
+  if (!near_list_of(g, pl, ws)) return false;
   const double half = 0.5 * ws.near.skin;
   return !any_displaced_beyond(g.x.data(), g.y.data(), g.z.data(), ws.near.x0.data(), ws.near.y0.data(),
                                ws.near.z0.data(), g.size(), half * half);

@@ -202,8 +202,7 @@ void Simulation::step_impl(Simulation& s) {
   // the slots. While the near list is of the current pair list, the drift tests it too (the grains
   // it leaves beyond near skin / 2; the base grains are tested after the base has moved).
   const ContactWorkspace& ws = s.workspace_;
-  const bool watch =
-      ws.near.skin > 0.0 && ws.near.generation == s.neighbors_.pairs().generation && ws.near.x0.size() == g.size();
+  const bool watch = detail::near_list_of(g, s.neighbors_.pairs(), ws);
   const double near_half = 0.5 * ws.near.skin;
   const DriftWatch w{ws.near.x0.data(), ws.near.y0.data(), ws.near.z0.data(), near_half * near_half};
   std::atomic<std::size_t> beyond{0};
@@ -214,12 +213,12 @@ void Simulation::step_impl(Simulation& s) {
   });
   ++s.steps_;
   if constexpr (Moving) s.physics_.motion.apply(g, s.time());
-  int near_holds = -1;  // unknown
+  // Without a near list of this pair list, detail::near_list_holds would say no without a pass.
+  bool near_holds = false;
   if (watch) {
     const std::size_t f = g.n_flowing, n = g.size();
-    const bool base_moved = any_displaced_beyond(g.x.data() + f, g.y.data() + f, g.z.data() + f, w.x0 + f, w.y0 + f,
-                                                 w.z0 + f, n - f, w.limit_sq);
-    near_holds = beyond == 0 && !base_moved ? 1 : 0;
+    near_holds = beyond == 0 && !any_displaced_beyond(g.x.data() + f, g.y.data() + f, g.z.data() + f, w.x0 + f,
+                                                      w.y0 + f, w.z0 + f, n - f, w.limit_sq);
   }
   if (s.neighbour_list_outdated(near_holds)) {
     // The rebuild wraps positions into the box: gravity's reference moves with them.
@@ -254,19 +253,18 @@ void Simulation::step_impl(Simulation& s) {
   }
 }
 
-// While the near list holds (no grain has moved near skin / 2 since it was made, one pass over the
-// positions the force loop would make anyway) and the positions it was made at lie within `offset`
+// While the near list holds (no grain has moved near skin / 2 since it was made: the drift counted
+// them) and the positions it was made at lie within `offset`
 // of the neighbour list's reference, no grain has moved offset + near skin / 2 from that reference
 // (the triangle inequality): below skin / 2, the neighbour list's own pass would say no rebuild, and
 // is skipped. The answer is the same, so the bits are; the force loop is told the near list's.
-bool Simulation::neighbour_list_outdated(int near_holds) {
+bool Simulation::neighbour_list_outdated(bool near_holds) {
   const PairList& pl = neighbors_.pairs();
   ContactWorkspace& ws = workspace_;
   const Grains& g = grains_;
   if (neighbors_.builds() == 0 || neighbors_.reference_x().size() != g.size()) return neighbors_.needs_rebuild(g);
-  const bool holds = near_holds >= 0 ? near_holds == 1 : detail::near_list_holds(g, pl, ws);
-  ws.near_holds = holds ? 1 : 0;
-  if (!holds) return neighbors_.needs_rebuild(g);
+  ws.near_holds = near_holds ? 1 : 0;
+  if (!near_holds) return neighbors_.needs_rebuild(g);
   NearOffset& o = near_offset_;
   if (o.generation != pl.generation || o.builds != ws.near.builds) {
     o.sq = largest_offset_sq(ws.near.x0.data(), ws.near.y0.data(), ws.near.z0.data(), neighbors_.reference_x().data(),

@@ -133,8 +133,8 @@ class Simulation {
   // where they are kept, not what they are.
   void springs_home() const;
   // The neighbour list's rebuild test, answered by the near list's where it can (simulation.cpp);
-  // near_holds: detail::near_list_holds at the current positions when the step has it (1 or 0), -1 not.
-  bool neighbour_list_outdated(int near_holds);
+  // near_holds: detail::near_list_holds at the current positions (the step's drift has it).
+  bool neighbour_list_outdated(bool near_holds);
   mutable NeighborList neighbors_;
   ContactStats stats_;
   mutable ContactWorkspace workspace_;
