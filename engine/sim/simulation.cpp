@@ -117,14 +117,21 @@ Simulation::Simulation(Grains grains, const Physics& physics)
                      (moving ? "+vibrated" : "+fixed") + (with_ledger ? "+ledger" : "");
     });
   });
+  defers_kick_ = !with_ledger && !physics.floor;
 }
 
 template <class Normal, class Tangential, bool Moving, bool Ledger>
 const Simulation::Kernel& Simulation::kernel() {
   static constexpr Kernel k{&step_impl<Normal, Tangential, Moving, Ledger>, &forces_impl<Normal, Tangential, Ledger>,
                             Ledger ? &ledger_start<Tangential, Moving> : nullptr,
-                            &add_elastic_energy<Normal, Tangential>};
+                            &add_elastic_energy<Normal, Tangential>, &finish_kick<Tangential::needs_rotation>};
   return k;
+}
+
+template <bool Rotation>
+void Simulation::finish_kick(const Simulation& s) {
+  final_integrate<Rotation, true>(s.grains_, s.factors_, 0, s.grains_.size(), s.gx_, s.gz_);
+  s.kick_deferred_ = false;
 }
 
 void Simulation::set_steps(std::int64_t steps) { steps_ = steps; }
@@ -147,7 +154,10 @@ void Simulation::set_threads(int threads) {
   team_ = TeamHandle(threads);
 }
 
-void Simulation::refresh_integration_factors() { factors_.assign(grains_, physics_.dt); }
+void Simulation::refresh_integration_factors() {
+  finish_step();  // by the factors the last step ran with
+  factors_.assign(grains_, physics_.dt);
+}
 
 template <class Normal, class Tangential, bool Ledger>
 void Simulation::forces_impl(Simulation& s, bool update_history) {
@@ -199,18 +209,24 @@ void Simulation::step_impl(Simulation& s) {
   Team* team = s.team_.get();
   const int members = vibrochute::members(team);
   // The first half kick and drift, the forces zeroed for the force loop: each member its share of
-  // the slots. While the near list is of the current pair list, the drift tests it too (the grains
-  // it leaves beyond near skin / 2; the base grains are tested after the base has moved).
+  // the slots; the last step's deferred end first, in the same pass. While the near list is of the
+  // current pair list, the drift tests it too (the grains it leaves beyond near skin / 2; the base
+  // grains are tested after the base has moved).
   const ContactWorkspace& ws = s.workspace_;
   const bool watch = detail::near_list_of(g, s.neighbors_.pairs(), ws);
   const double near_half = 0.5 * ws.near.skin;
   const DriftWatch w{ws.near.x0.data(), ws.near.y0.data(), ws.near.z0.data(), near_half * near_half};
   std::atomic<std::size_t> beyond{0};
+  const bool finish_last = s.kick_deferred_;
   run_members(team, [&](int t) {
     const Range r = share(g.size(), t, members);
-    const std::size_t b = initial_integrate<rotation>(g, s.factors_, dt, r.begin, r.end, watch ? &w : nullptr);
+    const DriftWatch* watched = watch ? &w : nullptr;
+    const std::size_t b =
+        finish_last ? initial_integrate<rotation, true>(g, s.factors_, dt, r.begin, r.end, watched, s.gx_, s.gz_)
+                    : initial_integrate<rotation>(g, s.factors_, dt, r.begin, r.end, watched);
     if (b != 0) beyond += b;
   });
+  s.kick_deferred_ = false;
   ++s.steps_;
   if constexpr (Moving) s.physics_.motion.apply(g, s.time());
   // Without a near list of this pair list, detail::near_list_holds would say no without a pass.
@@ -227,10 +243,11 @@ void Simulation::step_impl(Simulation& s) {
     if (s.neighbors_.build(g, s.physics_.reorder)) s.refresh_integration_factors();  // slots renumbered
     if constexpr (Ledger) s.ledger_.mass_x0 += mass_moment(g, g.x);
   }
-  // The contact forces; then, per member, as soon as its grains' contact forces are summed (no
-  // barrier between): gravity and the second half kick of those grains. So the step's second half
-  // runs inside the force call, here.
+  // The contact forces; then, unless deferred to the next step's first pass, per member as soon as
+  // its grains' contact forces are summed (no barrier between): gravity and the second half kick of
+  // those grains. So the step's second half runs inside the force call, here.
   const auto gravity_and_second_half_kick = [&](int, std::size_t b, std::size_t e) {
+    if (s.defers_kick_) return;
     if (s.physics_.floor) {
       add_body_forces(g, s.gx_, s.gz_, true, s.physics_.contact, b, e);
       final_integrate<rotation>(g, s.factors_, b, e);
@@ -240,6 +257,7 @@ void Simulation::step_impl(Simulation& s) {
   };
   s.stats_ = add_pair_forces<Normal, Tangential, Ledger>(g, s.neighbors_.pairs(), s.physics_.contact, dt, true,
                                                          s.workspace_, team, gravity_and_second_half_kick);
+  s.kick_deferred_ = s.defers_kick_;
   if constexpr (Ledger) {
     // Trapezoid of each power between the last force evaluation and this one (energy_ledger.hpp).
     EnergyLedger& l = s.ledger_;
@@ -280,6 +298,7 @@ bool Simulation::neighbour_list_outdated(bool near_holds) {
 void Simulation::springs_home() const { detail::return_springs(neighbors_.pairs(), workspace_); }
 
 MechanicalEnergy Simulation::mechanical_energy() const {
+  finish_step();
   springs_home();
   MechanicalEnergy e;
   const Grains& g = grains_;
@@ -311,6 +330,7 @@ void Simulation::add_elastic_energy(const Simulation& s, MechanicalEnergy& e) {
 }
 
 void Simulation::setup() {
+  finish_step();
   if (physics_.motion.moving()) physics_.motion.apply(grains_, time());
   springs_home();
   if (neighbors_.build(grains_, physics_.reorder)) refresh_integration_factors();
@@ -318,6 +338,7 @@ void Simulation::setup() {
 }
 
 void Simulation::setup_keeping_list() {
+  finish_step();
   if (physics_.motion.moving()) physics_.motion.apply(grains_, time());
   kernel_->forces(*this, false);
   if (physics_.ledger) kernel_->ledger_start(*this);
@@ -325,6 +346,9 @@ void Simulation::setup_keeping_list() {
 
 void Simulation::step() { kernel_->step(*this); }
 
-void Simulation::compute_forces(bool update_history) { kernel_->forces(*this, update_history); }
+void Simulation::compute_forces(bool update_history) {
+  finish_step();
+  kernel_->forces(*this, update_history);
+}
 
 }  // namespace vibrochute

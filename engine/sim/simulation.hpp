@@ -65,8 +65,16 @@ class Simulation {
   void switch_time_step(double dt);
   // Restores a clock (restarts), the time step with it.
   void set_clock(const StepClock& clock);
-  Grains& grains() { return grains_; }
-  const Grains& grains() const { return grains_; }
+  // The grains as the last step left them: its deferred second half kick (below) is done first, so
+  // a reference taken here is of a finished step until the next step() (take it again after one).
+  Grains& grains() {
+    finish_step();
+    return grains_;
+  }
+  const Grains& grains() const {
+    finish_step();
+    return grains_;
+  }
   const Physics& physics() const { return physics_; }
   const ContactStats& stats() const { return stats_; }
   // The springs home in the pair list first (the one-thread force loop keeps the open contacts'
@@ -113,6 +121,7 @@ class Simulation {
     void (*forces)(Simulation&, bool update_history);
     void (*ledger_start)(Simulation&);  // null without the ledger
     void (*add_elastic_energy)(const Simulation&, MechanicalEnergy&);
+    void (*finish_kick)(const Simulation&);  // the deferred weight and second half kick
   };
   template <class Normal, class Tangential, bool Moving, bool Ledger>
   static const Kernel& kernel();
@@ -126,8 +135,20 @@ class Simulation {
   static void ledger_start(Simulation& s);
   template <class Normal, class Tangential>
   static void add_elastic_energy(const Simulation& s, MechanicalEnergy& e);
+  template <bool Rotation>
+  static void finish_kick(const Simulation& s);
 
-  Grains grains_;
+  // A step without the ledger or the floor ends with its forces summed and leaves the weight and
+  // the second half kick to the next step's first pass (kick_deferred_), which does them with its
+  // own kick and drift: one pass over the grains fewer a step. Whoever looks at the state first
+  // (grains(), the energy, a new time step, set-up) has them done here instead: the same bits.
+  // mutable: finishing the step changes when its last part is computed, not what the state is.
+  void finish_step() const {
+    if (kick_deferred_) kernel_->finish_kick(*this);
+  }
+  mutable Grains grains_;
+  mutable bool kick_deferred_ = false;
+  bool defers_kick_ = false;  // no ledger (it reads the full-step velocities at once), no floor
   Physics physics_;
   // mutable: springs_home() moves springs from the workspace back to the pair list, which changes
   // where they are kept, not what they are.

@@ -1,0 +1,89 @@
+// A step without the ledger leaves its weight and second half kick to the next step's first pass
+// (Simulation::finish_step): a run that is never looked at between steps must follow, bit for bit,
+// the trajectory of one looked at after every step (each look finishes the step at once), over
+// landings, rebuilds, near-list remakes and a switch of the time step, on one thread and on two.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <span>
+#include <utility>
+
+#include "scene/scene.hpp"
+#include "setup/bumpy_base.hpp"
+#include "setup/initial_packing.hpp"
+#include "sim/simulation.hpp"
+
+using namespace vibrochute;
+
+namespace {
+
+bool same_bits(std::span<const double> a, std::span<const double> b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+// Runs `steps` steps, then (if switch_dt > 0) switches the time step and runs `steps` more; with
+// `look`, reads the grains after every step. `most_contacts`: the most contacts a step had.
+Simulation run(const Grains& start, const Physics& physics, int threads, int steps, double switch_dt, bool look,
+               std::size_t& most_contacts) {
+  Simulation s(start, physics);
+  s.set_threads(threads);
+  s.setup();
+  double seen = 0;
+  const auto stretch = [&] {
+    for (int k = 0; k < steps; ++k) {
+      s.step();
+      most_contacts = std::max(most_contacts, s.stats().contacts);
+      if (look) seen += s.grains().vx[0];
+    }
+  };
+  stretch();
+  if (switch_dt > 0) {
+    s.switch_time_step(switch_dt);
+    stretch();
+  }
+  EXPECT_TRUE(std::isfinite(seen));
+  return s;
+}
+
+// `steps`: enough for the fall and the landing (contacts that open and close).
+void expect_same_trajectory(const std::vector<std::string>& sets, int steps, double switch_dt,
+                            std::size_t min_contacts = 100) {
+  const Scene scene = load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml", sets);
+  const Physics physics = physics_from_scene(scene);
+  ASSERT_FALSE(physics.ledger) << "the ledger finishes each step at once: nothing deferred to test";
+  const Grains start = make_initial_grains(scene, build_bumpy_base(scene));
+  for (int threads : {1, 2}) {
+    std::size_t most_contacts = 0;
+    const Simulation looked = run(start, physics, threads, steps, switch_dt, true, most_contacts);
+    const Simulation unseen = run(start, physics, threads, steps, switch_dt, false, most_contacts);
+    ASSERT_GT(std::as_const(looked).neighbors().builds(), 3u) << "the test needs rebuilds";
+    ASSERT_GT(most_contacts, min_contacts) << "the test needs contacts";
+    const Grains& a = looked.grains();
+    const Grains& b = unseen.grains();
+    for (auto m : {&Grains::x, &Grains::y, &Grains::z, &Grains::vx, &Grains::vy, &Grains::vz, &Grains::wx, &Grains::wy,
+                   &Grains::wz, &Grains::fx, &Grains::fy, &Grains::fz, &Grains::tx, &Grains::ty, &Grains::tz})
+      EXPECT_TRUE(same_bits(a.*m, b.*m)) << threads << " thread(s): the trajectory differs";
+    for (auto m : {&PairList::hx, &PairList::hy, &PairList::hz})
+      EXPECT_TRUE(same_bits(looked.neighbors().pairs().*m, unseen.neighbors().pairs().*m))
+          << threads << " thread(s): the springs differ";
+  }
+}
+
+}  // namespace
+
+TEST(DeferredKick, UnseenStepsFollowTheLookedAtTrajectory_Fixed) {
+  expect_same_trajectory({"grains.count=300", "base.bed_count=250", "gravity.angle=20"}, 160000, 0.0);
+}
+
+TEST(DeferredKick, UnseenStepsFollowTheLookedAtTrajectory_Vibrated) {
+  expect_same_trajectory({"grains.count=300", "base.bed_count=250", "gravity.angle=20", "vibration.amplitude=0.1",
+                          "vibration.frequency=1"},
+                         160000, 0.0, 20);  // the shaken layer is a dense gas: fewer, shorter contacts
+}
+
+// The switch finishes the last step at the time step it ran at.
+TEST(DeferredKick, UnseenStepsFollowTheLookedAtTrajectory_TimeStepSwitched) {
+  expect_same_trajectory({"grains.count=300", "base.bed_count=250", "gravity.angle=20", "run.dt=1e-4"}, 100000, 5e-5);
+}
