@@ -44,9 +44,10 @@ Breakdown breakdown(const Simulation& start, const Scene& scene, std::int64_t st
     Grains& g = s.grains();
     const IntegrationFactors f(g, scene.run.dt);
     const auto t0 = Clock::now();
+    // The one pass a step makes (the last step's weight and second half kick, then this step's
+    // kick and drift: Simulation::finish_step).
     for (std::int64_t k = 0; k < steps; ++k) {
-      initial_integrate<true>(g, f, scene.run.dt);
-      final_integrate<true>(g, f);
+      initial_integrate<true, true>(g, f, scene.run.dt, 0, SIZE_MAX, nullptr, s.gx(), s.gz());
       benchmark_keep(g.x[0]);
     }
     b.integrate = 1e6 * seconds_since(t0) / static_cast<double>(steps);
