@@ -6,22 +6,19 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
-#include <span>
 #include <utility>
 
+#include "same_bits.hpp"
 #include "scene/scene.hpp"
 #include "setup/bumpy_base.hpp"
 #include "setup/initial_packing.hpp"
 #include "sim/simulation.hpp"
 
 using namespace vibrochute;
+using vibrochute::test::same_grain_state;
+using vibrochute::test::same_springs;
 
 namespace {
-
-bool same_bits(std::span<const double> a, std::span<const double> b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-}
 
 // Runs `steps` steps, then (if switch_dt > 0) switches the time step and runs `steps` more; with
 // `look`, reads the grains after every step. `most_contacts`: the most contacts a step had.
@@ -60,14 +57,9 @@ void expect_same_trajectory(const std::vector<std::string>& sets, int steps, dou
     const Simulation unseen = run(start, physics, threads, steps, switch_dt, false, most_contacts);
     ASSERT_GT(std::as_const(looked).neighbors().builds(), 3u) << "the test needs rebuilds";
     ASSERT_GT(most_contacts, min_contacts) << "the test needs contacts";
-    const Grains& a = looked.grains();
-    const Grains& b = unseen.grains();
-    for (auto m : {&Grains::x, &Grains::y, &Grains::z, &Grains::vx, &Grains::vy, &Grains::vz, &Grains::wx, &Grains::wy,
-                   &Grains::wz, &Grains::fx, &Grains::fy, &Grains::fz, &Grains::tx, &Grains::ty, &Grains::tz})
-      EXPECT_TRUE(same_bits(a.*m, b.*m)) << threads << " thread(s): the trajectory differs";
-    for (auto m : {&PairList::hx, &PairList::hy, &PairList::hz})
-      EXPECT_TRUE(same_bits(looked.neighbors().pairs().*m, unseen.neighbors().pairs().*m))
-          << threads << " thread(s): the springs differ";
+    EXPECT_TRUE(same_grain_state(looked.grains(), unseen.grains())) << threads << " thread(s): the trajectory differs";
+    EXPECT_TRUE(same_springs(looked.neighbors().pairs(), unseen.neighbors().pairs()))
+        << threads << " thread(s): the springs differ";
   }
 }
 

@@ -6,21 +6,19 @@
 #include <algorithm>
 #include <cstring>
 #include <optional>
-#include <span>
 
 #include "app/make_simulation.hpp"
+#include "same_bits.hpp"
 #include "scene/scene.hpp"
 #include "setup/bumpy_base.hpp"
 #include "setup/initial_packing.hpp"
 #include "sim/simulation.hpp"
 
 using namespace vibrochute;
+using vibrochute::test::same_grain_state;
+using vibrochute::test::same_springs;
 
 namespace {
-
-bool same_bits(std::span<const double> a, std::span<const double> b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-}
 
 void expect_same_trajectory_on(const std::vector<std::string>& sets, bool ledger, std::size_t min_contacts) {
   const Scene s = load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml", sets);
@@ -51,13 +49,8 @@ void expect_same_trajectory_on(const std::vector<std::string>& sets, bool ledger
     ASSERT_EQ(many.threads(), threads);
     many.setup();
     many.run(ref.steps());
-    const Grains& a = ref.grains();
-    const Grains& b = many.grains();
-    for (auto m : {&Grains::x, &Grains::y, &Grains::z, &Grains::vx, &Grains::vy, &Grains::vz, &Grains::wx, &Grains::wy,
-                   &Grains::wz, &Grains::fx, &Grains::fy, &Grains::fz, &Grains::tx, &Grains::ty, &Grains::tz})
-      EXPECT_TRUE(same_bits(a.*m, b.*m)) << threads << " threads: the trajectory differs";
-    for (auto m : {&PairList::hx, &PairList::hy, &PairList::hz})
-      EXPECT_TRUE(same_bits(ref.neighbors().pairs().*m, many.neighbors().pairs().*m)) << threads << " threads: springs";
+    EXPECT_TRUE(same_grain_state(ref.grains(), many.grains())) << threads << " threads: the trajectory differs";
+    EXPECT_TRUE(same_springs(ref.neighbors().pairs(), many.neighbors().pairs())) << threads << " threads: springs";
     EXPECT_EQ(ref.neighbors().builds(), many.neighbors().builds());
     EXPECT_EQ(ref.stats().contacts, many.stats().contacts);
     EXPECT_EQ(ref.stats().max_overlap, many.stats().max_overlap);
