@@ -141,7 +141,8 @@ class Simulation {
   // A step without the ledger or the floor ends with its forces summed and leaves the weight and
   // the second half kick to the next step's first pass (kick_deferred_), which does them with its
   // own kick and drift: one pass over the grains fewer a step. Whoever looks at the state first
-  // (grains(), the energy, a new time step, set-up) has them done here instead: the same bits.
+  // (grains(), the energy, new integration factors or time step, set-up, compute_forces) has them
+  // done here instead: the same bits.
   // mutable: finishing the step changes when its last part is computed, not what the state is.
   void finish_step() const {
     if (kick_deferred_) kernel_->finish_kick(*this);

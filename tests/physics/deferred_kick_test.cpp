@@ -27,7 +27,7 @@ Simulation run(const Grains& start, const Physics& physics, int threads, int ste
   Simulation s(start, physics);
   s.set_threads(threads);
   s.setup();
-  double seen = 0;
+  double seen = 0;  // what each look read (each look finishes the step there and then)
   const auto stretch = [&] {
     for (int k = 0; k < steps; ++k) {
       s.step();
