@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "contact/contact_batch.hpp"
+#include "contact/packed_positions.hpp"
 #include "core/grains.hpp"
 #include "core/team.hpp"
 #include "neighbor/pair_list.hpp"
@@ -64,6 +65,7 @@ struct ContactWorkspace {
   ContactSprings lent, lent_next;  // the lent springs: the previous call's, and this call's being written
   std::size_t count = 0;           // contacts in touching[0, count), last call (and in batch, unless chunked)
   ContactBatch batch;
+  PackedPositions packed;  // the grains' positions for the one-thread loop's near test (select_near)
   // The step's own near_list_holds at the positions the next call sees, when the step took it (its
   // drift counts the grains beyond near skin / 2, sim/simulation.cpp): 1 holds, 0 stale, -1 not taken. The next
   // prepare_selection answers from it instead of passing over the positions again, and resets it.
@@ -91,10 +93,17 @@ bool prepare_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws
                        std::size_t batch_contacts = SIZE_MAX);
 Range select_share(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int t, int members);
 void finish_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int members);
-// The near pairs [begin, end) in contact (begin a multiple of 8), tested and compacted: their near
-// indices, ascending, from out[0] (out holds end - begin + 8); returns how many. For one thread after
-// prepare_selection chose the near list.
-std::size_t select_near(const Grains& g, ContactWorkspace& ws, std::size_t begin, std::size_t end, std::uint32_t* out);
+// The near pairs [begin, end) in contact (begin a multiple of 8, end one or the list's end), tested at the grains'
+// positions packed in p (pack_positions of g): their near indices, ascending, from out[0], and their separations (x_i -
+// x_j at the pair's image, |.|^2) in the batch's dx, dy, dz, rsq from 0; both hold end - begin + 8 (whole vectors are
+// written past the last). Returns how many. For one thread after prepare_selection chose the near list; with AVX-512
+// eight pairs at a time (near_test.cpp).
+std::size_t select_near(const Grains& g, const PackedPosition* p, NearList& nl, std::size_t begin, std::size_t end,
+                        std::uint32_t* out, ContactBatch& batch);
+// The same through the grains' columns, a pair at a time (flags, then compacted): what select_near
+// must equal bit for bit, and what it runs without AVX-512.
+std::size_t select_near_scalar(const Grains& g, NearList& nl, std::size_t begin, std::size_t end, std::uint32_t* out,
+                               ContactBatch& batch);
 std::size_t select_contacts(const Grains& g, const PairList& pl, ContactWorkspace& ws);
 
 // Zeroes the springs of the pairs that stopped touching, member t's share: the previous call's

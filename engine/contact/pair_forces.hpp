@@ -64,15 +64,14 @@ VIBROCHUTE_SCALAR void accumulate_owned(Grains& g, std::size_t m, const ContactB
 // step's batch of a big scene streams from memory twice.
 inline constexpr std::size_t kChunk = 512;
 
-// Gathers the contacts of near pairs: contact c is near pair near_index[c] (ascending; the
-// separation through the near list's own copies of the grains and image shifts), its pair written
-// to touching[c]; its spring is the previous call's when it was a contact then (found by a merge
-// from `cursor`, which advances), zero when not. The same values as gather_batch's.
+// Gathers the contacts of near pairs (their separations are in the batch already: select_near):
+// contact c is near pair near_index[c] (ascending), its pair written to touching[c]; its spring is
+// the previous call's when it was a contact then (found by a merge from `cursor`, which advances),
+// zero when not. The same values as gather_batch's.
 template <class Tangential>
 VIBROCHUTE_SCALAR void gather_near(const Grains& g, const NearList& nl, const std::uint32_t* near_index,
                                    std::size_t count, std::uint32_t* touching, ContactBatch& b,
                                    const ContactSprings& was, std::size_t& cursor) {
-  const PairView near(g, nl.i.data(), nl.j.data(), nl.sx.data(), nl.sy.data());
   const BatchView v(b);
   // In narrow loops: one that reads and writes every array at once needs more base pointers than
   // the core has registers (measured: ~13 % of its samples moved spilled pointers back).
@@ -80,10 +79,6 @@ VIBROCHUTE_SCALAR void gather_near(const Grains& g, const NearList& nl, const st
   for (std::size_t c = 0; c < count; ++c) {
     const std::uint32_t q = near_index[c];
     touching[c] = pairs[q], v.gi[c] = ni[q], v.gj[c] = nj[q];
-  }
-  for (std::size_t c = 0; c < count; ++c) {
-    const Separation s = near.separation(near_index[c]);
-    v.dx[c] = s.dx, v.dy[c] = s.dy, v.dz[c] = s.dz, v.rsq[c] = s.rsq;
   }
   if constexpr (Tangential::needs_history) {
     const std::uint32_t* was_near = was.near.data();
@@ -170,8 +165,9 @@ ContactStats add_pair_forces_in_chunks(Grains& g, PairList& pl, const ContactPar
     }
     std::uint32_t* chosen = ws.selected.data();
     std::size_t cursor = 0;
+    pack_positions(g, ws.packed);
     for (std::size_t q0 = 0; q0 < near; q0 += kChunk) {
-      const std::size_t count = select_near(g, ws, q0, std::min(q0 + kChunk, near), chosen);
+      const std::size_t count = select_near(g, ws.packed.data(), ws.near, q0, std::min(q0 + kChunk, near), chosen, b);
       gather_near<Tangential>(g, ws.near, chosen, count, touching + m, b, ws.lent, cursor);
       max_overlap = std::max(max_overlap,
                              finish_chunk<Normal, Tangential>(g, b, count, c, dt, update_history, tangential_damping));

@@ -37,6 +37,17 @@ VIBROCHUTE_SCALAR void flag_near(const Grains& g, const NearList& nl, std::size_
   for (std::size_t k = begin; k < end; ++k) flags[k] = v.separation(k).rsq < touch_sq[k] ? 1 : 0;
 }
 
+// The separations of near pairs near_index[0, m) into the batch's dx, dy, dz, rsq from 0.
+VIBROCHUTE_SCALAR void separations_of(const Grains& g, const NearList& nl, const std::uint32_t* near_index,
+                                      std::size_t m, ContactBatch& batch) {
+  const PairView v(g, nl.i.data(), nl.j.data(), nl.sx.data(), nl.sy.data());
+  const BatchView b(batch);
+  for (std::size_t c = 0; c < m; ++c) {
+    const Separation s = v.separation(near_index[c]);
+    b.dx[c] = s.dx, b.dy[c] = s.dy, b.dz[c] = s.dz, b.rsq[c] = s.rsq;
+  }
+}
+
 // Per 8-bit mask, the positions of its set bits, ascending (the rest zero).
 struct SetBits {
   std::uint8_t at[256][8] = {};
@@ -145,10 +156,12 @@ Range select_share(const Grains& g, const PairList& pl, ContactWorkspace& ws, bo
   return {r.begin, r.begin + m};
 }
 
-std::size_t select_near(const Grains& g, ContactWorkspace& ws, std::size_t begin, std::size_t end,
-                        std::uint32_t* __restrict out) {
-  flag_near(g, ws.near, begin, end, ws.near.touch.data());
-  return compact(ws.near.touch.data(), begin, (end + 7) / 8 * 8, 1, out);
+std::size_t select_near_scalar(const Grains& g, NearList& nl, std::size_t begin, std::size_t end, std::uint32_t* out,
+                               ContactBatch& batch) {
+  flag_near(g, nl, begin, end, nl.touch.data());
+  const std::size_t m = compact(nl.touch.data(), begin, (end + 7) / 8 * 8, 1, out);
+  separations_of(g, nl, out, m, batch);
+  return m;
 }
 
 void finish_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int members) {

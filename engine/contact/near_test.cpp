@@ -1,0 +1,79 @@
+// The per-step contact test of the near list (contact_selection.hpp: select_near), and its
+// reference. With AVX-512 (VL) eight near pairs at a time: each pair's two packed records
+// (packed_positions.hpp) subtracted as one vector, eight such differences transposed into x, y, z
+// vectors, the image shift added and |.|^2 compared with (R_i + R_j)^2; the pairs in contact are
+// compressed into the output (near index and separation) with no branch and no pass of flags.
+// Every lane takes the scalar path's operations in its order — (x_i - x_j) + s_x, (dx dx + dy dy) +
+// dz dz — so the same bits (tests/unit/near_test_test.cpp compares the two).
+#include <bit>
+
+#include "contact/contact_selection.hpp"
+#include "contact/pair_view.hpp"
+
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+#include <immintrin.h>
+#define VIBROCHUTE_NEAR_TEST_AVX512 1
+#endif
+
+namespace vibrochute::detail {
+namespace {
+
+#ifdef VIBROCHUTE_NEAR_TEST_AVX512
+// Near pairs [k, k + 8) (lanes at or past `lanes` masked off: they read record 0 and never count),
+// their contacts written from out[m]; returns the new m.
+template <bool Tail>
+[[gnu::always_inline]] inline std::size_t test_eight(const PackedPosition* __restrict p,
+                                                     const std::uint32_t* __restrict pi,
+                                                     const std::uint32_t* __restrict pj, const double* __restrict sx,
+                                                     const double* __restrict sy, const double* __restrict touch_sq,
+                                                     std::size_t k, unsigned lanes, std::size_t m,
+                                                     std::uint32_t* __restrict out, const BatchView& b) {
+  __m256d d[8];
+  for (unsigned u = 0; u < 8; ++u) {
+    std::uint32_t i = 0, j = 0;
+    if (!Tail || u < lanes) i = pi[k + u], j = pj[k + u];
+    d[u] = _mm256_sub_pd(_mm256_load_pd(&p[i].x), _mm256_load_pd(&p[j].x));
+  }
+  // e[u] = pair u's (dx, dy, dz, -) then pair u + 4's; unpacking and one permute make the columns.
+  __m512d e[4];
+  for (int u = 0; u < 4; ++u) e[u] = _mm512_insertf64x4(_mm512_castpd256_pd512(d[u]), d[u + 4], 1);
+  const __m512d t0 = _mm512_unpacklo_pd(e[0], e[1]), t1 = _mm512_unpackhi_pd(e[0], e[1]);
+  const __m512d t2 = _mm512_unpacklo_pd(e[2], e[3]), t3 = _mm512_unpackhi_pd(e[2], e[3]);
+  const __m512i even = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), odd = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  const __mmask8 live = Tail ? static_cast<__mmask8>((1u << lanes) - 1) : static_cast<__mmask8>(0xff);
+  const __m512d dx = _mm512_add_pd(_mm512_permutex2var_pd(t0, even, t2), _mm512_maskz_loadu_pd(live, sx + k));
+  const __m512d dy = _mm512_add_pd(_mm512_permutex2var_pd(t1, even, t3), _mm512_maskz_loadu_pd(live, sy + k));
+  const __m512d dz = _mm512_permutex2var_pd(t0, odd, t2);
+  const __m512d rsq = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+  const __mmask8 touch = _mm512_mask_cmp_pd_mask(live, rsq, _mm512_maskz_loadu_pd(live, touch_sq + k), _CMP_LT_OQ);
+  const __m256i index =
+      _mm256_add_epi32(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), _mm256_set1_epi32(static_cast<int>(k)));
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + m), _mm256_maskz_compress_epi32(touch, index));
+  _mm512_storeu_pd(b.dx + m, _mm512_maskz_compress_pd(touch, dx));
+  _mm512_storeu_pd(b.dy + m, _mm512_maskz_compress_pd(touch, dy));
+  _mm512_storeu_pd(b.dz + m, _mm512_maskz_compress_pd(touch, dz));
+  _mm512_storeu_pd(b.rsq + m, _mm512_maskz_compress_pd(touch, rsq));
+  return m + static_cast<std::size_t>(std::popcount(static_cast<unsigned>(touch)));
+}
+#endif
+
+}  // namespace
+
+std::size_t select_near(const Grains& g, const PackedPosition* p, NearList& nl, std::size_t begin, std::size_t end,
+                        std::uint32_t* out, ContactBatch& batch) {
+#ifdef VIBROCHUTE_NEAR_TEST_AVX512
+  (void)g;
+  const BatchView b(batch);
+  const std::uint32_t *pi = nl.i.data(), *pj = nl.j.data();
+  const double *sx = nl.sx.data(), *sy = nl.sy.data(), *touch_sq = nl.touch_sq.data();
+  std::size_t m = 0, k = begin;
+  for (; k + 8 <= end; k += 8) m = test_eight<false>(p, pi, pj, sx, sy, touch_sq, k, 8, m, out, b);
+  if (k < end) m = test_eight<true>(p, pi, pj, sx, sy, touch_sq, k, static_cast<unsigned>(end - k), m, out, b);
+  return m;
+#else
+  (void)p;
+  return select_near_scalar(g, nl, begin, end, out, batch);
+#endif
+}
+
+}  // namespace vibrochute::detail

@@ -1,0 +1,81 @@
+// The near list's per-step contact test (select_near: eight pairs at a time with AVX-512, from the
+// packed positions) equals its scalar reference (select_near_scalar, through the grains' columns)
+// bit for bit: the same contacts in the same order, the same separations, over whole chunks, the
+// list to its ragged end and ranges that start inside it, with pairs across the periodic boundary.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstring>
+
+#include "contact/contact_selection.hpp"
+#include "core/rng.hpp"
+#include "neighbor/neighbor_list.hpp"
+
+using namespace vibrochute;
+
+namespace {
+
+// A dense random packing with overlaps in a 6 d x 6 d periodic box, some base grains below.
+Grains dense_grains(std::uint64_t seed) {
+  Rng rng(seed);
+  Grains g;
+  const std::size_t n = 300, n_base = 40;
+  for (std::size_t k = 0; k < n + n_base; ++k) {
+    const double z = k < n ? rng.uniform(0.5, 5.0) : rng.uniform(-0.5, 0.5);
+    g.add(rng.uniform(0, 6), rng.uniform(0, 6), z, rng.uniform(0.45, 0.55), 1.0, static_cast<std::int64_t>(k));
+  }
+  g.n_flowing = n;
+  return g;
+}
+
+bool same_bits(const double* a, const double* b, std::size_t n) { return std::memcmp(a, b, n * sizeof(double)) == 0; }
+
+TEST(NearTest, PackedEqualsScalarBitForBit) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    Grains g = dense_grains(seed);
+    NeighborList list(Box{6, 6}, 1.1, 0.2);
+    list.build(g);
+    ContactWorkspace ws;
+    ws.near.skin = 0.1;
+    // A full selection makes the near list.
+    ASSERT_TRUE(detail::prepare_selection(g, list.pairs(), ws, 1));
+    detail::select_share(g, list.pairs(), ws, true, 0, 1);
+    detail::finish_selection(g, list.pairs(), ws, true, 1);
+    NearList& nl = ws.near;
+    const std::size_t n = nl.pairs.size();
+    ASSERT_GT(n, 600u);
+    ASSERT_NE(n % 8, 0u) << "the test wants a ragged tail";
+    const auto across = std::count_if(nl.sx.begin(), nl.sx.end(), [](double s) { return s != 0.0; }) +
+                        std::count_if(nl.sy.begin(), nl.sy.end(), [](double s) { return s != 0.0; });
+    ASSERT_GT(across, 20) << "pairs across the periodic boundary";
+    // Move the grains a little (under half the near skin), as steps between remakes do: some pairs
+    // close, some part.
+    Rng rng(seed + 10);
+    for (std::size_t k = 0; k < g.size(); ++k) g.x[k] += rng.uniform(-0.02, 0.02), g.z[k] += rng.uniform(-0.02, 0.02);
+    ASSERT_FALSE(detail::prepare_selection(g, list.pairs(), ws, 1)) << "the near list holds: it is tested alone";
+    PackedPositions packed;
+    pack_positions(g, packed);
+    for (const auto& [begin, end] : {std::pair<std::size_t, std::size_t>{0, n}, {0, 512}, {8, 8 + 16}, {16, n}}) {
+      std::vector<std::uint32_t> out_p(end - begin + 8), out_s(end - begin + 8);
+      ContactBatch bp, bs;
+      bp.reserve(end - begin + 8), bs.reserve(end - begin + 8);
+      const std::size_t mp = detail::select_near(g, packed.data(), nl, begin, end, out_p.data(), bp);
+      const std::size_t ms = detail::select_near_scalar(g, nl, begin, end, out_s.data(), bs);
+      ASSERT_EQ(mp, ms) << "seed " << seed << " [" << begin << ", " << end << ")";
+      EXPECT_GT(ms, 0u);
+      EXPECT_TRUE(std::equal(out_p.begin(), out_p.begin() + static_cast<std::ptrdiff_t>(ms), out_s.begin()));
+      EXPECT_TRUE(same_bits(bp.dx.data(), bs.dx.data(), ms));
+      EXPECT_TRUE(same_bits(bp.dy.data(), bs.dy.data(), ms));
+      EXPECT_TRUE(same_bits(bp.dz.data(), bs.dz.data(), ms));
+      EXPECT_TRUE(same_bits(bp.rsq.data(), bs.rsq.data(), ms));
+      // Every contact found is one: its near index in range and its separation under contact.
+      for (std::size_t c = 0; c < ms; ++c) {
+        EXPECT_GE(out_s[c], begin);
+        EXPECT_LT(out_s[c], end);
+        EXPECT_LT(bs.rsq[c], nl.touch_sq[out_s[c]]);
+      }
+    }
+  }
+}
+
+}  // namespace
