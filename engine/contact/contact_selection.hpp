@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "contact/contact_batch.hpp"
+#include "contact/packed_forces.hpp"
 #include "contact/packed_positions.hpp"
 #include "core/grains.hpp"
 #include "core/team.hpp"
@@ -66,6 +67,8 @@ struct ContactWorkspace {
   std::size_t count = 0;           // contacts in touching[0, count), last call (and in batch, unless chunked)
   ContactBatch batch;
   PackedPositions packed;  // the grains' positions for the one-thread loop's near test (select_near)
+  PackedForces forces;     // the one-thread loop's sums (packed_forces.hpp); zero between calls when forces_zero
+  bool forces_zero = false;
   // The step's own near_list_holds at the positions the next call sees, when the step took it (its
   // drift counts the grains beyond near skin / 2, sim/simulation.cpp): 1 holds, 0 stale, -1 not taken. The next
   // prepare_selection answers from it instead of passing over the positions again, and resets it.

@@ -7,7 +7,8 @@
 //    into a batch and evaluate the law for all of them (contact_batch.hpp: independent iterations,
 //    no branches, no scattered stores), then add the batch to the grains in the reference's order.
 //    On one thread without the ledger it does so chunk by chunk, its springs lent to it between
-//    calls (add_pair_forces_in_chunks); a team, or the ledger, takes the whole step's batch.
+//    calls, its sums in a row a grain (add_pair_forces_in_chunks, packed_forces.hpp); a team, or
+//    the ledger, takes the whole step's batch.
 // Both take a Ledger flag (the energy ledger, sim/energy_ledger.hpp): when set, each contact's normal
 // damping force and tangential force are kept, so the ledger can take their power at the full-step
 // velocities once the step is done (contact_power.hpp). Off, the loops compile to what they were.
@@ -19,6 +20,7 @@
 #include "contact/contact_laws.hpp"
 #include "contact/contact_selection.hpp"
 #include "contact/evaluate_contact.hpp"
+#include "contact/packed_forces.hpp"
 #include "contact/pair_view.hpp"
 #include "core/grains.hpp"
 #include "core/scalar_loops.hpp"
@@ -97,17 +99,21 @@ VIBROCHUTE_SCALAR void gather_near(const Grains& g, const NearList& nl, const st
 }
 
 // One chunk of gathered contacts [0, count): the law (springs advanced in the batch), and the
-// forces added to the grains in the contacts' order (as accumulate_owned does for one member).
-// Returns the chunk's largest overlap.
+// forces added to the grains in the contacts' order (as accumulate_owned does for one member): to
+// their rows when given, else to their columns. Returns the chunk's largest overlap.
 template <class Normal, class Tangential>
-VIBROCHUTE_SCALAR double finish_chunk(Grains& g, ContactBatch& b, std::size_t count, const ContactParams& c, double dt,
-                                      bool update_history, bool tangential_damping) {
+VIBROCHUTE_SCALAR double finish_chunk(Grains& g, PackedForce* rows, ContactBatch& b, std::size_t count,
+                                      const ContactParams& c, double dt, bool update_history, bool tangential_damping) {
   if (update_history)
     batch_law<Normal, Tangential, true, false>(b, 0, count, c, dt, tangential_damping);
   else
     batch_law<Normal, Tangential, false, false>(b, 0, count, c, dt, tangential_damping);
   double max_overlap = 0.0;
   for (std::size_t k = 0; k < count; ++k) max_overlap = std::max(max_overlap, b.overlap[k]);
+  if (rows) {
+    add_packed<Tangential::needs_rotation>(rows, b, count);
+    return max_overlap;
+  }
   for (std::size_t k = 0; k < count; ++k) {
     const std::uint32_t i = b.gi[k], j = b.gj[k];
     accumulate_side<Tangential, true>(g, i, b.fx[k], b.fy[k], b.fz[k], b.lx[k], b.ly[k], b.lz[k]);
@@ -130,6 +136,16 @@ ContactStats add_pair_forces_in_chunks(Grains& g, PairList& pl, const ContactPar
   std::uint32_t* touching = ws.touching.data();
   std::size_t m = 0;
   double max_overlap = 0.0;
+  // The sums in a row a grain when the last call had contacts for at least a sixth of the grains
+  // (below, writing every grain's row back costs more than the rows save: measured at 1104 grains,
+  // 608 contacts 13.1 -> 12.2 us a step, 59 contacts 7.9 -> 8.4); the same bits either way. The rows
+  // are zero on entry: unpack_forces leaves them so (a call that threw may not have).
+  PackedForce* rows = nullptr;
+  if (ws.count * 6 >= g.size()) {
+    if (ws.forces.size() != g.size() || !ws.forces_zero) ws.forces.assign(g.size(), PackedForce{});
+    ws.forces_zero = false;
+    rows = ws.forces.data();
+  }
   if (full) {
     return_springs(pl, ws);  // a full pass reads and writes them through the pairs
     const bool same_list = ws.was.generation == pl.generation;
@@ -139,8 +155,8 @@ ContactStats add_pair_forces_in_chunks(Grains& g, PairList& pl, const ContactPar
     for (std::size_t k0 = 0; k0 < m; k0 += kChunk) {
       const std::size_t count = std::min(kChunk, m - k0);
       gather_batch<Tangential, false>(g, pl, selected + k0, count, touching + k0, b, 0);
-      max_overlap = std::max(max_overlap,
-                             finish_chunk<Normal, Tangential>(g, b, count, c, dt, update_history, tangential_damping));
+      max_overlap = std::max(
+          max_overlap, finish_chunk<Normal, Tangential>(g, rows, b, count, c, dt, update_history, tangential_damping));
       if constexpr (Tangential::needs_history)
         for (std::size_t k = 0; k < count; ++k) {
           const std::uint32_t p = touching[k0 + k];
@@ -169,8 +185,8 @@ ContactStats add_pair_forces_in_chunks(Grains& g, PairList& pl, const ContactPar
     for (std::size_t q0 = 0; q0 < near; q0 += kChunk) {
       const std::size_t count = select_near(g, ws.packed.data(), ws.near, q0, std::min(q0 + kChunk, near), chosen, b);
       gather_near<Tangential>(g, ws.near, chosen, count, touching + m, b, ws.lent, cursor);
-      max_overlap = std::max(max_overlap,
-                             finish_chunk<Normal, Tangential>(g, b, count, c, dt, update_history, tangential_damping));
+      max_overlap = std::max(
+          max_overlap, finish_chunk<Normal, Tangential>(g, rows, b, count, c, dt, update_history, tangential_damping));
       if constexpr (Tangential::needs_history) {
         std::copy_n(chosen, count, now.near.begin() + static_cast<std::ptrdiff_t>(m));
         std::copy_n(b.hx.begin(), count, now.hx.begin() + static_cast<std::ptrdiff_t>(m));
@@ -190,6 +206,10 @@ ContactStats add_pair_forces_in_chunks(Grains& g, PairList& pl, const ContactPar
     std::copy_n(ws.touching.begin(), m, ws.was.pairs.begin());
     ws.was.count = m;
     ws.was.generation = pl.generation;
+  }
+  if (rows) {
+    unpack_forces(rows, g);  // the columns were zero: the sums are theirs
+    ws.forces_zero = true;
   }
   after_contacts(0, std::size_t{0}, g.size());
   finish_selection(g, pl, ws, full, 1);

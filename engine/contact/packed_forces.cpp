@@ -1,0 +1,118 @@
+#include "contact/packed_forces.hpp"
+
+#include <cstdint>
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#define VIBROCHUTE_PACKED_FORCES_AVX512 1
+#endif
+
+namespace vibrochute::detail {
+namespace {
+
+// One contact's terms, the scalar way (the batch's tail, and every contact without AVX-512).
+template <bool Rotation>
+[[gnu::always_inline]] inline void add_one(PackedForce* __restrict rows, const ContactBatch& b, std::size_t k) {
+  double* __restrict fi = rows[b.gi[k]].f;
+  double* __restrict fj = rows[b.gj[k]].f;
+  fi[0] += b.fx[k], fi[1] += b.fy[k], fi[2] += b.fz[k];
+  if constexpr (Rotation) {
+    const double r = b.ri[k];
+    fi[4] -= r * b.lx[k], fi[5] -= r * b.ly[k], fi[6] -= r * b.lz[k];
+  }
+  fj[0] -= b.fx[k], fj[1] -= b.fy[k], fj[2] -= b.fz[k];
+  if constexpr (Rotation) {
+    const double r = b.rj[k];
+    fj[4] -= r * b.lx[k], fj[5] -= r * b.ly[k], fj[6] -= r * b.lz[k];
+  }
+}
+
+#ifdef VIBROCHUTE_PACKED_FORCES_AVX512
+// out[u] = column u of the 8 x 8 matrix whose rows are r[0..7].
+[[gnu::always_inline]] inline void transpose8(const __m512d* r, __m512d* out) {
+  __m512d t[8], u[8];
+  for (int q = 0; q < 4; ++q)
+    t[2 * q] = _mm512_unpacklo_pd(r[2 * q], r[2 * q + 1]), t[2 * q + 1] = _mm512_unpackhi_pd(r[2 * q], r[2 * q + 1]);
+  const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  u[0] = _mm512_permutex2var_pd(t[0], lo, t[2]), u[1] = _mm512_permutex2var_pd(t[1], lo, t[3]);
+  u[2] = _mm512_permutex2var_pd(t[0], hi, t[2]), u[3] = _mm512_permutex2var_pd(t[1], hi, t[3]);
+  u[4] = _mm512_permutex2var_pd(t[4], lo, t[6]), u[5] = _mm512_permutex2var_pd(t[5], lo, t[7]);
+  u[6] = _mm512_permutex2var_pd(t[4], hi, t[6]), u[7] = _mm512_permutex2var_pd(t[5], hi, t[7]);
+  for (int q = 0; q < 4; ++q)
+    out[q] = _mm512_shuffle_f64x2(u[q], u[q + 4], 0x44), out[q + 4] = _mm512_shuffle_f64x2(u[q], u[q + 4], 0xee);
+}
+#endif
+
+}  // namespace
+
+template <bool Rotation>
+void add_packed(PackedForce* __restrict rows, const ContactBatch& b, std::size_t count) {
+  std::size_t k = 0;
+#ifdef VIBROCHUTE_PACKED_FORCES_AVX512
+  const __m512d zero = _mm512_setzero_pd();
+  // -v with its sign bit flipped: x + (-y) is x - y exactly, signed zeros too.
+  const auto neg = [](__m512d v) {
+    return _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(v), _mm512_set1_epi64(INT64_MIN)));
+  };
+  for (; k + 8 <= count; k += 8) {
+    const __m512d fx = _mm512_loadu_pd(b.fx.data() + k), fy = _mm512_loadu_pd(b.fy.data() + k);
+    const __m512d fz = _mm512_loadu_pd(b.fz.data() + k);
+    // Row u of on_i is contact k + u's term on i: (f, 0, -R_i l, 0); of on_j, on j: (-f, 0, -R_j l, 0).
+    __m512d on_i[8], on_j[8];
+    {
+      __m512d c[8] = {fx, fy, fz, zero, zero, zero, zero, zero};
+      if constexpr (Rotation) {
+        const __m512d lx = _mm512_loadu_pd(b.lx.data() + k), ly = _mm512_loadu_pd(b.ly.data() + k);
+        const __m512d lz = _mm512_loadu_pd(b.lz.data() + k), r = _mm512_loadu_pd(b.ri.data() + k);
+        c[4] = neg(_mm512_mul_pd(r, lx)), c[5] = neg(_mm512_mul_pd(r, ly));
+        c[6] = neg(_mm512_mul_pd(r, lz));
+      }
+      transpose8(c, on_i);
+    }
+    {
+      __m512d c[8] = {neg(fx), neg(fy), neg(fz), zero, zero, zero, zero, zero};
+      if constexpr (Rotation) {
+        const __m512d lx = _mm512_loadu_pd(b.lx.data() + k), ly = _mm512_loadu_pd(b.ly.data() + k);
+        const __m512d lz = _mm512_loadu_pd(b.lz.data() + k), r = _mm512_loadu_pd(b.rj.data() + k);
+        c[4] = neg(_mm512_mul_pd(r, lx)), c[5] = neg(_mm512_mul_pd(r, ly));
+        c[6] = neg(_mm512_mul_pd(r, lz));
+      }
+      transpose8(c, on_j);
+    }
+    for (std::size_t u = 0; u < 8; ++u) {
+      double* fi = rows[b.gi[k + u]].f;
+      _mm512_store_pd(fi, _mm512_add_pd(_mm512_load_pd(fi), on_i[u]));
+      double* fj = rows[b.gj[k + u]].f;
+      _mm512_store_pd(fj, _mm512_add_pd(_mm512_load_pd(fj), on_j[u]));
+    }
+  }
+#endif
+  for (; k < count; ++k) add_one<Rotation>(rows, b, k);
+}
+
+template void add_packed<true>(PackedForce*, const ContactBatch&, std::size_t);
+template void add_packed<false>(PackedForce*, const ContactBatch&, std::size_t);
+
+void unpack_forces(PackedForce* __restrict rows, Grains& g) {
+  double* __restrict fx = g.fx.data(), * __restrict fy = g.fy.data(), * __restrict fz = g.fz.data();
+  double* __restrict tx = g.tx.data(), * __restrict ty = g.ty.data(), * __restrict tz = g.tz.data();
+  const std::size_t n = g.size();
+  std::size_t q = 0;
+#ifdef VIBROCHUTE_PACKED_FORCES_AVX512
+  const __m512d zero = _mm512_setzero_pd();
+  for (; q + 8 <= n; q += 8) {
+    __m512d r[8], c[8];
+    for (std::size_t u = 0; u < 8; ++u) r[u] = _mm512_load_pd(rows[q + u].f), _mm512_store_pd(rows[q + u].f, zero);
+    transpose8(r, c);
+    _mm512_storeu_pd(fx + q, c[0]), _mm512_storeu_pd(fy + q, c[1]), _mm512_storeu_pd(fz + q, c[2]);
+    _mm512_storeu_pd(tx + q, c[4]), _mm512_storeu_pd(ty + q, c[5]), _mm512_storeu_pd(tz + q, c[6]);
+  }
+#endif
+  for (; q < n; ++q) {
+    double* f = rows[q].f;
+    fx[q] = f[0], fy[q] = f[1], fz[q] = f[2], tx[q] = f[4], ty[q] = f[5], tz[q] = f[6];
+    for (int u = 0; u < 8; ++u) f[u] = 0.0;
+  }
+}
+
+}  // namespace vibrochute::detail
