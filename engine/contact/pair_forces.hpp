@@ -65,6 +65,8 @@ VIBROCHUTE_SCALAR void accumulate_owned(Grains& g, std::size_t m, const ContactB
 // kChunk + 8 contacts, ~120 KiB) stays in L2 from its gather to its accumulation, where the whole
 // step's batch of a big scene streams from memory twice.
 inline constexpr std::size_t kChunk = 512;
+// The most grains whose sums the one-thread loop keeps in rows (packed_forces.hpp): 256 KiB of them.
+inline constexpr std::size_t kRowsUpTo = 4096;
 
 // Gathers the contacts of near pairs (their separations are in the batch already: select_near):
 // contact c is near pair near_index[c] (ascending), its pair written to touching[c]; its spring is
@@ -136,12 +138,13 @@ ContactStats add_pair_forces_in_chunks(Grains& g, PairList& pl, const ContactPar
   std::uint32_t* touching = ws.touching.data();
   std::size_t m = 0;
   double max_overlap = 0.0;
-  // The sums in a row a grain when the last call had contacts for at least a sixth of the grains
-  // (below, writing every grain's row back costs more than the rows save: measured at 1104 grains,
-  // 608 contacts 13.1 -> 12.2 us a step, 59 contacts 7.9 -> 8.4); the same bits either way. The rows
-  // are zero on entry: unpack_forces leaves them so (a call that threw may not have).
+  // The sums in a row a grain while the rows stay in L2 (kRowsUpTo grains) and the last call had
+  // contacts for at least a sixth of the grains: else writing every row back costs more than the rows
+  // save (measured, us a step: 1104 grains, 608 contacts 13.1 -> 12.2, 59 contacts 7.9 -> 8.4; ns a
+  // particle-step: 9936 grains 13.3 -> 13.9, 70656 grains 20.7 -> 24.8). The same bits either way.
+  // The rows are zero on entry: unpack_forces leaves them so (a call that threw may not have).
   PackedForce* rows = nullptr;
-  if (ws.count * 6 >= g.size()) {
+  if (g.size() <= kRowsUpTo && ws.count * 6 >= g.size()) {
     if (ws.forces.size() != g.size() || !ws.forces_zero) ws.forces.assign(g.size(), PackedForce{});
     ws.forces_zero = false;
     rows = ws.forces.data();
