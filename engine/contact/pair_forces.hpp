@@ -6,9 +6,9 @@
 //  - add_pair_forces (production): select the touching pairs (contact_selection.hpp), gather them
 //    into a batch and evaluate the law for all of them (contact_batch.hpp: independent iterations,
 //    no branches, no scattered stores), then add the batch to the grains in the reference's order.
-//    On one thread without the ledger it does so chunk by chunk, its springs lent to it between
-//    calls, its sums in a row a grain (add_pair_forces_in_chunks, packed_forces.hpp); a team, or
-//    the ledger, takes the whole step's batch.
+//    On one thread it does so chunk by chunk (with the ledger, in one chunk), its springs lent to
+//    it between calls, its sums in a row a grain (add_pair_forces_in_chunks, packed_forces.hpp); a
+//    team takes the whole step's batch.
 // Both take a Ledger flag (the energy ledger, sim/energy_ledger.hpp): when set, each contact's normal
 // damping force and tangential force are kept, so the ledger can take their power at the full-step
 // velocities once the step is done (contact_power.hpp). Off, the loops compile to what they were.
@@ -100,16 +100,17 @@ VIBROCHUTE_SCALAR void gather_near(const Grains& g, const NearList& nl, const st
   gather_grain_inputs(g, b, 0, count);
 }
 
-// One chunk of gathered contacts [0, count): the law (springs advanced in the batch), and the
-// forces added to the grains in the contacts' order (as accumulate_owned does for one member): to
-// their rows when given, else to their columns. Returns the chunk's largest overlap.
-template <class Normal, class Tangential>
+// One chunk of gathered contacts [0, count): the law (springs advanced in the batch; with Ledger
+// the ledger's parts kept), and the forces added to the grains in the contacts' order (as
+// accumulate_owned does for one member): to their rows when given, else to their columns. Returns
+// the chunk's largest overlap.
+template <class Normal, class Tangential, bool Ledger>
 VIBROCHUTE_SCALAR double finish_chunk(Grains& g, PackedForce* rows, ContactBatch& b, std::size_t count,
                                       const ContactParams& c, double dt, bool update_history, bool tangential_damping) {
   if (update_history)
-    batch_law<Normal, Tangential, true, false>(b, 0, count, c, dt, tangential_damping);
+    batch_law<Normal, Tangential, true, Ledger>(b, 0, count, c, dt, tangential_damping);
   else
-    batch_law<Normal, Tangential, false, false>(b, 0, count, c, dt, tangential_damping);
+    batch_law<Normal, Tangential, false, Ledger>(b, 0, count, c, dt, tangential_damping);
   double max_overlap = 0.0;
   for (std::size_t k = 0; k < count; ++k) max_overlap = std::max(max_overlap, b.overlap[k]);
   if (rows) {
@@ -124,15 +125,18 @@ VIBROCHUTE_SCALAR double finish_chunk(Grains& g, PackedForce* rows, ContactBatch
   return max_overlap;
 }
 
-// add_pair_forces on one thread without the ledger, chunk by chunk: on the near list, each chunk of
-// near pairs is tested, compacted, gathered, evaluated and added while its data is in cache, the
-// springs lent to the loop (the contacts', in contact order: ContactSprings); on a full pass (every
-// candidate tested), the contacts are processed in chunks of kChunk, springs through the pair list.
-// The same operations in the same order as the team loop, so the same bits.
-template <class Normal, class Tangential, class GrainHook>
+// add_pair_forces on one thread, chunk by chunk: on the near list, each chunk of near pairs is
+// tested, compacted, gathered, evaluated and added while its data is in cache, the springs lent to
+// the loop (the contacts', in contact order: ContactSprings); on a full pass (every candidate
+// tested), the contacts are processed in chunks of kChunk, springs through the pair list. With the
+// ledger, one chunk of every contact, so that the batch holds the step's contacts and their ledger
+// parts for contact_power, as the team loop's does (a chunk's parts copied into a record of the
+// step measured slower: 18.1 -> 19.1 us a fixed step). The same operations in the same order as
+// the team loop, so the same bits.
+template <class Normal, class Tangential, bool Ledger, class GrainHook>
 ContactStats add_pair_forces_in_chunks(Grains& g, PairList& pl, const ContactParams& c, double dt, bool update_history,
                                        ContactWorkspace& ws, const GrainHook& after_contacts) {
-  const bool full = prepare_selection(g, pl, ws, 1, kChunk + 8);
+  const bool full = prepare_selection(g, pl, ws, 1, Ledger ? SIZE_MAX : kChunk + 8);
   const bool tangential_damping = c.gamma_t != 0.0;
   ContactBatch& b = ws.batch;
   std::uint32_t* touching = ws.touching.data();
@@ -155,11 +159,12 @@ ContactStats add_pair_forces_in_chunks(Grains& g, PairList& pl, const ContactPar
     const Range sel = select_share(g, pl, ws, true, 0, 1);
     const std::uint32_t* selected = ws.selected.data() + sel.begin;
     m = sel.end - sel.begin;
-    for (std::size_t k0 = 0; k0 < m; k0 += kChunk) {
-      const std::size_t count = std::min(kChunk, m - k0);
+    const std::size_t chunk = Ledger ? std::max<std::size_t>(m, 1) : kChunk;
+    for (std::size_t k0 = 0; k0 < m; k0 += chunk) {
+      const std::size_t count = std::min(chunk, m - k0);
       gather_batch<Tangential, false>(g, pl, selected + k0, count, touching + k0, b, 0);
-      max_overlap = std::max(
-          max_overlap, finish_chunk<Normal, Tangential>(g, rows, b, count, c, dt, update_history, tangential_damping));
+      max_overlap = std::max(max_overlap, finish_chunk<Normal, Tangential, Ledger>(g, rows, b, count, c, dt,
+                                                                                   update_history, tangential_damping));
       if constexpr (Tangential::needs_history)
         for (std::size_t k = 0; k < count; ++k) {
           const std::uint32_t p = touching[k0 + k];
@@ -185,11 +190,12 @@ ContactStats add_pair_forces_in_chunks(Grains& g, PairList& pl, const ContactPar
     std::uint32_t* chosen = ws.selected.data();
     std::size_t cursor = 0;
     pack_positions(g, ws.packed);
-    for (std::size_t q0 = 0; q0 < near; q0 += kChunk) {
-      const std::size_t count = select_near(g, ws.packed.data(), ws.near, q0, std::min(q0 + kChunk, near), chosen, b);
+    const std::size_t chunk = Ledger ? std::max<std::size_t>(near, 1) : kChunk;
+    for (std::size_t q0 = 0; q0 < near; q0 += chunk) {
+      const std::size_t count = select_near(g, ws.packed.data(), ws.near, q0, std::min(q0 + chunk, near), chosen, b);
       gather_near<Tangential>(g, ws.near, chosen, count, touching + m, b, ws.lent, cursor);
-      max_overlap = std::max(
-          max_overlap, finish_chunk<Normal, Tangential>(g, rows, b, count, c, dt, update_history, tangential_damping));
+      max_overlap = std::max(max_overlap, finish_chunk<Normal, Tangential, Ledger>(g, rows, b, count, c, dt,
+                                                                                   update_history, tangential_damping));
       if constexpr (Tangential::needs_history) {
         std::copy_n(chosen, count, now.near.begin() + static_cast<std::ptrdiff_t>(m));
         std::copy_n(b.hx.begin(), count, now.hx.begin() + static_cast<std::ptrdiff_t>(m));
@@ -287,9 +293,9 @@ template <class Normal, class Tangential, bool Ledger = false, class GrainHook =
 ContactStats add_pair_forces(Grains& g, PairList& pl, const ContactParams& c, double dt, bool update_history,
                              ContactWorkspace& ws, Team* team = nullptr, const GrainHook& after_contacts = {}) {
   const int members = vibrochute::members(team);
-  if constexpr (!Ledger)
-    if (members == 1)
-      return detail::add_pair_forces_in_chunks<Normal, Tangential>(g, pl, c, dt, update_history, ws, after_contacts);
+  if (members == 1)
+    return detail::add_pair_forces_in_chunks<Normal, Tangential, Ledger>(g, pl, c, dt, update_history, ws,
+                                                                         after_contacts);
   detail::return_springs(pl, ws);  // this loop reads and writes them through the pairs
   const bool full = detail::prepare_selection(g, pl, ws, members);
   const bool tangential_damping = c.gamma_t != 0.0;

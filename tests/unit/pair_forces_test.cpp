@@ -86,12 +86,15 @@ void expect_identical_over_steps(std::uint64_t seed, const ContactParams& c, std
     }
     // The one-thread loop keeps the open contacts' springs (lent): home first, as the simulation
     // does before anyone reads them (half of the calls, so the loop also runs lent across calls).
-    if (step % 2 == 0) detail::return_springs(nl.pairs(), ws);
+    if (step % 2 == 0) detail::return_springs(nl.pairs(), ws), detail::return_springs(prod_ledger, ws_ledger);
     for (auto m : {&PairList::hx, &PairList::hy, &PairList::hz}) {
       if (!nl.pairs().springs_lent) {
         ASSERT_TRUE(same_bits(ref.*m, nl.pairs().*m)) << "springs differ at step " << step;
       }
-      ASSERT_TRUE(same_bits(ref.*m, ref_ledger.*m) && same_bits(ref.*m, prod_ledger.*m)) << "step " << step;
+      if (!prod_ledger.springs_lent) {
+        ASSERT_TRUE(same_bits(ref.*m, prod_ledger.*m)) << "springs differ with the ledger at step " << step;
+      }
+      ASSERT_TRUE(same_bits(ref.*m, ref_ledger.*m)) << "step " << step;
     }
     // Both loops hand the ledger the same contacts and parts: the powers agree bit for bit.
     const ContactPower pr = contact_power<Tangential>(a, record), pp = contact_power<Tangential>(a, ws_ledger);
@@ -105,10 +108,10 @@ void expect_identical_over_steps(std::uint64_t seed, const ContactParams& c, std
       g.z[k] += rng.uniform(-0.01, 0.01);
     }
     if (nl.needs_rebuild(g) || step % 20 == 19) {
-      detail::return_springs(nl.pairs(), ws);
-      ASSERT_TRUE(same_bits(ref.hx, nl.pairs().hx) && same_bits(ref.hy, nl.pairs().hy) &&
-                  same_bits(ref.hz, nl.pairs().hz))
-          << "springs differ at step " << step;
+      detail::return_springs(nl.pairs(), ws), detail::return_springs(prod_ledger, ws_ledger);
+      for (const PairList* p : {&nl.pairs(), &prod_ledger})
+        ASSERT_TRUE(same_bits(ref.hx, p->hx) && same_bits(ref.hy, p->hy) && same_bits(ref.hz, p->hz))
+            << "springs differ at step " << step;
       nl.pairs() = ref;  // the rebuild carries the springs, identical in every list
       nl.build(g);
       ref = ref_ledger = prod_ledger = nl.pairs();
