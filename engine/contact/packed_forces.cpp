@@ -57,28 +57,20 @@ void add_packed(PackedForce* __restrict rows, const ContactBatch& b, std::size_t
   for (; k + 8 <= count; k += 8) {
     const __m512d fx = _mm512_loadu_pd(b.fx.data() + k), fy = _mm512_loadu_pd(b.fy.data() + k);
     const __m512d fz = _mm512_loadu_pd(b.fz.data() + k);
-    // Row u of on_i is contact k + u's term on i: (f, 0, -R_i l, 0); of on_j, on j: (-f, 0, -R_j l, 0).
+    const __m512d lx = _mm512_loadu_pd(b.lx.data() + k), ly = _mm512_loadu_pd(b.ly.data() + k);
+    const __m512d lz = _mm512_loadu_pd(b.lz.data() + k);
+    // Row u of `out`: contact k + u's term on one of its grains, (x, y, z, 0, -R l, 0) with R from radius.
+    const auto terms = [&](__m512d x, __m512d y, __m512d z, const double* radius, __m512d* out) {
+      __m512d c[8] = {x, y, z, zero, zero, zero, zero, zero};
+      if constexpr (Rotation) {
+        const __m512d r = _mm512_loadu_pd(radius + k);
+        c[4] = neg(_mm512_mul_pd(r, lx)), c[5] = neg(_mm512_mul_pd(r, ly)), c[6] = neg(_mm512_mul_pd(r, lz));
+      }
+      transpose8(c, out);
+    };
     __m512d on_i[8], on_j[8];
-    {
-      __m512d c[8] = {fx, fy, fz, zero, zero, zero, zero, zero};
-      if constexpr (Rotation) {
-        const __m512d lx = _mm512_loadu_pd(b.lx.data() + k), ly = _mm512_loadu_pd(b.ly.data() + k);
-        const __m512d lz = _mm512_loadu_pd(b.lz.data() + k), r = _mm512_loadu_pd(b.ri.data() + k);
-        c[4] = neg(_mm512_mul_pd(r, lx)), c[5] = neg(_mm512_mul_pd(r, ly));
-        c[6] = neg(_mm512_mul_pd(r, lz));
-      }
-      transpose8(c, on_i);
-    }
-    {
-      __m512d c[8] = {neg(fx), neg(fy), neg(fz), zero, zero, zero, zero, zero};
-      if constexpr (Rotation) {
-        const __m512d lx = _mm512_loadu_pd(b.lx.data() + k), ly = _mm512_loadu_pd(b.ly.data() + k);
-        const __m512d lz = _mm512_loadu_pd(b.lz.data() + k), r = _mm512_loadu_pd(b.rj.data() + k);
-        c[4] = neg(_mm512_mul_pd(r, lx)), c[5] = neg(_mm512_mul_pd(r, ly));
-        c[6] = neg(_mm512_mul_pd(r, lz));
-      }
-      transpose8(c, on_j);
-    }
+    terms(fx, fy, fz, b.ri.data(), on_i);
+    terms(neg(fx), neg(fy), neg(fz), b.rj.data(), on_j);
     for (std::size_t u = 0; u < 8; ++u) {
       double* fi = rows[b.gi[k + u]].f;
       _mm512_store_pd(fi, _mm512_add_pd(_mm512_load_pd(fi), on_i[u]));
