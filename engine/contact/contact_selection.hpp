@@ -86,7 +86,7 @@ namespace detail {
 //  - finish_selection (one thread): on a full pass, joins the members' near pairs into the near list.
 // prepare_selection sizes the batch for batch_contacts contacts at most (the one-thread loop's chunks).
 // select_contacts is the three for one thread, the contacts in ws.touching.
-inline constexpr std::uint8_t kTouchFlag = 2;
+inline constexpr std::uint8_t kNearFlag = 1, kTouchFlag = 2;
 // Whether the near list was made from pl's list for these grains (on, and perhaps stale); and
 // whether it holds every pair in contact at g's positions: that, and no grain has moved near skin / 2
 // since (one pass over the positions).
@@ -94,7 +94,10 @@ bool near_list_of(const Grains& g, const PairList& pl, const ContactWorkspace& w
 bool near_list_holds(const Grains& g, const PairList& pl, const ContactWorkspace& ws);
 bool prepare_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws, int members,
                        std::size_t batch_contacts = SIZE_MAX);
-Range select_share(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int t, int members);
+// With `packed` (the grains' positions packed: pack_positions), a full pass tests the candidates
+// eight at a time where AVX-512 is built (flag_candidates); the same flags.
+Range select_share(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int t, int members,
+                   const PackedPosition* packed = nullptr);
 void finish_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int members);
 // The near pairs [begin, end) in contact (begin a multiple of 8, end one or the list's end), tested at the grains'
 // positions packed in p (pack_positions of g): their near indices, ascending, from out[0], and their separations (x_i -
@@ -107,6 +110,12 @@ std::size_t select_near(const Grains& g, const PackedPosition* p, NearList& nl, 
 // must equal bit for bit, and what it runs without AVX-512.
 std::size_t select_near_scalar(const Grains& g, NearList& nl, std::size_t begin, std::size_t end, std::uint32_t* out,
                                ContactBatch& batch);
+// A full pass's flags of candidates [begin, end) of pl (begin a multiple of 8): kNear within
+// R_i + R_j + near_skin, kTouch in contact, each byte either or both, as the scalar pass flags them
+// (select_share without `packed`), from the packed positions eight at a time. Returns false, having
+// done nothing, where AVX-512 is not built.
+bool flag_candidates(const PackedPosition* p, const PairList& pl, double near_skin, std::size_t begin, std::size_t end,
+                     std::uint8_t* flags);
 std::size_t select_contacts(const Grains& g, const PairList& pl, ContactWorkspace& ws);
 
 // Zeroes the springs of the pairs that stopped touching, member t's share: the previous call's

@@ -6,6 +6,7 @@
 // Every lane takes the scalar path's operations in its order — (x_i - x_j) + s_x, (dx dx + dy dy) +
 // dz dz — so the same bits (tests/unit/near_test_test.cpp compares the two).
 #include <bit>
+#include <cstring>
 
 #include "contact/contact_selection.hpp"
 #include "contact/pair_view.hpp"
@@ -55,9 +56,69 @@ template <bool Tail>
   _mm512_storeu_pd(b.rsq + m, _mm512_maskz_compress_pd(touch, rsq));
   return m + static_cast<std::size_t>(std::popcount(static_cast<unsigned>(touch)));
 }
+
+// Per 8-bit mask, its bits spread to the low bit of eight bytes (a flag a candidate).
+struct SpreadBits {
+  std::uint64_t to_bytes[256] = {};
+  constexpr SpreadBits() {
+    for (unsigned mask = 0; mask < 256; ++mask)
+      for (unsigned b = 0; b < 8; ++b)
+        if (mask >> b & 1) to_bytes[mask] |= std::uint64_t{1} << (8 * b);
+  }
+};
+constexpr SpreadBits kSpread;
+
+// Candidates [k, k + 8) of the pair list: flag_all's flags (kNear within R_i + R_j + skin, kTouch
+// in contact) into flags[k, k + 8); lanes at or past `lanes` flag nothing.
+template <bool Tail>
+[[gnu::always_inline]] inline void flag_eight(const PackedPosition* __restrict p, const std::uint32_t* __restrict pi,
+                                              const std::uint32_t* __restrict pj, const double* __restrict sx,
+                                              const double* __restrict sy, __m512d skin, std::size_t k, unsigned lanes,
+                                              std::uint8_t* __restrict flags) {
+  // d[u] = candidate u's (x_i - x_j, y_i - y_j, z_i - z_j, R_i + R_j).
+  __m256d d[8];
+  for (unsigned u = 0; u < 8; ++u) {
+    std::uint32_t i = 0, j = 0;
+    if (!Tail || u < lanes) i = pi[k + u], j = pj[k + u];
+    const __m256d a = _mm256_load_pd(&p[i].x), c = _mm256_load_pd(&p[j].x);
+    d[u] = _mm256_blend_pd(_mm256_sub_pd(a, c), _mm256_add_pd(a, c), 0b1000);
+  }
+  __m512d e[4];
+  for (int u = 0; u < 4; ++u) e[u] = _mm512_insertf64x4(_mm512_castpd256_pd512(d[u]), d[u + 4], 1);
+  const __m512d t0 = _mm512_unpacklo_pd(e[0], e[1]), t1 = _mm512_unpackhi_pd(e[0], e[1]);
+  const __m512d t2 = _mm512_unpacklo_pd(e[2], e[3]), t3 = _mm512_unpackhi_pd(e[2], e[3]);
+  const __m512i even = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), odd = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  const __mmask8 live = Tail ? static_cast<__mmask8>((1u << lanes) - 1) : static_cast<__mmask8>(0xff);
+  const __m512d dx = _mm512_add_pd(_mm512_permutex2var_pd(t0, even, t2), _mm512_maskz_loadu_pd(live, sx + k));
+  const __m512d dy = _mm512_add_pd(_mm512_permutex2var_pd(t1, even, t3), _mm512_maskz_loadu_pd(live, sy + k));
+  const __m512d dz = _mm512_permutex2var_pd(t0, odd, t2);
+  const __m512d radsum = _mm512_permutex2var_pd(t1, odd, t3), reach = _mm512_add_pd(radsum, skin);
+  const __m512d rsq = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+  const auto touch =
+      static_cast<unsigned>(_mm512_mask_cmp_pd_mask(live, rsq, _mm512_mul_pd(radsum, radsum), _CMP_LT_OQ));
+  const auto near = static_cast<unsigned>(_mm512_mask_cmp_pd_mask(live, rsq, _mm512_mul_pd(reach, reach), _CMP_LT_OQ));
+  const std::uint64_t bytes = kSpread.to_bytes[touch] * kTouchFlag | kSpread.to_bytes[near] * kNearFlag;
+  std::memcpy(flags + k, &bytes, 8);
+}
 #endif
 
 }  // namespace
+
+bool flag_candidates(const PackedPosition* p, const PairList& pl, double near_skin, std::size_t begin, std::size_t end,
+                     std::uint8_t* flags) {
+#ifdef VIBROCHUTE_NEAR_TEST_AVX512
+  const std::uint32_t *pi = pl.i.data(), *pj = pl.j.data();
+  const double *sx = pl.sx.data(), *sy = pl.sy.data();
+  const __m512d skin = _mm512_set1_pd(near_skin);
+  std::size_t k = begin;
+  for (; k + 8 <= end; k += 8) flag_eight<false>(p, pi, pj, sx, sy, skin, k, 8, flags);
+  if (k < end) flag_eight<true>(p, pi, pj, sx, sy, skin, k, static_cast<unsigned>(end - k), flags);
+  return true;
+#else
+  (void)p, (void)pl, (void)near_skin, (void)begin, (void)end, (void)flags;
+  return false;
+#endif
+}
 
 std::size_t select_near(const Grains& g, const PackedPosition* p, NearList& nl, std::size_t begin, std::size_t end,
                         std::uint32_t* out, ContactBatch& batch) {

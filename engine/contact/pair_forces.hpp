@@ -156,7 +156,8 @@ ContactStats add_pair_forces_in_chunks(Grains& g, PairList& pl, const ContactPar
   if (full) {
     return_springs(pl, ws);  // a full pass reads and writes them through the pairs
     const bool same_list = ws.was.generation == pl.generation;
-    const Range sel = select_share(g, pl, ws, true, 0, 1);
+    pack_positions(g, ws.packed);
+    const Range sel = select_share(g, pl, ws, true, 0, 1, ws.packed.data());
     const std::uint32_t* selected = ws.selected.data() + sel.begin;
     m = sel.end - sel.begin;
     const std::size_t chunk = Ledger ? std::max<std::size_t>(m, 1) : kChunk;

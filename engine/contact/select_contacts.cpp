@@ -12,7 +12,7 @@ namespace vibrochute::detail {
 namespace {
 
 // Flags per candidate: bit 0 within r_i + r_j + near_skin, bit 1 in contact.
-constexpr std::uint8_t kNear = 1, kTouch = kTouchFlag;
+constexpr std::uint8_t kNear = kNearFlag, kTouch = kTouchFlag;
 
 // Candidates [begin, end): contact flags (and near flags).
 VIBROCHUTE_SCALAR void flag_all(const Grains& g, const PairList& pl, double near_skin, std::size_t begin,
@@ -132,12 +132,15 @@ bool prepare_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws
   return full;
 }
 
-Range select_share(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int t, int members) {
+Range select_share(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int t, int members,
+                   const PackedPosition* packed) {
   const auto member = static_cast<std::size_t>(t);
   if (full) {
     const Range r = word_share(pl.size(), t, members);
     std::uint8_t* flags = ws.touch.data();
-    flag_all(g, pl, std::max(ws.near.skin, 0.0), r.begin, r.end, flags);
+    const double skin = std::max(ws.near.skin, 0.0);
+    if (!packed || !flag_candidates(packed, pl, skin, r.begin, r.end, flags))
+      flag_all(g, pl, skin, r.begin, r.end, flags);
     const std::size_t end = (r.end + 7) / 8 * 8;
     if (ws.near.skin > 0.0)
       ws.member_near[member] = compact(flags, r.begin, end, kNear, ws.near_selected.data() + r.begin);

@@ -1,7 +1,8 @@
 // The near list's per-step contact test (select_near: eight pairs at a time with AVX-512, from the
 // packed positions) equals its scalar reference (select_near_scalar, through the grains' columns)
 // bit for bit: the same contacts in the same order, the same separations, over whole chunks, the
-// list to its ragged end and ranges that start inside it, with pairs across the periodic boundary.
+// list to its ragged end and ranges that start inside it, with pairs across the periodic boundary;
+// and the full pass's flags of every candidate likewise.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -74,6 +75,42 @@ TEST(NearTest, PackedEqualsScalarBitForBit) {
         EXPECT_LT(out_s[c], end);
         EXPECT_LT(bs.rsq[c], nl.touch_sq[out_s[c]]);
       }
+    }
+  }
+}
+
+// A full pass (every candidate, at a new pair list or a stale near list) flags each candidate near
+// and / or touching: from the packed positions eight at a time the same flags as the scalar pass,
+// on one member and on two (the second's share starting inside the list).
+TEST(NearTest, PackedFullPassFlagsEqualScalar) {
+  for (std::uint64_t seed : {4u, 5u}) {
+    Grains g = dense_grains(seed);
+    NeighborList list(Box{6, 6}, 1.1, 0.2);
+    list.build(g);
+    const PairList& pl = list.pairs();
+    ASSERT_NE(pl.size() % 8, 0u) << "the test wants a ragged tail";
+    PackedPositions packed;
+    pack_positions(g, packed);
+    for (int members : {1, 2}) {
+      ContactWorkspace scalar, vector;
+      scalar.near.skin = vector.near.skin = 0.1;
+      ASSERT_TRUE(detail::prepare_selection(g, pl, scalar, members));
+      ASSERT_TRUE(detail::prepare_selection(g, pl, vector, members));
+      for (int t = 0; t < members; ++t) {
+        const Range a = detail::select_share(g, pl, scalar, true, t, members);
+        const Range b = detail::select_share(g, pl, vector, true, t, members, packed.data());
+        EXPECT_EQ(a.begin, b.begin);
+        EXPECT_EQ(a.end, b.end);
+      }
+      const std::size_t padded = (pl.size() + 7) / 8 * 8;
+      EXPECT_TRUE(std::equal(scalar.touch.begin(), scalar.touch.begin() + static_cast<std::ptrdiff_t>(padded),
+                             vector.touch.begin()));
+      const auto flagged = [&](std::uint8_t f) {
+        return std::count(vector.touch.begin(), vector.touch.begin() + static_cast<std::ptrdiff_t>(pl.size()), f);
+      };
+      EXPECT_GT(flagged(detail::kNearFlag), 50) << "near, not touching";
+      EXPECT_GT(flagged(detail::kNearFlag | detail::kTouchFlag), 50) << "touching";
+      EXPECT_GT(flagged(0), 50) << "neither";
     }
   }
 }
