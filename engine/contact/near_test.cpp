@@ -20,8 +20,43 @@ namespace vibrochute::detail {
 namespace {
 
 #ifdef VIBROCHUTE_NEAR_TEST_AVX512
-// Near pairs [k, k + 8) (lanes at or past `lanes` masked off: they read record 0 and never count),
-// their contacts written from out[m]; returns the new m.
+// Pairs [k, k + 8) as columns: their separations at their images, |.|^2 and, with Radii, R_i + R_j.
+// Each pair's two records subtracted (with Radii, their radii added) as one vector; the eight
+// transposed by unpacking and one permute. Lanes at or past `lanes` read record 0; `live` masks them.
+struct EightPairs {
+  __m512d dx, dy, dz, rsq, radsum;
+  __mmask8 live;
+};
+template <bool Tail, bool Radii>
+[[gnu::always_inline]] inline EightPairs eight_pairs(const PackedPosition* __restrict p,
+                                                     const std::uint32_t* __restrict pi,
+                                                     const std::uint32_t* __restrict pj, const double* __restrict sx,
+                                                     const double* __restrict sy, std::size_t k, unsigned lanes) {
+  __m256d d[8];
+  for (unsigned u = 0; u < 8; ++u) {
+    std::uint32_t i = 0, j = 0;
+    if (!Tail || u < lanes) i = pi[k + u], j = pj[k + u];
+    const __m256d a = _mm256_load_pd(&p[i].x), c = _mm256_load_pd(&p[j].x);
+    d[u] = Radii ? _mm256_blend_pd(_mm256_sub_pd(a, c), _mm256_add_pd(a, c), 0b1000) : _mm256_sub_pd(a, c);
+  }
+  // e[u] = pair u's (dx, dy, dz, R) then pair u + 4's.
+  __m512d e[4];
+  for (int u = 0; u < 4; ++u) e[u] = _mm512_insertf64x4(_mm512_castpd256_pd512(d[u]), d[u + 4], 1);
+  const __m512d t0 = _mm512_unpacklo_pd(e[0], e[1]), t1 = _mm512_unpackhi_pd(e[0], e[1]);
+  const __m512d t2 = _mm512_unpacklo_pd(e[2], e[3]), t3 = _mm512_unpackhi_pd(e[2], e[3]);
+  const __m512i even = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), odd = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  EightPairs q;
+  q.live = Tail ? static_cast<__mmask8>((1u << lanes) - 1) : static_cast<__mmask8>(0xff);
+  q.dx = _mm512_add_pd(_mm512_permutex2var_pd(t0, even, t2), _mm512_maskz_loadu_pd(q.live, sx + k));
+  q.dy = _mm512_add_pd(_mm512_permutex2var_pd(t1, even, t3), _mm512_maskz_loadu_pd(q.live, sy + k));
+  q.dz = _mm512_permutex2var_pd(t0, odd, t2);
+  q.rsq = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(q.dx, q.dx), _mm512_mul_pd(q.dy, q.dy)), _mm512_mul_pd(q.dz, q.dz));
+  q.radsum = Radii ? _mm512_permutex2var_pd(t1, odd, t3) : _mm512_setzero_pd();
+  return q;
+}
+
+// Near pairs [k, k + 8) (lanes at or past `lanes` never count), their contacts written from out[m];
+// returns the new m.
 template <bool Tail>
 [[gnu::always_inline]] inline std::size_t test_eight(const PackedPosition* __restrict p,
                                                      const std::uint32_t* __restrict pi,
@@ -29,31 +64,16 @@ template <bool Tail>
                                                      const double* __restrict sy, const double* __restrict touch_sq,
                                                      std::size_t k, unsigned lanes, std::size_t m,
                                                      std::uint32_t* __restrict out, const BatchView& b) {
-  __m256d d[8];
-  for (unsigned u = 0; u < 8; ++u) {
-    std::uint32_t i = 0, j = 0;
-    if (!Tail || u < lanes) i = pi[k + u], j = pj[k + u];
-    d[u] = _mm256_sub_pd(_mm256_load_pd(&p[i].x), _mm256_load_pd(&p[j].x));
-  }
-  // e[u] = pair u's (dx, dy, dz, -) then pair u + 4's; unpacking and one permute make the columns.
-  __m512d e[4];
-  for (int u = 0; u < 4; ++u) e[u] = _mm512_insertf64x4(_mm512_castpd256_pd512(d[u]), d[u + 4], 1);
-  const __m512d t0 = _mm512_unpacklo_pd(e[0], e[1]), t1 = _mm512_unpackhi_pd(e[0], e[1]);
-  const __m512d t2 = _mm512_unpacklo_pd(e[2], e[3]), t3 = _mm512_unpackhi_pd(e[2], e[3]);
-  const __m512i even = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), odd = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
-  const __mmask8 live = Tail ? static_cast<__mmask8>((1u << lanes) - 1) : static_cast<__mmask8>(0xff);
-  const __m512d dx = _mm512_add_pd(_mm512_permutex2var_pd(t0, even, t2), _mm512_maskz_loadu_pd(live, sx + k));
-  const __m512d dy = _mm512_add_pd(_mm512_permutex2var_pd(t1, even, t3), _mm512_maskz_loadu_pd(live, sy + k));
-  const __m512d dz = _mm512_permutex2var_pd(t0, odd, t2);
-  const __m512d rsq = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
-  const __mmask8 touch = _mm512_mask_cmp_pd_mask(live, rsq, _mm512_maskz_loadu_pd(live, touch_sq + k), _CMP_LT_OQ);
+  const EightPairs q = eight_pairs<Tail, false>(p, pi, pj, sx, sy, k, lanes);
+  const __mmask8 touch =
+      _mm512_mask_cmp_pd_mask(q.live, q.rsq, _mm512_maskz_loadu_pd(q.live, touch_sq + k), _CMP_LT_OQ);
   const __m256i index =
       _mm256_add_epi32(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), _mm256_set1_epi32(static_cast<int>(k)));
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + m), _mm256_maskz_compress_epi32(touch, index));
-  _mm512_storeu_pd(b.dx + m, _mm512_maskz_compress_pd(touch, dx));
-  _mm512_storeu_pd(b.dy + m, _mm512_maskz_compress_pd(touch, dy));
-  _mm512_storeu_pd(b.dz + m, _mm512_maskz_compress_pd(touch, dz));
-  _mm512_storeu_pd(b.rsq + m, _mm512_maskz_compress_pd(touch, rsq));
+  _mm512_storeu_pd(b.dx + m, _mm512_maskz_compress_pd(touch, q.dx));
+  _mm512_storeu_pd(b.dy + m, _mm512_maskz_compress_pd(touch, q.dy));
+  _mm512_storeu_pd(b.dz + m, _mm512_maskz_compress_pd(touch, q.dz));
+  _mm512_storeu_pd(b.rsq + m, _mm512_maskz_compress_pd(touch, q.rsq));
   return m + static_cast<std::size_t>(std::popcount(static_cast<unsigned>(touch)));
 }
 
@@ -75,28 +95,12 @@ template <bool Tail>
                                               const std::uint32_t* __restrict pj, const double* __restrict sx,
                                               const double* __restrict sy, __m512d skin, std::size_t k, unsigned lanes,
                                               std::uint8_t* __restrict flags) {
-  // d[u] = candidate u's (x_i - x_j, y_i - y_j, z_i - z_j, R_i + R_j).
-  __m256d d[8];
-  for (unsigned u = 0; u < 8; ++u) {
-    std::uint32_t i = 0, j = 0;
-    if (!Tail || u < lanes) i = pi[k + u], j = pj[k + u];
-    const __m256d a = _mm256_load_pd(&p[i].x), c = _mm256_load_pd(&p[j].x);
-    d[u] = _mm256_blend_pd(_mm256_sub_pd(a, c), _mm256_add_pd(a, c), 0b1000);
-  }
-  __m512d e[4];
-  for (int u = 0; u < 4; ++u) e[u] = _mm512_insertf64x4(_mm512_castpd256_pd512(d[u]), d[u + 4], 1);
-  const __m512d t0 = _mm512_unpacklo_pd(e[0], e[1]), t1 = _mm512_unpackhi_pd(e[0], e[1]);
-  const __m512d t2 = _mm512_unpacklo_pd(e[2], e[3]), t3 = _mm512_unpackhi_pd(e[2], e[3]);
-  const __m512i even = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), odd = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
-  const __mmask8 live = Tail ? static_cast<__mmask8>((1u << lanes) - 1) : static_cast<__mmask8>(0xff);
-  const __m512d dx = _mm512_add_pd(_mm512_permutex2var_pd(t0, even, t2), _mm512_maskz_loadu_pd(live, sx + k));
-  const __m512d dy = _mm512_add_pd(_mm512_permutex2var_pd(t1, even, t3), _mm512_maskz_loadu_pd(live, sy + k));
-  const __m512d dz = _mm512_permutex2var_pd(t0, odd, t2);
-  const __m512d radsum = _mm512_permutex2var_pd(t1, odd, t3), reach = _mm512_add_pd(radsum, skin);
-  const __m512d rsq = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+  const EightPairs q = eight_pairs<Tail, true>(p, pi, pj, sx, sy, k, lanes);
+  const __m512d reach = _mm512_add_pd(q.radsum, skin);
   const auto touch =
-      static_cast<unsigned>(_mm512_mask_cmp_pd_mask(live, rsq, _mm512_mul_pd(radsum, radsum), _CMP_LT_OQ));
-  const auto near = static_cast<unsigned>(_mm512_mask_cmp_pd_mask(live, rsq, _mm512_mul_pd(reach, reach), _CMP_LT_OQ));
+      static_cast<unsigned>(_mm512_mask_cmp_pd_mask(q.live, q.rsq, _mm512_mul_pd(q.radsum, q.radsum), _CMP_LT_OQ));
+  const auto near =
+      static_cast<unsigned>(_mm512_mask_cmp_pd_mask(q.live, q.rsq, _mm512_mul_pd(reach, reach), _CMP_LT_OQ));
   const std::uint64_t bytes = kSpread.to_bytes[touch] * kTouchFlag | kSpread.to_bytes[near] * kNearFlag;
   std::memcpy(flags + k, &bytes, 8);
 }
