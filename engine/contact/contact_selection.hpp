@@ -86,6 +86,7 @@ namespace detail {
 //  - finish_selection (one thread): on a full pass, joins the members' near pairs into the near list.
 // prepare_selection sizes the batch for batch_contacts contacts at most (the one-thread loop's chunks).
 // select_contacts is the three for one thread, the contacts in ws.touching.
+// A full pass's flags per candidate: bit 0 within R_i + R_j + near skin, bit 1 in contact.
 inline constexpr std::uint8_t kNearFlag = 1, kTouchFlag = 2;
 // Whether the near list was made from pl's list for these grains (on, and perhaps stale); and
 // whether it holds every pair in contact at g's positions: that, and no grain has moved near skin / 2
@@ -99,11 +100,14 @@ bool prepare_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws
 Range select_share(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int t, int members,
                    const PackedPosition* packed = nullptr);
 void finish_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int members);
+// Whether the contact tests below run eight pairs at a time from packed positions (AVX-512 built:
+// near_test.cpp); without, they take no packed positions and run the scalar tests.
+bool vector_contact_tests();
 // The near pairs [begin, end) in contact (begin a multiple of 8, end one or the list's end), tested at the grains'
-// positions packed in p (pack_positions of g): their near indices, ascending, from out[0], and their separations (x_i -
-// x_j at the pair's image, |.|^2) in the batch's dx, dy, dz, rsq from 0; both hold end - begin + 8 (whole vectors are
-// written past the last). Returns how many. For one thread after prepare_selection chose the near list; with AVX-512
-// eight pairs at a time (near_test.cpp).
+// positions packed in p (pack_positions of g; unused, may be null, without vector tests): their near indices,
+// ascending, from out[0], and their separations (x_i - x_j at the pair's image, |.|^2) in the batch's dx, dy, dz, rsq
+// from 0; both hold end - begin + 8 (whole vectors are written past the last). Returns how many. For one thread after
+// prepare_selection chose the near list; with AVX-512 eight pairs at a time (near_test.cpp).
 std::size_t select_near(const Grains& g, const PackedPosition* p, NearList& nl, std::size_t begin, std::size_t end,
                         std::uint32_t* out, ContactBatch& batch);
 // The same through the grains' columns, a pair at a time (flags, then compacted): what select_near

@@ -108,6 +108,14 @@ template <bool Tail>
 
 }  // namespace
 
+bool vector_contact_tests() {
+#ifdef VIBROCHUTE_NEAR_TEST_AVX512
+  return true;
+#else
+  return false;
+#endif
+}
+
 bool flag_candidates(const PackedPosition* p, const PairList& pl, double near_skin, std::size_t begin, std::size_t end,
                      std::uint8_t* flags) {
 #ifdef VIBROCHUTE_NEAR_TEST_AVX512

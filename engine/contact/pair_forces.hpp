@@ -153,11 +153,13 @@ ContactStats add_pair_forces_in_chunks(Grains& g, PairList& pl, const ContactPar
     ws.forces_zero = false;
     rows = ws.forces.data();
   }
+  // The positions packed for the vector tests, where they are built (else the scalar ones run).
+  const PackedPosition* packed = nullptr;
+  if (vector_contact_tests()) pack_positions(g, ws.packed), packed = ws.packed.data();
   if (full) {
     return_springs(pl, ws);  // a full pass reads and writes them through the pairs
     const bool same_list = ws.was.generation == pl.generation;
-    pack_positions(g, ws.packed);
-    const Range sel = select_share(g, pl, ws, true, 0, 1, ws.packed.data());
+    const Range sel = select_share(g, pl, ws, true, 0, 1, packed);
     const std::uint32_t* selected = ws.selected.data() + sel.begin;
     m = sel.end - sel.begin;
     const std::size_t chunk = Ledger ? std::max<std::size_t>(m, 1) : kChunk;
@@ -190,10 +192,9 @@ ContactStats add_pair_forces_in_chunks(Grains& g, PairList& pl, const ContactPar
     }
     std::uint32_t* chosen = ws.selected.data();
     std::size_t cursor = 0;
-    pack_positions(g, ws.packed);
     const std::size_t chunk = Ledger ? std::max<std::size_t>(near, 1) : kChunk;
     for (std::size_t q0 = 0; q0 < near; q0 += chunk) {
-      const std::size_t count = select_near(g, ws.packed.data(), ws.near, q0, std::min(q0 + chunk, near), chosen, b);
+      const std::size_t count = select_near(g, packed, ws.near, q0, std::min(q0 + chunk, near), chosen, b);
       gather_near<Tangential>(g, ws.near, chosen, count, touching + m, b, ws.lent, cursor);
       max_overlap = std::max(max_overlap, finish_chunk<Normal, Tangential, Ledger>(g, rows, b, count, c, dt,
                                                                                    update_history, tangential_damping));

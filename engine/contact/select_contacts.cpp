@@ -11,9 +11,6 @@
 namespace vibrochute::detail {
 namespace {
 
-// Flags per candidate: bit 0 within r_i + r_j + near_skin, bit 1 in contact.
-constexpr std::uint8_t kNear = kNearFlag, kTouch = kTouchFlag;
-
 // Candidates [begin, end): contact flags (and near flags).
 VIBROCHUTE_SCALAR void flag_all(const Grains& g, const PairList& pl, double near_skin, std::size_t begin,
                                 std::size_t end, std::uint8_t* __restrict flags) {
@@ -21,7 +18,8 @@ VIBROCHUTE_SCALAR void flag_all(const Grains& g, const PairList& pl, double near
   for (std::size_t p = begin; p < end; ++p) {
     const double rsq = v.separation(p).rsq, radsum = v.radsum(p);
     const double reach = radsum + near_skin;
-    flags[p] = static_cast<std::uint8_t>((rsq < radsum * radsum ? kTouch : 0) | (rsq < reach * reach ? kNear : 0));
+    flags[p] =
+        static_cast<std::uint8_t>((rsq < radsum * radsum ? kTouchFlag : 0) | (rsq < reach * reach ? kNearFlag : 0));
   }
 }
 
@@ -143,8 +141,8 @@ Range select_share(const Grains& g, const PairList& pl, ContactWorkspace& ws, bo
       flag_all(g, pl, skin, r.begin, r.end, flags);
     const std::size_t end = (r.end + 7) / 8 * 8;
     if (ws.near.skin > 0.0)
-      ws.member_near[member] = compact(flags, r.begin, end, kNear, ws.near_selected.data() + r.begin);
-    ws.member_contacts[member] = compact(flags, r.begin, end, kTouch, ws.selected.data() + r.begin);
+      ws.member_near[member] = compact(flags, r.begin, end, kNearFlag, ws.near_selected.data() + r.begin);
+    ws.member_contacts[member] = compact(flags, r.begin, end, kTouchFlag, ws.selected.data() + r.begin);
     return {r.begin, r.begin + ws.member_contacts[member]};
   }
   // The near list only. Flags of candidates are not rewritten here: the spring reset compares the
