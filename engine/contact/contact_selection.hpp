@@ -8,6 +8,7 @@
 
 #include "contact/contact_batch.hpp"
 #include "contact/packed_forces.hpp"
+#include "contact/packed_inputs.hpp"
 #include "contact/packed_positions.hpp"
 #include "core/grains.hpp"
 #include "core/team.hpp"
@@ -67,6 +68,7 @@ struct ContactWorkspace {
   std::size_t count = 0;           // contacts in touching[0, count), last call (and in batch, unless chunked)
   ContactBatch batch;
   PackedPositions packed;  // the grains' positions for the one-thread loop's near test (select_near)
+  PackedInputs inputs;     // the grains' velocities, spins, radii and mass terms for its gather (packed_inputs.hpp)
   PackedForces forces;     // the one-thread loop's sums (packed_forces.hpp); zero between calls when forces_zero
   bool forces_zero = false;
   // The step's own near_list_holds at the positions the next call sees, when the step took it (its

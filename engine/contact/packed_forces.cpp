@@ -2,6 +2,8 @@
 
 #include <cstdint>
 
+#include "core/transpose8.hpp"
+
 #if defined(__AVX512F__)
 #include <immintrin.h>
 #define VIBROCHUTE_PACKED_FORCES_AVX512 1
@@ -26,22 +28,6 @@ template <bool Rotation>
     fj[4] -= r * b.lx[k], fj[5] -= r * b.ly[k], fj[6] -= r * b.lz[k];
   }
 }
-
-#ifdef VIBROCHUTE_PACKED_FORCES_AVX512
-// out[u] = column u of the 8 x 8 matrix whose rows are r[0..7].
-[[gnu::always_inline]] inline void transpose8(const __m512d* r, __m512d* out) {
-  __m512d t[8], u[8];
-  for (int q = 0; q < 4; ++q)
-    t[2 * q] = _mm512_unpacklo_pd(r[2 * q], r[2 * q + 1]), t[2 * q + 1] = _mm512_unpackhi_pd(r[2 * q], r[2 * q + 1]);
-  const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
-  u[0] = _mm512_permutex2var_pd(t[0], lo, t[2]), u[1] = _mm512_permutex2var_pd(t[1], lo, t[3]);
-  u[2] = _mm512_permutex2var_pd(t[0], hi, t[2]), u[3] = _mm512_permutex2var_pd(t[1], hi, t[3]);
-  u[4] = _mm512_permutex2var_pd(t[4], lo, t[6]), u[5] = _mm512_permutex2var_pd(t[5], lo, t[7]);
-  u[6] = _mm512_permutex2var_pd(t[4], hi, t[6]), u[7] = _mm512_permutex2var_pd(t[5], hi, t[7]);
-  for (int q = 0; q < 4; ++q)
-    out[q] = _mm512_shuffle_f64x2(u[q], u[q + 4], 0x44), out[q + 4] = _mm512_shuffle_f64x2(u[q], u[q + 4], 0xee);
-}
-#endif
 
 }  // namespace
 

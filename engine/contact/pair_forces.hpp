@@ -7,8 +7,8 @@
 //    into a batch and evaluate the law for all of them (contact_batch.hpp: independent iterations,
 //    no branches, no scattered stores), then add the batch to the grains in the reference's order.
 //    On one thread it does so chunk by chunk (with the ledger, in one chunk), its springs lent to
-//    it between calls, its sums in a row a grain (add_pair_forces_in_chunks, packed_forces.hpp); a
-//    team takes the whole step's batch.
+//    it between calls, its sums in a row a grain (add_pair_forces_in_chunks, packed_forces.hpp) and
+//    its grains' inputs from a record a grain (packed_inputs.hpp); a team takes the whole step's batch.
 // Both take a Ledger flag (the energy ledger, sim/energy_ledger.hpp): when set, each contact's normal
 // damping force and tangential force are kept, so the ledger can take their power at the full-step
 // velocities once the step is done (contact_power.hpp). Off, the loops compile to what they were.
@@ -21,6 +21,7 @@
 #include "contact/contact_selection.hpp"
 #include "contact/evaluate_contact.hpp"
 #include "contact/packed_forces.hpp"
+#include "contact/packed_inputs.hpp"
 #include "contact/pair_view.hpp"
 #include "core/grains.hpp"
 #include "core/scalar_loops.hpp"
@@ -71,11 +72,12 @@ inline constexpr std::size_t kRowsUpTo = 4096;
 // Gathers the contacts of near pairs (their separations are in the batch already: select_near):
 // contact c is near pair near_index[c] (ascending), its pair written to touching[c]; its spring is
 // the previous call's when it was a contact then (found by a merge from `cursor`, which advances),
-// zero when not. The same values as gather_batch's.
+// zero when not; what its grains give from their packed records when given (packed_inputs.hpp), else
+// from their columns. The same values as gather_batch's.
 template <class Tangential>
-VIBROCHUTE_SCALAR void gather_near(const Grains& g, const NearList& nl, const std::uint32_t* near_index,
-                                   std::size_t count, std::uint32_t* touching, ContactBatch& b,
-                                   const ContactSprings& was, std::size_t& cursor) {
+VIBROCHUTE_SCALAR void gather_near(const Grains& g, const PackedInput* inputs, const NearList& nl,
+                                   const std::uint32_t* near_index, std::size_t count, std::uint32_t* touching,
+                                   ContactBatch& b, const ContactSprings& was, std::size_t& cursor) {
   const BatchView v(b);
   // In narrow loops: one that reads and writes every array at once needs more base pointers than
   // the core has registers (measured: ~13 % of its samples moved spilled pointers back).
@@ -97,7 +99,10 @@ VIBROCHUTE_SCALAR void gather_near(const Grains& g, const NearList& nl, const st
     }
     cursor = u;
   }
-  gather_grain_inputs(g, b, 0, count);
+  if (inputs)
+    gather_packed_inputs(inputs, b, 0, count);
+  else
+    gather_grain_inputs(g, b, 0, count);
 }
 
 // One chunk of gathered contacts [0, count): the law (springs advanced in the batch; with Ledger
@@ -156,6 +161,12 @@ ContactStats add_pair_forces_in_chunks(Grains& g, PairList& pl, const ContactPar
   // The positions packed for the vector tests, where they are built (else the scalar ones run).
   const PackedPosition* packed = nullptr;
   if (vector_contact_tests()) pack_positions(g, ws.packed), packed = ws.packed.data();
+  // The grains' inputs packed for the near list's gather (packed_inputs.hpp) on the rows' condition,
+  // the vector tests built: else packing every grain costs more than the gathers save (measured, ns a
+  // particle-step, alternating in one process: 1104 grains, 608 contacts 11.2 -> 10.7; 9936 grains
+  // 13.0 -> 13.5; 70656 grains 17.4 -> 19.5).
+  const PackedInput* inputs = nullptr;
+  if (rows && packed && !full) pack_inputs(g, ws.inputs), inputs = ws.inputs.data();
   if (full) {
     return_springs(pl, ws);  // a full pass reads and writes them through the pairs
     const bool same_list = ws.was.generation == pl.generation;
@@ -195,7 +206,7 @@ ContactStats add_pair_forces_in_chunks(Grains& g, PairList& pl, const ContactPar
     const std::size_t chunk = Ledger ? std::max<std::size_t>(near, 1) : kChunk;
     for (std::size_t q0 = 0; q0 < near; q0 += chunk) {
       const std::size_t count = select_near(g, packed, ws.near, q0, std::min(q0 + chunk, near), chosen, b);
-      gather_near<Tangential>(g, ws.near, chosen, count, touching + m, b, ws.lent, cursor);
+      gather_near<Tangential>(g, inputs, ws.near, chosen, count, touching + m, b, ws.lent, cursor);
       max_overlap = std::max(max_overlap, finish_chunk<Normal, Tangential, Ledger>(g, rows, b, count, c, dt,
                                                                                    update_history, tangential_damping));
       if constexpr (Tangential::needs_history) {

@@ -11,14 +11,12 @@
 
 #include "contact/evaluate_contact.hpp"
 #include "core/rng.hpp"
+#include "random_contacts.hpp"
 
 using namespace vibrochute;
+using vibrochute::test::same_bits;
 
 namespace {
-
-bool same_bits(const Column& a, const Column& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-}
 
 template <class Tangential>
 void expect_packed_equals_columns(std::uint64_t seed) {
@@ -29,12 +27,8 @@ void expect_packed_equals_columns(std::uint64_t seed) {
   const std::size_t m = 203;  // not a multiple of 8
   ContactBatch b;
   b.reserve(m);
-  // Contacts ascending by i, j > i, a grain in several: as the pair list orders them.
-  std::uint32_t i = 0;
+  test::ascending_contacts(rng, b, m, 140);
   for (std::size_t k = 0; k < m; ++k) {
-    if (rng.uniform(0, 1) < 0.6)
-      i = std::min<std::uint32_t>(i + 1 + static_cast<std::uint32_t>(rng.uniform(0, 2)), 140);
-    b.gi[k] = i, b.gj[k] = i + 1 + static_cast<std::uint32_t>(rng.uniform(0, 9));
     b.ri[k] = g.radius[b.gi[k]], b.rj[k] = g.radius[b.gj[k]];
     for (Column* c : {&b.fx, &b.fy, &b.fz, &b.lx, &b.ly, &b.lz}) (*c)[k] = rng.uniform(-1e3, 1e3);
     if (k % 17 == 0) b.fx[k] = 0.0, b.ly[k] = -0.0;
