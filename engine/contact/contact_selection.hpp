@@ -71,6 +71,9 @@ struct ContactWorkspace {
   PackedInputs inputs;     // the grains' velocities, spins, radii and mass terms for its gather (packed_inputs.hpp)
   PackedForces forces;     // the one-thread loop's sums (packed_forces.hpp); zero between calls when forces_zero
   bool forces_zero = false;
+  // The last call's sums left in the rows (add_pair_forces' keep_rows), the columns zero: the next
+  // step's first pass takes them from there (sim/simulation.cpp), or whoever looks first unpacks them.
+  bool forces_in_rows = false;
   // The step's own near_list_holds at the positions the next call sees, when the step took it (its
   // drift counts the grains beyond near skin / 2, sim/simulation.cpp): 1 holds, 0 stale, -1 not taken. The next
   // prepare_selection answers from it instead of passing over the positions again, and resets it.

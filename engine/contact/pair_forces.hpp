@@ -7,8 +7,9 @@
 //    into a batch and evaluate the law for all of them (contact_batch.hpp: independent iterations,
 //    no branches, no scattered stores), then add the batch to the grains in the reference's order.
 //    On one thread it does so chunk by chunk (with the ledger, in one chunk), its springs lent to
-//    it between calls, its sums in a row a grain (add_pair_forces_in_chunks, packed_forces.hpp) and
-//    its grains' inputs from a record a grain (packed_inputs.hpp); a team takes the whole step's batch.
+//    it between calls, its sums in a row a grain (add_pair_forces_in_chunks, packed_forces.hpp; left
+//    there for the step's next pass with keep_rows) and its grains' inputs from a record a grain
+//    (packed_inputs.hpp); a team takes the whole step's batch.
 // Both take a Ledger flag (the energy ledger, sim/energy_ledger.hpp): when set, each contact's normal
 // damping force and tangential force are kept, so the ledger can take their power at the full-step
 // velocities once the step is done (contact_power.hpp). Off, the loops compile to what they were.
@@ -138,9 +139,12 @@ VIBROCHUTE_SCALAR double finish_chunk(Grains& g, PackedForce* rows, ContactBatch
 // parts for contact_power, as the team loop's does (a chunk's parts copied into a record of the
 // step measured slower: 18.1 -> 19.1 us a fixed step). The same operations in the same order as
 // the team loop, so the same bits.
+// With keep_rows, sums made in rows are left there (ws.forces_in_rows), the columns zero, for the next
+// step's first pass to read (integrate/kick_from_rows.hpp): the pass that wrote them to the columns is
+// saved. after_contacts then must not read the forces (the step's hook does nothing when it defers).
 template <class Normal, class Tangential, bool Ledger, class GrainHook>
 ContactStats add_pair_forces_in_chunks(Grains& g, PairList& pl, const ContactParams& c, double dt, bool update_history,
-                                       ContactWorkspace& ws, const GrainHook& after_contacts) {
+                                       ContactWorkspace& ws, const GrainHook& after_contacts, bool keep_rows) {
   const bool full = prepare_selection(g, pl, ws, 1, Ledger ? SIZE_MAX : kChunk + 8);
   const bool tangential_damping = c.gamma_t != 0.0;
   ContactBatch& b = ws.batch;
@@ -151,7 +155,8 @@ ContactStats add_pair_forces_in_chunks(Grains& g, PairList& pl, const ContactPar
   // contacts for at least a sixth of the grains: else writing every row back costs more than the rows
   // save (measured, us a step: 1104 grains, 608 contacts 13.1 -> 12.2, 59 contacts 7.9 -> 8.4; ns a
   // particle-step: 9936 grains 13.3 -> 13.9, 70656 grains 20.7 -> 24.8). The same bits either way.
-  // The rows are zero on entry: unpack_forces leaves them so (a call that threw may not have).
+  // The rows are zero on entry: unpack_forces, or the step's pass that reads them, leaves them so (a
+  // call that threw may not have).
   PackedForce* rows = nullptr;
   if (g.size() <= kRowsUpTo && ws.count * 6 >= g.size()) {
     if (ws.forces.size() != g.size() || !ws.forces_zero) ws.forces.assign(g.size(), PackedForce{});
@@ -229,7 +234,9 @@ ContactStats add_pair_forces_in_chunks(Grains& g, PairList& pl, const ContactPar
     ws.was.count = m;
     ws.was.generation = pl.generation;
   }
-  if (rows) {
+  if (rows && keep_rows) {
+    ws.forces_in_rows = true;
+  } else if (rows) {
     unpack_forces(rows, g);  // the columns were zero: the sums are theirs
     ws.forces_zero = true;
   }
@@ -302,13 +309,16 @@ ContactStats add_pair_forces_reference(Grains& g, PairList& pl, const ContactPar
 // there without another barrier. Springs of pairs that stopped touching are zeroed from the
 // previous call's contact list instead of a sweep over every candidate; after a rebuild (a new list
 // generation) the sweep is done once.
+// With keep_rows, one thread may leave its sums in the workspace's rows (ws.forces_in_rows): for a
+// caller whose next use of them can read them there (the step's deferred kick).
 template <class Normal, class Tangential, bool Ledger = false, class GrainHook = NoGrainHook>
 ContactStats add_pair_forces(Grains& g, PairList& pl, const ContactParams& c, double dt, bool update_history,
-                             ContactWorkspace& ws, Team* team = nullptr, const GrainHook& after_contacts = {}) {
+                             ContactWorkspace& ws, Team* team = nullptr, const GrainHook& after_contacts = {},
+                             bool keep_rows = false) {
   const int members = vibrochute::members(team);
   if (members == 1)
     return detail::add_pair_forces_in_chunks<Normal, Tangential, Ledger>(g, pl, c, dt, update_history, ws,
-                                                                         after_contacts);
+                                                                         after_contacts, keep_rows);
   detail::return_springs(pl, ws);  // this loop reads and writes them through the pairs
   const bool full = detail::prepare_selection(g, pl, ws, members);
   const bool tangential_damping = c.gamma_t != 0.0;

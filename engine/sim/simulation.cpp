@@ -8,6 +8,7 @@
 
 #include "contact/contact_power.hpp"
 #include "contact/pair_view.hpp"
+#include "integrate/kick_from_rows.hpp"
 #include "integrate/velocity_verlet.hpp"
 #include "neighbor/displacement.hpp"
 
@@ -130,6 +131,11 @@ const Simulation::Kernel& Simulation::kernel() {
 
 template <bool Rotation>
 void Simulation::finish_kick(const Simulation& s) {
+  ContactWorkspace& ws = s.workspace_;
+  if (ws.forces_in_rows) {
+    detail::unpack_forces(ws.forces.data(), s.grains_);  // the columns were zero: the sums are theirs
+    ws.forces_in_rows = false, ws.forces_zero = true;
+  }
   final_integrate<Rotation, true>(s.grains_, s.factors_, 0, s.grains_.size(), s.gx_, s.gz_);
   s.kick_deferred_ = false;
 }
@@ -212,20 +218,28 @@ void Simulation::step_impl(Simulation& s) {
   // the slots; the last step's deferred end first, in the same pass. While the near list is of the
   // current pair list, the drift tests it too (the grains it leaves beyond near skin / 2; the base
   // grains are tested after the base has moved).
-  const ContactWorkspace& ws = s.workspace_;
+  // The last step's sums still in the workspace's rows (one thread, kick deferred: below) are read
+  // from there (integrate/kick_from_rows.hpp), on this thread also for a team (after a switch of threads).
+  ContactWorkspace& ws = s.workspace_;
   const bool watch = detail::near_list_of(g, s.neighbors_.pairs(), ws);
   const double near_half = 0.5 * ws.near.skin;
   const DriftWatch w{ws.near.x0.data(), ws.near.y0.data(), ws.near.z0.data(), near_half * near_half};
   std::atomic<std::size_t> beyond{0};
   const bool finish_last = s.kick_deferred_;
-  run_members(team, [&](int t) {
-    const Range r = share(g.size(), t, members);
-    const DriftWatch* watched = watch ? &w : nullptr;
-    const std::size_t b =
-        finish_last ? initial_integrate<rotation, true>(g, s.factors_, dt, r.begin, r.end, watched, s.gx_, s.gz_)
-                    : initial_integrate<rotation>(g, s.factors_, dt, r.begin, r.end, watched);
-    if (b != 0) beyond += b;
-  });
+  const DriftWatch* watched = watch ? &w : nullptr;
+  if (ws.forces_in_rows) {
+    if (!finish_last) throw std::logic_error("step: forces kept in rows without a deferred kick");
+    beyond = initial_integrate_from_rows<rotation>(g, ws.forces.data(), s.factors_, dt, watched, s.gx_, s.gz_);
+    ws.forces_in_rows = false, ws.forces_zero = true;
+  } else {
+    run_members(team, [&](int t) {
+      const Range r = share(g.size(), t, members);
+      const std::size_t b =
+          finish_last ? initial_integrate<rotation, true>(g, s.factors_, dt, r.begin, r.end, watched, s.gx_, s.gz_)
+                      : initial_integrate<rotation>(g, s.factors_, dt, r.begin, r.end, watched);
+      if (b != 0) beyond += b;
+    });
+  }
   s.kick_deferred_ = false;
   ++s.steps_;
   if constexpr (Moving) s.physics_.motion.apply(g, s.time());
@@ -255,8 +269,9 @@ void Simulation::step_impl(Simulation& s) {
       final_integrate<rotation, true>(g, s.factors_, b, e, s.gx_, s.gz_);  // the weight added in the kick's pass
     }
   };
-  s.stats_ = add_pair_forces<Normal, Tangential, Ledger>(g, s.neighbors_.pairs(), s.physics_.contact, dt, true,
-                                                         s.workspace_, team, gravity_and_second_half_kick);
+  s.stats_ =
+      add_pair_forces<Normal, Tangential, Ledger>(g, s.neighbors_.pairs(), s.physics_.contact, dt, true, s.workspace_,
+                                                  team, gravity_and_second_half_kick, s.defers_kick_);
   s.kick_deferred_ = s.defers_kick_;
   if constexpr (Ledger) {
     // Trapezoid of each power between the last force evaluation and this one (energy_ledger.hpp).

@@ -79,3 +79,23 @@ TEST(DeferredKick, UnseenStepsFollowTheLookedAtTrajectory_Vibrated) {
 TEST(DeferredKick, UnseenStepsFollowTheLookedAtTrajectory_TimeStepSwitched) {
   expect_same_trajectory({"grains.count=300", "base.bed_count=250", "gravity.angle=20", "run.dt=1e-4"}, 100000, 5e-5);
 }
+
+// A step that left its sums in the force loop's rows (one thread, kick deferred) followed by a step
+// on two threads (whose pass reads the columns): the switch unpacks them first, so the run follows
+// the one-thread trajectory bit for bit.
+TEST(DeferredKick, ASwitchToTwoThreadsMidRunFollowsOneThread) {
+  const Scene scene = load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml",
+                                 {"grains.count=300", "base.bed_count=250", "gravity.angle=20"});
+  const Physics physics = physics_from_scene(scene);
+  const Grains start = make_initial_grains(scene, build_bumpy_base(scene));
+  Simulation one(start, physics), switched(start, physics);
+  one.setup(), switched.setup();
+  const int landed = 150000, more = 4000;  // landed: the layer packed, the rows in use
+  one.run(landed + more);
+  switched.run(landed);
+  ASSERT_TRUE(switched.workspace().forces_in_rows) << "the test needs the last step's sums left in the rows";
+  switched.set_threads(2);
+  switched.run(more);
+  EXPECT_TRUE(same_grain_state(one.grains(), switched.grains())) << "the trajectory differs after the switch";
+  EXPECT_TRUE(same_springs(one.neighbors().pairs(), switched.neighbors().pairs())) << "the springs differ";
+}
