@@ -80,9 +80,9 @@ TEST(DeferredKick, UnseenStepsFollowTheLookedAtTrajectory_TimeStepSwitched) {
   expect_same_trajectory({"grains.count=300", "base.bed_count=250", "gravity.angle=20", "run.dt=1e-4"}, 100000, 5e-5);
 }
 
-// A step that left its sums in the force loop's rows (one thread, kick deferred) followed by a step
-// on two threads (whose pass reads the columns): the switch unpacks them first, so the run follows
-// the one-thread trajectory bit for bit.
+// A step that left its sums in the force loop's rows (one thread, kick deferred) followed by steps
+// on two threads (whose shared pass reads the columns): the first of them reads the rows on one
+// thread, so the run follows the one-thread trajectory bit for bit.
 TEST(DeferredKick, ASwitchToTwoThreadsMidRunFollowsOneThread) {
   const Scene scene = load_scene(VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml",
                                  {"grains.count=300", "base.bed_count=250", "gravity.angle=20"});
