@@ -71,11 +71,11 @@ void add_packed(PackedForce* __restrict rows, const ContactBatch& b, std::size_t
 template void add_packed<true>(PackedForce*, const ContactBatch&, std::size_t);
 template void add_packed<false>(PackedForce*, const ContactBatch&, std::size_t);
 
-void unpack_forces(PackedForce* __restrict rows, Grains& g) {
+void unpack_forces(PackedForce* __restrict rows, Grains& g, std::size_t begin, std::size_t end) {
   double* __restrict fx = g.fx.data(), * __restrict fy = g.fy.data(), * __restrict fz = g.fz.data();
   double* __restrict tx = g.tx.data(), * __restrict ty = g.ty.data(), * __restrict tz = g.tz.data();
-  const std::size_t n = g.size();
-  std::size_t q = 0;
+  const std::size_t n = end;
+  std::size_t q = begin;
 #ifdef VIBROCHUTE_PACKED_FORCES_AVX512
   const __m512d zero = _mm512_setzero_pd();
   for (; q + 8 <= n; q += 8) {

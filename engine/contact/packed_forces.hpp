@@ -27,9 +27,10 @@ namespace detail {
 template <bool Rotation>
 void add_packed(PackedForce* forces, const ContactBatch& b, std::size_t count);
 
-// rows[0, g.size()) written to the grains' force and torque columns, and the rows zeroed for the
-// next call.
-void unpack_forces(PackedForce* rows, Grains& g);
+// rows[begin, end) (every row without a range) written to the grains' force and torque columns, and
+// the rows zeroed for the next call.
+void unpack_forces(PackedForce* rows, Grains& g, std::size_t begin, std::size_t end);
+inline void unpack_forces(PackedForce* rows, Grains& g) { unpack_forces(rows, g, 0, g.size()); }
 
 }  // namespace detail
 }  // namespace vibrochute

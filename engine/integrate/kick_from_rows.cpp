@@ -1,41 +1,20 @@
 #include "integrate/kick_from_rows.hpp"
 
+#include <bit>
+
 #include "core/transpose8.hpp"
 
 namespace vibrochute {
 namespace {
 
-// One grain, as detail::kick_drift_zero<Rotation, Watch, true> makes it, its forces from row f.
-template <bool Rotation, bool Watch>
-[[gnu::always_inline]] inline std::size_t one(Grains& g, double* f, const IntegrationFactors& k, double dt,
-                                              const DriftWatch& w, double gx, double gz, std::size_t i) {
-  const double m = g.mass[i], hm = k.half_dt_over_mass[i];
-  double ax = f[0], ay = f[1], az = f[2];
-  ax += m * gx, az += m * gz;
-  const double qx = g.vx[i] + hm * ax, qy = g.vy[i] + hm * ay, qz = g.vz[i] + hm * az;
-  const double ux = qx + hm * ax, uy = qy + hm * ay, uz = qz + hm * az;
-  g.vx[i] = ux, g.vy[i] = uy, g.vz[i] = uz;
-  const double px = g.x[i] + dt * ux, py = g.y[i] + dt * uy, pz = g.z[i] + dt * uz;
-  g.x[i] = px, g.y[i] = py, g.z[i] = pz;
-  if constexpr (Rotation) {
-    const double hi = k.half_dt_over_inertia[i];
-    const double ox = g.wx[i] + hi * f[4], oy = g.wy[i] + hi * f[5], oz = g.wz[i] + hi * f[6];
-    g.wx[i] = ox + hi * f[4], g.wy[i] = oy + hi * f[5], g.wz[i] = oz + hi * f[6];
-  }
-  for (int u = 0; u < 8; ++u) f[u] = 0.0;
-  if constexpr (Watch) {
-    const double dx = px - w.x0[i], dy = py - w.y0[i], dz = pz - w.z0[i];
-    return dx * dx + dy * dy + dz * dz > w.limit_sq ? 1 : 0;
-  }
-  return 0;
-}
+using detail::unpack_forces;
 
 template <bool Rotation, bool Watch>
 std::size_t integrate(Grains& g, PackedForce* rows, const IntegrationFactors& k, double dt, const DriftWatch& w,
                       double gx, double gz) {
-  const std::size_t f = g.n_flowing;
   std::size_t i = 0, beyond = 0;
 #if defined(__AVX512F__)
+  const std::size_t f = g.n_flowing;
   const __m512d zero = _mm512_setzero_pd(), vdt = _mm512_set1_pd(dt), vgx = _mm512_set1_pd(gx),
                 vgz = _mm512_set1_pd(gz), limit = _mm512_set1_pd(w.limit_sq);
   const auto mul = _mm512_mul_pd;
@@ -65,14 +44,15 @@ std::size_t integrate(Grains& g, PackedForce* rows, const IntegrationFactors& k,
                     dy = _mm512_sub_pd(py, _mm512_loadu_pd(w.y0 + i));
       const __m512d dz = _mm512_sub_pd(pz, _mm512_loadu_pd(w.z0 + i));
       const __m512d d2 = add(add(mul(dx, dx), mul(dy, dy)), mul(dz, dz));
-      beyond += static_cast<std::size_t>(__builtin_popcount(_mm512_cmp_pd_mask(d2, limit, _CMP_GT_OQ)));
+      beyond +=
+          static_cast<std::size_t>(std::popcount(static_cast<unsigned>(_mm512_cmp_pd_mask(d2, limit, _CMP_GT_OQ))));
     }
   }
 #endif
-  for (; i < f; ++i) beyond += one<Rotation, Watch>(g, rows[i].f, k, dt, w, gx, gz, i);
-  for (; i < g.size(); ++i)
-    for (double& v : rows[i].f) v = 0.0;
-  return beyond;
+  // The rest (the last flowing grains short of eight, the base grains; every grain without AVX-512):
+  // the rows to the columns, then the columns' own pass.
+  unpack_forces(rows, g, i, g.size());
+  return beyond + initial_integrate<Rotation, true>(g, k, dt, i, g.size(), Watch ? &w : nullptr, gx, gz);
 }
 
 }  // namespace

@@ -2,9 +2,10 @@
 // The first pass of a step (initial_integrate<Rotation, true>: the last step's weight and second half
 // kick, the first half kick, the drift) taking the last step's contact sums from the one-thread
 // loop's rows (packed_forces.hpp) instead of the grains' columns: the rows are read and zeroed, the
-// columns, zero since that loop wrote only the rows, stay so. Where the loop left its sums in rows
-// (add_pair_forces' keep_rows), writing them to the columns and reading them back cost a pass. The
-// same operations as initial_integrate's on the same numbers, so the same bits
+// columns, zero since that loop wrote only the rows, end so (the grains short of a vector of eight,
+// the base grains, and every grain without AVX-512 go through them: unpacked, then initial_integrate). Where the loop
+// left its sums in rows (add_pair_forces' keep_rows), writing them to the columns and reading them back cost a pass.
+// The same operations as initial_integrate's on the same numbers, so the same bits
 // (tests/physics/deferred_kick_test.cpp runs a step looked at, whose sums are unpacked, against one not).
 #include <cstddef>
 
