@@ -67,8 +67,14 @@ VIBROCHUTE_SCALAR void accumulate_owned(Grains& g, std::size_t m, const ContactB
 // kChunk + 8 contacts, ~120 KiB) stays in L2 from its gather to its accumulation, where the whole
 // step's batch of a big scene streams from memory twice.
 inline constexpr std::size_t kChunk = 512;
-// The most grains whose sums the one-thread loop keeps in rows (packed_forces.hpp): 256 KiB of them.
+// The most grains whose sums the one-thread loop keeps in rows (packed_forces.hpp) that it writes
+// back to the columns itself: 256 KiB of them, in L2.
 inline constexpr std::size_t kRowsUpTo = 4096;
+// The most where it leaves them for the next step's pass to read (keep_rows): no pass writes them back,
+// and the rows and the gather's records (2.5 MiB each here) pay while the state sits in L3 (measured on
+// the 2-core Zen 5, ns a particle-step, the step with and without them alternating in one process:
+// 4416 grains -7 %, 9936 -9 %, 17664 -9 %, 39744 -4 to -6 %; 70656 +12 %).
+inline constexpr std::size_t kKeptRowsUpTo = 40960;
 
 // Gathers the contacts of near pairs (their separations are in the batch already: select_near):
 // contact c is near pair near_index[c] (ascending), its pair written to touching[c]; its spring is
@@ -151,14 +157,15 @@ ContactStats add_pair_forces_in_chunks(Grains& g, PairList& pl, const ContactPar
   std::uint32_t* touching = ws.touching.data();
   std::size_t m = 0;
   double max_overlap = 0.0;
-  // The sums in a row a grain while the rows stay in L2 (kRowsUpTo grains) and the last call had
-  // contacts for at least a sixth of the grains: else writing every row back costs more than the rows
-  // save (measured, us a step: 1104 grains, 608 contacts 13.1 -> 12.2, 59 contacts 7.9 -> 8.4; ns a
-  // particle-step: 9936 grains 13.3 -> 13.9, 70656 grains 20.7 -> 24.8). The same bits either way.
-  // The rows are zero on entry: unpack_forces, or the step's pass that reads them, leaves them so (a
-  // call that threw may not have).
+  // The sums in a row a grain while the rows stay in L2 (kRowsUpTo grains; kKeptRowsUpTo where they
+  // are kept for the next pass) and the last call had contacts for at least a sixth of the grains: else
+  // writing every row back costs more than the rows save (measured, us a step: 1104 grains, 608
+  // contacts 13.1 -> 12.2, 59 contacts 7.9 -> 8.4; ns a particle-step, written back: 9936 grains
+  // 13.3 -> 13.9, 70656 grains 20.7 -> 24.8; with the ledger, 39744 grains +15 %). The same bits
+  // either way. The rows are zero on entry: unpack_forces, or the step's pass that reads them, leaves
+  // them so (a call that threw may not have).
   PackedForce* rows = nullptr;
-  if (g.size() <= kRowsUpTo && ws.count * 6 >= g.size()) {
+  if (g.size() <= (keep_rows ? kKeptRowsUpTo : kRowsUpTo) && ws.count * 6 >= g.size()) {
     if (ws.forces.size() != g.size() || !ws.forces_zero) ws.forces.assign(g.size(), PackedForce{});
     ws.forces_zero = false;
     rows = ws.forces.data();
@@ -168,8 +175,8 @@ ContactStats add_pair_forces_in_chunks(Grains& g, PairList& pl, const ContactPar
   if (vector_contact_tests()) pack_positions(g, ws.packed), packed = ws.packed.data();
   // The grains' inputs packed for the near list's gather (packed_inputs.hpp) on the rows' condition,
   // the vector tests built: else packing every grain costs more than the gathers save (measured, ns a
-  // particle-step, alternating in one process: 1104 grains, 608 contacts 11.2 -> 10.7; 9936 grains
-  // 13.0 -> 13.5; 70656 grains 17.4 -> 19.5).
+  // particle-step, alternating in one process: 1104 grains, 608 contacts 11.2 -> 10.7; rows written
+  // back, 9936 grains 13.0 -> 13.5, 70656 grains 17.4 -> 19.5; rows kept: above).
   const PackedInput* inputs = nullptr;
   if (rows && packed && !full) pack_inputs(g, ws.inputs), inputs = ws.inputs.data();
   if (full) {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <utility>
 
+#include "contact/pair_forces.hpp"
 #include "same_bits.hpp"
 #include "scene/scene.hpp"
 #include "setup/bumpy_base.hpp"
@@ -98,4 +99,31 @@ TEST(DeferredKick, ASwitchToTwoThreadsMidRunFollowsOneThread) {
   switched.run(more);
   EXPECT_TRUE(same_grain_state(one.grains(), switched.grains())) << "the trajectory differs after the switch";
   EXPECT_TRUE(same_springs(one.neighbors().pairs(), switched.neighbors().pairs())) << "the springs differ";
+}
+
+// A scene of more grains than the rows written back may hold (kRowsUpTo) but fewer than the rows
+// kept for the next pass may (kKeptRowsUpTo): one thread keeps its sums in the rows and reads them in
+// the next step's pass; two threads' team loop never uses rows. From the same landed layer, both
+// must follow the same trajectory bit for bit.
+TEST(DeferredKick, RowsKeptBeyondTheWrittenBackLimitFollowTwoThreads) {
+  const Scene scene = load_scene(
+      VIBROCHUTE_SOURCE_DIR "/campaigns/scenes/paper.toml",
+      {"box.length=30", "box.width=30", "base.tiles=3", "grains.count=5000", "gravity.angle=20", "run.dt=1e-4"});
+  const Physics physics = physics_from_scene(scene);
+  Simulation landing(make_initial_grains(scene, build_bumpy_base(scene)), physics);
+  landing.setup();
+  landing.run(60000);  // 6 time units: the layer has landed
+  const Grains landed = landing.grains();
+  ASSERT_GT(landed.n_flowing, detail::kRowsUpTo)
+      << "the test needs more flowing grains than the written-back rows hold";
+  ASSERT_LE(landed.size(), detail::kKeptRowsUpTo);
+  Simulation one(landed, physics), two(landed, physics);
+  two.set_threads(2);
+  one.setup(), two.setup();
+  const int steps = 3000;
+  one.run(steps), two.run(steps);
+  ASSERT_TRUE(one.workspace().forces_in_rows) << "the test needs the one-thread step's sums kept in the rows";
+  ASSERT_GT(one.stats().contacts * 6, landed.size()) << "the test needs contacts";
+  EXPECT_TRUE(same_grain_state(one.grains(), two.grains())) << "one thread's trajectory differs from two threads'";
+  EXPECT_TRUE(same_springs(one.neighbors().pairs(), two.neighbors().pairs())) << "the springs differ";
 }
