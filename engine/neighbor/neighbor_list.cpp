@@ -7,6 +7,13 @@
 
 #include "neighbor/displacement.hpp"
 
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+#include <immintrin.h>
+
+#include <bit>
+#define VIBROCHUTE_SCAN_AVX512 1
+#endif
+
 namespace vibrochute {
 
 NeighborList::NeighborList(const Box& box, double reach, double skin) : box_(box), reach_(reach), skin_(skin) {
@@ -56,14 +63,10 @@ bool NeighborList::build(Grains& g, bool renumber) {
   z0_.assign(g.z.begin(), g.z.end());
 
   // The columns' grains side by side in (column, z) order, so the scans below read contiguous memory.
-  zsorted_.resize(n);
-  sorted_xyr_.resize(3 * n);
+  zsorted_.resize(n), sorted_x_.resize(n), sorted_y_.resize(n), sorted_r_.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t b = order_[k];
-    zsorted_[k] = g.z[b];
-    sorted_xyr_[3 * k] = g.x[b];
-    sorted_xyr_[3 * k + 1] = g.y[b];
-    sorted_xyr_[3 * k + 2] = g.radius[b];
+    zsorted_[k] = g.z[b], sorted_x_[k] = g.x[b], sorted_y_[k] = g.y[b], sorted_r_[k] = g.radius[b];
   }
 
   // Candidates by a half stencil: each column with itself (partners later in z order) and with 4 of
@@ -77,7 +80,7 @@ bool NeighborList::build(Grains& g, bool renumber) {
   const double wide = cut * (1 + 1e-9) + 1e-12;
   const double skin = skin_;
   const std::size_t n_flowing = g.n_flowing;
-  const double *zs = zsorted_.data(), *xyr = sorted_xyr_.data();
+  const double *zs = zsorted_.data(), *xs = sorted_x_.data(), *ys = sorted_y_.data(), *rs = sorted_r_.data();
   const std::uint32_t *order = order_.data(), *start = start_.data();
   // The image shift added to x_a - x_b for a grain b of column (cx + ox, cy + oy) seen from column
   // (cx, cy), and that column's index.
@@ -112,16 +115,69 @@ bool NeighborList::build(Grains& g, bool renumber) {
           k0 = q + 1;
         else
           while (k0 < last && zs[k0] < za - wide) ++k0;
-        for (std::size_t k = k0; k < last && zs[k] <= za + wide; ++k) {
+        std::size_t k = k0;
+#ifdef VIBROCHUTE_SCAN_AVX512
+        // Eight partners at a time, each lane the scalar loop's operations on its pair (so the same
+        // pairs): both orders' separations and window tests made, the lower slot's taken.
+        {
+          const __m512d vza = _mm512_set1_pd(za), vxa = _mm512_set1_pd(xs[q]), vya = _mm512_set1_pd(ys[q]),
+                        vra = _mm512_set1_pd(rs[q]), vfx = _mm512_set1_pd(fx), vfy = _mm512_set1_pd(fy),
+                        vbx = _mm512_set1_pd(bx), vby = _mm512_set1_pd(by), vcut = _mm512_set1_pd(cut),
+                        vskin = _mm512_set1_pd(skin), vtop = _mm512_set1_pd(za + wide);
+          const __m256i va = _mm256_set1_epi32(static_cast<int>(a)),
+                        vnf = _mm256_set1_epi32(static_cast<int>(n_flowing));
+          const __mmask8 a_base = a >= n_flowing ? 0xff : 0;
+          for (; k < last; k += 8) {
+            const std::size_t lanes = std::min<std::size_t>(8, last - k);
+            const __mmask8 in = static_cast<__mmask8>((1u << lanes) - 1);
+            const __m512d zb = _mm512_maskz_loadu_pd(in, zs + k);
+            const __mmask8 live = _mm512_mask_cmp_pd_mask(in, zb, vtop, _CMP_LE_OQ);
+            const __m256i vb = _mm256_maskz_loadu_epi32(in, order + k);
+            const __mmask8 a_first = _mm256_cmp_epu32_mask(va, vb, _MM_CMPINT_LT);
+            const __m512d xb = _mm512_maskz_loadu_pd(in, xs + k), yb = _mm512_maskz_loadu_pd(in, ys + k),
+                          rb = _mm512_maskz_loadu_pd(in, rs + k);
+            // x_i - x_j + s: (x_a - x_b) + f where a comes first, (x_b - x_a) + b's shift where b does.
+            const __m512d dx = _mm512_mask_blend_pd(a_first, _mm512_add_pd(_mm512_sub_pd(xb, vxa), vbx),
+                                                    _mm512_add_pd(_mm512_sub_pd(vxa, xb), vfx));
+            const __m512d dy = _mm512_mask_blend_pd(a_first, _mm512_add_pd(_mm512_sub_pd(yb, vya), vby),
+                                                    _mm512_add_pd(_mm512_sub_pd(vya, yb), vfy));
+            const __m512d dz = _mm512_mask_blend_pd(a_first, _mm512_sub_pd(zb, vza), _mm512_sub_pd(vza, zb));
+            const __m512d rc = _mm512_mask_blend_pd(a_first, _mm512_add_pd(_mm512_add_pd(rb, vra), vskin),
+                                                    _mm512_add_pd(_mm512_add_pd(vra, rb), vskin));
+            // The window from the lower slot: !(z_j < z_i - cut) & (z_j <= z_i + cut).
+            const __mmask8 win_a = _mm512_cmp_pd_mask(zb, _mm512_sub_pd(vza, vcut), _CMP_NLT_UQ) &
+                                   _mm512_cmp_pd_mask(zb, _mm512_add_pd(vza, vcut), _CMP_LE_OQ);
+            const __mmask8 win_b = _mm512_cmp_pd_mask(vza, _mm512_sub_pd(zb, vcut), _CMP_NLT_UQ) &
+                                   _mm512_cmp_pd_mask(vza, _mm512_add_pd(zb, vcut), _CMP_LE_OQ);
+            const __mmask8 window = (a_first & win_a) | (~a_first & win_b);
+            const __mmask8 both_base = a_base & _mm256_cmp_epu32_mask(vb, vnf, _MM_CMPINT_NLT);
+            const __m512d d2 =
+                _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+            unsigned keep = live & window & static_cast<__mmask8>(~both_base) &
+                            _mm512_cmp_pd_mask(d2, _mm512_mul_pd(rc, rc), _CMP_LT_OQ);
+            for (; keep != 0; keep &= keep - 1) {
+              const int u = std::countr_zero(keep);
+              const std::uint32_t b = order[k + u];
+              out[found++] =
+                  a < b ? Found{(std::uint64_t{a} << 32) | b, fx, fy} : Found{(std::uint64_t{b} << 32) | a, bx, by};
+            }
+            if (live != in || lanes < 8) {
+              k = last;  // past the window (or the column): this grain's scan of cb is done
+              break;
+            }
+          }
+        }
+#endif
+        for (; k < last && zs[k] <= za + wide; ++k) {
           const std::uint32_t b = order[k];
           const bool a_first = a < b;
           const std::size_t qi = a_first ? q : k, qj = a_first ? k : q;
           const std::uint32_t i = a_first ? a : b, j = a_first ? b : a;
           const double sx = a_first ? fx : bx, sy = a_first ? fy : by;
           const double zi = zs[qi], zj = zs[qj];
-          const double dx = xyr[3 * qi] - xyr[3 * qj] + sx, dy = xyr[3 * qi + 1] - xyr[3 * qj + 1] + sy;
+          const double dx = xs[qi] - xs[qj] + sx, dy = ys[qi] - ys[qj] + sy;
           const double dz = zi - zj;
-          const double rc = xyr[3 * qi + 2] + xyr[3 * qj + 2] + skin;
+          const double rc = rs[qi] + rs[qj] + skin;
           const bool keep = !(zj < zi - cut) & (zj <= zi + cut) & !((i >= n_flowing) & (j >= n_flowing)) &
                             (dx * dx + dy * dy + dz * dz < rc * rc);
           out[found] = {(std::uint64_t{i} << 32) | j, sx, sy};

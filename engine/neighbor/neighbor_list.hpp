@@ -60,11 +60,11 @@ class NeighborList {
   std::vector<std::uint32_t> order_;  // grains sorted by (column, z)
   std::vector<std::uint32_t> start_;  // column c holds order_[start_[c] .. start_[c+1])
   std::vector<double> zsorted_;
-  std::vector<double> sorted_xyr_;        // x, y, radius in (column, z) order
-  std::vector<int> column_;               // column of each grain
-  std::vector<std::uint32_t> fill_;       // counting-sort cursor per column
-  std::vector<std::uint32_t> from_, to_;  // renumbering: new slot -> old slot, old slot -> new
-  struct Open {                           // an open contact in the new numbering (a < b, spring of a relative to b)
+  std::vector<double> sorted_x_, sorted_y_, sorted_r_;  // x, y, radius in (column, z) order
+  std::vector<int> column_;                             // column of each grain
+  std::vector<std::uint32_t> fill_;                     // counting-sort cursor per column
+  std::vector<std::uint32_t> from_, to_;                // renumbering: new slot -> old slot, old slot -> new
+  struct Open {  // an open contact in the new numbering (a < b, spring of a relative to b)
     std::uint32_t a, b;
     double hx, hy, hz;
   };
