@@ -9,6 +9,7 @@ foreach(kind unit physics cli long)
   if(${kind}_SOURCES)
     add_executable(${kind}_tests ${${kind}_SOURCES})
     target_link_libraries(${kind}_tests PRIVATE vibrochute_engine GTest::gtest_main)
+    target_include_directories(${kind}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # tests/same_bits.hpp
     target_compile_definitions(${kind}_tests PRIVATE
       VIBROCHUTE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       VIBROCHUTE_BINARY="$<TARGET_FILE:vibrochute>")

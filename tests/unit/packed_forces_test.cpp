@@ -7,11 +7,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstring>
 
 #include "contact/evaluate_contact.hpp"
 #include "core/rng.hpp"
 #include "random_contacts.hpp"
+#include "same_bits.hpp"
 
 using namespace vibrochute;
 using vibrochute::test::same_bits;

@@ -9,6 +9,7 @@
 #include "contact/evaluate_contact.hpp"
 #include "core/rng.hpp"
 #include "random_contacts.hpp"
+#include "same_bits.hpp"
 
 using namespace vibrochute;
 using vibrochute::test::same_bits;

@@ -1,18 +1,13 @@
 #pragma once
 // Contacts for the packed-record tests (packed_forces_test.cpp, packed_inputs_test.cpp): ascending by
-// i with j > i, several a grain, as the pair list orders them; and a bit-for-bit column compare.
+// i with j > i, several a grain, as the pair list orders them.
 #include <algorithm>
 #include <cstdint>
-#include <cstring>
 
 #include "contact/contact_batch.hpp"
 #include "core/rng.hpp"
 
 namespace vibrochute::test {
-
-inline bool same_bits(const Column& a, const Column& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-}
 
 // Contacts [0, m) of b (reserved): gi ascending up to last_i, gj within 9 slots after it.
 inline void ascending_contacts(Rng& rng, ContactBatch& b, std::size_t m, std::uint32_t last_i) {

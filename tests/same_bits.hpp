@@ -1,6 +1,7 @@
 #pragma once
-// "The same bits, step for step": the comparison the determinism tests make (threads_test.cpp,
-// deferred_kick_test.cpp) of every column a step carries to the next, byte for byte.
+// "The same bits": columns compared byte for byte — by the determinism tests (physics/threads_test.cpp,
+// physics/deferred_kick_test.cpp) for every column a step carries to the next, and by the packed-record
+// kernels' tests (unit/packed_forces_test.cpp, unit/packed_inputs_test.cpp) against the columns' code.
 #include <cstring>
 #include <span>
 
