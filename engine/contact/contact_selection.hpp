@@ -10,6 +10,7 @@
 #include "contact/packed_forces.hpp"
 #include "contact/packed_inputs.hpp"
 #include "contact/packed_positions.hpp"
+#include "contact/split_forces.hpp"
 #include "core/grains.hpp"
 #include "core/team.hpp"
 #include "neighbor/pair_list.hpp"
@@ -71,6 +72,9 @@ struct ContactWorkspace {
   PackedInputs inputs;     // the grains' velocities, spins, radii and mass terms for its gather (packed_inputs.hpp)
   PackedForces forces;     // the one-thread loop's sums (packed_forces.hpp); zero between calls when forces_zero
   bool forces_zero = false;
+  // A team's shares of the near list and who sums which grain (split_forces.hpp), and each member's scratch.
+  detail::SplitPlan split;
+  std::vector<detail::MemberForces> member_forces;
   // The last call's sums left in the rows (add_pair_forces' keep_rows), the columns zero: the next
   // step's first pass takes them from there (sim/simulation.cpp), or whoever looks first unpacks them.
   bool forces_in_rows = false;

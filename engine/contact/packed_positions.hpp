@@ -15,11 +15,15 @@ struct alignas(32) PackedPosition {
 };
 using PackedPositions = std::vector<PackedPosition, CacheAligned<PackedPosition>>;
 
+// Slots [b, e) into out (which holds them).
+inline void pack_positions(const Grains& g, PackedPosition* __restrict out, std::size_t b, std::size_t e) {
+  const double *x = g.x.data(), *y = g.y.data(), *z = g.z.data(), *r = g.radius.data();
+  for (std::size_t i = b; i < e; ++i) out[i] = PackedPosition{x[i], y[i], z[i], r[i]};
+}
+
 inline void pack_positions(const Grains& g, PackedPositions& out) {
   out.resize(g.size());
-  const double *x = g.x.data(), *y = g.y.data(), *z = g.z.data(), *r = g.radius.data();
-  PackedPosition* __restrict p = out.data();
-  for (std::size_t i = 0; i < g.size(); ++i) p[i] = PackedPosition{x[i], y[i], z[i], r[i]};
+  pack_positions(g, out.data(), 0, g.size());
 }
 
 }  // namespace vibrochute

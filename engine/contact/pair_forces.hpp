@@ -9,7 +9,9 @@
 //    On one thread it does so chunk by chunk (with the ledger, in one chunk), its springs lent to
 //    it between calls, its sums in a row a grain (add_pair_forces_in_chunks, packed_forces.hpp; left
 //    there for the step's next pass with keep_rows) and its grains' inputs from a record a grain
-//    (packed_inputs.hpp); a team takes the whole step's batch.
+//    (packed_inputs.hpp). A team over a near list that holds splits the near pairs, each member
+//    running those chunks over its share (add_pair_forces_split, split_forces.hpp); otherwise (a full
+//    pass, the ledger) it takes the whole step's batch.
 // Both take a Ledger flag (the energy ledger, sim/energy_ledger.hpp): when set, each contact's normal
 // damping force and tangential force are kept, so the ledger can take their power at the full-step
 // velocities once the step is done (contact_power.hpp). Off, the loops compile to what they were.
@@ -253,6 +255,128 @@ ContactStats add_pair_forces_in_chunks(Grains& g, PairList& pl, const ContactPar
   return ContactStats{max_overlap, m};
 }
 
+// add_pair_forces on a team over a near list that holds (split_forces.hpp): each member the one-thread
+// loop's chunks over its range of near pairs, its sides to grains that also get earlier members' kept
+// and added after a barrier in member order. The springs lent as on one thread, the contacts and their
+// springs joined in member order: the same bits as one thread.
+template <class Normal, class Tangential, class GrainHook>
+ContactStats add_pair_forces_split(Grains& g, PairList& pl, const ContactParams& c, double dt, bool update_history,
+                                   ContactWorkspace& ws, Team* team, const GrainHook& after_contacts) {
+  const int members = vibrochute::members(team);
+  const std::size_t n = g.size();
+  NearList& nl = ws.near;
+  const std::size_t near = nl.pairs.size();
+  const bool tangential_damping = c.gamma_t != 0.0;
+  SplitPlan& plan = ws.split;
+  if (!plan.of(nl.generation, nl.builds, n, members))
+    plan.make(nl.i.data(), nl.j.data(), near, nl.generation, nl.builds, n, g.n_flowing, members);
+  if (ws.member_forces.size() < static_cast<std::size_t>(members))
+    ws.member_forces.resize(static_cast<std::size_t>(members));
+  ContactSprings& now = ws.lent_next;
+  if constexpr (Tangential::needs_history) {
+    if (!pl.springs_lent) lend_springs(pl, ws);
+    grow_to(now.near, near), grow_to(now.hx, near), grow_to(now.hy, near), grow_to(now.hz, near);
+  }
+  PackedPosition* packed = nullptr;
+  if (vector_contact_tests()) {
+    if (ws.packed.size() != n) ws.packed.resize(n);
+    packed = ws.packed.data();
+  }
+  run_members(team, [&](int t) {
+    const auto u = static_cast<std::size_t>(t);
+    MemberForces& mf = ws.member_forces[u];
+    const std::size_t g0 = plan.grain_begin[u], g1 = plan.grain_begin[u + 1];  // its flowing grains
+    const std::size_t q_begin = plan.pair_begin[u], q_end = plan.pair_begin[u + 1], span = q_end - q_begin;
+    if (packed) {
+      const Range r = share(n, t, members);
+      pack_positions(g, packed, r.begin, r.end);
+    }
+    mf.batch.reserve(kChunk + 8);
+    grow_to(mf.chosen, kChunk + 8), grow_to(mf.touching, span + 8);
+    if constexpr (Tangential::needs_history)
+      grow_to(mf.near, span), grow_to(mf.hx, span), grow_to(mf.hy, span), grow_to(mf.hz, span);
+    grow_to(mf.own, 2 * span), grow_to(mf.given, 2 * span);
+    sync_members(team);  // every grain's position packed
+    std::size_t cursor = 0;
+    if constexpr (Tangential::needs_history)
+      cursor = static_cast<std::size_t>(
+          std::lower_bound(ws.lent.near.begin(), ws.lent.near.begin() + static_cast<std::ptrdiff_t>(ws.lent.count),
+                           static_cast<std::uint32_t>(q_begin)) -
+          ws.lent.near.begin());
+    const std::uint8_t *late = plan.late.data(), *owner = plan.owner.data();
+    const auto me = static_cast<std::uint8_t>(t);
+    std::size_t m = 0, own = 0, given = 0;
+    double max_overlap = 0.0;
+    ContactBatch& b = mf.batch;
+    for (std::size_t q0 = q_begin; q0 < q_end; q0 += kChunk) {
+      const std::size_t count = select_near(g, packed, nl, q0, std::min(q0 + kChunk, q_end), mf.chosen.data(), b);
+      gather_near<Tangential>(g, nullptr, nl, mf.chosen.data(), count, mf.touching.data() + m, b, ws.lent, cursor);
+      if (update_history)
+        batch_law<Normal, Tangential, true, false>(b, 0, count, c, dt, tangential_damping);
+      else
+        batch_law<Normal, Tangential, false, false>(b, 0, count, c, dt, tangential_damping);
+      for (std::size_t k = 0; k < count; ++k) max_overlap = std::max(max_overlap, b.overlap[k]);
+      for (std::size_t k = 0; k < count; ++k) {
+        const double fx = b.fx[k], fy = b.fy[k], fz = b.fz[k], lx = b.lx[k], ly = b.ly[k], lz = b.lz[k];
+        const std::uint32_t i = b.gi[k], j = b.gj[k];
+        if (owner[i] == me && !late[i])
+          accumulate_side<Tangential, true>(g, i, fx, fy, fz, lx, ly, lz);
+        else
+          (owner[i] == me ? mf.own[own++] : mf.given[given++]) = KeptSide{i, true, fx, fy, fz, lx, ly, lz};
+        if (owner[j] == me && !late[j])
+          accumulate_side<Tangential, false>(g, j, fx, fy, fz, lx, ly, lz);
+        else
+          (owner[j] == me ? mf.own[own++] : mf.given[given++]) = KeptSide{j, false, fx, fy, fz, lx, ly, lz};
+      }
+      if constexpr (Tangential::needs_history) {
+        std::copy_n(mf.chosen.begin(), count, mf.near.begin() + static_cast<std::ptrdiff_t>(m));
+        std::copy_n(b.hx.begin(), count, mf.hx.begin() + static_cast<std::ptrdiff_t>(m));
+        std::copy_n(b.hy.begin(), count, mf.hy.begin() + static_cast<std::ptrdiff_t>(m));
+        std::copy_n(b.hz.begin(), count, mf.hz.begin() + static_cast<std::ptrdiff_t>(m));
+      }
+      m += count;
+    }
+    mf.contacts = m, mf.own_count = own, mf.given_count = given, mf.max_overlap = max_overlap;
+    sync_members(team);
+    // The sides other members gave this one's grains and its own kept ones, in the members' order.
+    const auto replay_given = [&](std::size_t v) {
+      const MemberForces& e = ws.member_forces[v];
+      for (std::size_t k = 0; k < e.given_count; ++k)
+        if (owner[e.given[k].grain] == me) replay<Tangential>(g, e.given[k]);
+    };
+    std::size_t at = 0;
+    for (std::size_t v = 0; v < u; ++v) replay_given(v), at += ws.member_forces[v].contacts;
+    for (std::size_t k = 0; k < own; ++k) replay<Tangential>(g, mf.own[k]);
+    for (std::size_t v = u + 1; v < static_cast<std::size_t>(members); ++v) replay_given(v);
+    // This member's contacts and springs at their place in the step's list.
+    std::copy_n(mf.touching.begin(), m, ws.touching.begin() + static_cast<std::ptrdiff_t>(at));
+    if constexpr (Tangential::needs_history) {
+      std::copy_n(mf.near.begin(), m, now.near.begin() + static_cast<std::ptrdiff_t>(at));
+      std::copy_n(mf.hx.begin(), m, now.hx.begin() + static_cast<std::ptrdiff_t>(at));
+      std::copy_n(mf.hy.begin(), m, now.hy.begin() + static_cast<std::ptrdiff_t>(at));
+      std::copy_n(mf.hz.begin(), m, now.hz.begin() + static_cast<std::ptrdiff_t>(at));
+    }
+    after_contacts(t, g0, g1);
+    if (t == 0 && n > g.n_flowing) after_contacts(t, g.n_flowing, n);  // the base grains, member 0's
+  });
+  std::size_t m = 0;
+  double max_overlap = 0.0;
+  for (int t = 0; t < members; ++t) {
+    const MemberForces& e = ws.member_forces[static_cast<std::size_t>(t)];
+    m += e.contacts, max_overlap = std::max(max_overlap, e.max_overlap);
+  }
+  if constexpr (Tangential::needs_history) {
+    now.count = m;
+    std::swap(ws.lent, ws.lent_next);
+    grow_to(ws.was.pairs, m);
+    std::copy_n(ws.touching.begin(), m, ws.was.pairs.begin());
+    ws.was.count = m;
+    ws.was.generation = pl.generation;
+  }
+  ws.count = m;
+  return ContactStats{max_overlap, m};
+}
+
 }  // namespace detail
 
 // Does nothing with a member's grains (add_pair_forces' default hook).
@@ -310,8 +434,8 @@ ContactStats add_pair_forces_reference(Grains& g, PairList& pl, const ContactPar
 // The production loop (see the top of the file), shared by a team when one is given (members' work
 // by fixed ranges, every grain's sum in the reference's order: the same bits for any team size).
 // The grains' forces and torques must be zero on entry (the caller zeroes them where it is
-// cheapest). Once member t has accumulated the contacts of its grains [begin, end) (a share of all
-// slots, base grains included), it calls after_contacts(t, begin, end): per-grain work that needs
+// cheapest). Once member t has accumulated the contacts of its grains [begin, end) (contiguous slots;
+// a member may call it for more than one range), it calls after_contacts(t, begin, end): per-grain work that needs
 // the finished contact forces (the step's gravity and second half kick, sim/simulation.cpp) runs
 // there without another barrier. Springs of pairs that stopped touching are zeroed from the
 // previous call's contact list instead of a sweep over every candidate; after a rebuild (a new list
@@ -326,8 +450,11 @@ ContactStats add_pair_forces(Grains& g, PairList& pl, const ContactParams& c, do
   if (members == 1)
     return detail::add_pair_forces_in_chunks<Normal, Tangential, Ledger>(g, pl, c, dt, update_history, ws,
                                                                          after_contacts, keep_rows);
-  detail::return_springs(pl, ws);  // this loop reads and writes them through the pairs
   const bool full = detail::prepare_selection(g, pl, ws, members);
+  if constexpr (!Ledger)
+    if (!full)
+      return detail::add_pair_forces_split<Normal, Tangential>(g, pl, c, dt, update_history, ws, team, after_contacts);
+  detail::return_springs(pl, ws);  // this loop reads and writes them through the pairs
   const bool tangential_damping = c.gamma_t != 0.0;
   const bool same_list = ws.was.generation == pl.generation;
   ContactBatch& b = ws.batch;
