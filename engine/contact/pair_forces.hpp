@@ -295,7 +295,7 @@ ContactStats add_pair_forces_split(Grains& g, PairList& pl, const ContactParams&
     grow_to(mf.chosen, kChunk + 8), grow_to(mf.touching, span + 8);
     if constexpr (Tangential::needs_history)
       grow_to(mf.near, span), grow_to(mf.hx, span), grow_to(mf.hy, span), grow_to(mf.hz, span);
-    grow_to(mf.own, 2 * span), grow_to(mf.given, 2 * span);
+    grow_to(mf.own, plan.kept[u]), grow_to(mf.given, plan.kept[u]);
     sync_members(team);  // every grain's position packed
     std::size_t cursor = 0;
     if constexpr (Tangential::needs_history)

@@ -28,6 +28,7 @@ struct SplitPlan {
   std::vector<std::size_t> grain_begin;   // member t owns flowing grains [grain_begin[t], grain_begin[t + 1])
   std::vector<std::size_t> pair_begin;    // and takes near pairs [pair_begin[t], pair_begin[t + 1])
   std::vector<std::uint8_t> owner, late;  // per grain
+  std::vector<std::size_t> kept;          // per member: the most sides it can keep (its near pairs' sides to keep)
   std::size_t builds = SIZE_MAX, grains = 0;
   std::uint64_t generation = 0;
   int members = 0;
@@ -58,6 +59,10 @@ struct SplitPlan {
         if (owner[ni[q]] > t) late[ni[q]] = 1;
         if (owner[nj[q]] > t) late[nj[q]] = 1;
       }
+    kept.assign(ms, 0);
+    for (std::size_t t = 0; t < ms; ++t)
+      for (std::size_t q = pair_begin[t]; q < pair_begin[t + 1]; ++q)
+        kept[t] += (owner[ni[q]] != t || late[ni[q]] ? 1 : 0) + (owner[nj[q]] != t || late[nj[q]] ? 1 : 0);
     builds = near_builds, generation = near_generation, grains = n, members = m;
   }
 };
