@@ -452,7 +452,7 @@ ContactStats add_pair_forces(Grains& g, PairList& pl, const ContactParams& c, do
                                                                          after_contacts, keep_rows);
   const bool full = detail::prepare_selection(g, pl, ws, members);
   if constexpr (!Ledger)
-    if (!full)
+    if (!full && members <= detail::kMostSplitMembers)
       return detail::add_pair_forces_split<Normal, Tangential>(g, pl, c, dt, update_history, ws, team, after_contacts);
   detail::return_springs(pl, ws);  // this loop reads and writes them through the pairs
   const bool tangential_damping = c.gamma_t != 0.0;

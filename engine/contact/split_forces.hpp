@@ -20,6 +20,9 @@
 
 namespace vibrochute::detail {
 
+// Owners are kept in a byte a grain.
+inline constexpr int kMostSplitMembers = 256;
+
 // The members' ranges of near pairs and who sums which grain, per near list. The near pairs are split
 // in equal shares (whole vectors of eight); member t owns the flowing grains from its first pair's i
 // to the next member's, member 0 the base grains too (so the base's sides, from every member, are not
