@@ -336,7 +336,7 @@ ContactStats add_pair_forces_split(Grains& g, PairList& pl, const ContactParams&
       }
       m += count;
     }
-    mf.contacts = m, mf.own_count = own, mf.given_count = given, mf.max_overlap = max_overlap;
+    mf.contacts = m, mf.given_count = given, mf.max_overlap = max_overlap;
     sync_members(team);
     // The sides other members gave this one's grains and its own kept ones, in the members' order.
     const auto replay_given = [&](std::size_t v) {

@@ -83,7 +83,7 @@ struct MemberForces {
   std::vector<std::uint32_t> chosen, touching, near;
   Column hx, hy, hz;
   std::vector<KeptSide> own, given;
-  std::size_t contacts = 0, own_count = 0, given_count = 0;
+  std::size_t contacts = 0, given_count = 0;
   double max_overlap = 0.0;
 };
 
