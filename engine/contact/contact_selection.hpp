@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "contact/contact_batch.hpp"
+#include "contact/contact_springs.hpp"
 #include "contact/packed_forces.hpp"
 #include "contact/packed_inputs.hpp"
 #include "contact/packed_positions.hpp"
@@ -41,17 +42,6 @@ struct PreviousContacts {
   std::vector<std::uint32_t> pairs;
   std::size_t count = 0;
   std::uint64_t generation = 0;
-};
-
-// The springs of the open contacts while the pair list has lent them (PairList::springs_lent):
-// contact k is near pair near[k] (ascending) with spring (hx, hy, hz)[k]; every other pair's spring
-// is zero, in the pair list too. The one-thread loop reads the previous call's by a merge and
-// writes this call's beside them, then swaps the two: a step moves the contacts' springs, streaming,
-// not one cache line of each of hx, hy, hz per contact through the pair list.
-struct ContactSprings {
-  std::vector<std::uint32_t> near;
-  Column hx, hy, hz;
-  std::size_t count = 0;
 };
 
 // Scratch of the force loop, owned by the simulation so the step loop never allocates.

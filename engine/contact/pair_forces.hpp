@@ -65,6 +65,15 @@ VIBROCHUTE_SCALAR void accumulate_owned(Grains& g, std::size_t m, const ContactB
   }
 }
 
+// This call's contacts touching[0, m), of the pair list of `generation`, as the next call's previous
+// ones (whose springs it zeroes when they part).
+inline void remember_contacts(ContactWorkspace& ws, std::size_t m, std::uint64_t generation) {
+  grow_to(ws.was.pairs, m);
+  std::copy_n(ws.touching.begin(), m, ws.was.pairs.begin());
+  ws.was.count = m;
+  ws.was.generation = generation;
+}
+
 // Contacts and near pairs a chunk of the one-thread loop (add_pair_forces): a chunk's batch (at most
 // kChunk + 8 contacts, ~120 KiB) stays in L2 from its gather to its accumulation, where the whole
 // step's batch of a big scene streams from memory twice.
@@ -114,6 +123,20 @@ VIBROCHUTE_SCALAR void gather_near(const Grains& g, const PackedInput* inputs, c
     gather_grain_inputs(g, b, 0, count);
 }
 
+// The law on a chunk's gathered contacts [0, count) (springs advanced in the batch when
+// update_history; with Ledger the ledger's parts kept). Returns the chunk's largest overlap.
+template <class Normal, class Tangential, bool Ledger>
+VIBROCHUTE_SCALAR double chunk_law(ContactBatch& b, std::size_t count, const ContactParams& c, double dt,
+                                   bool update_history, bool tangential_damping) {
+  if (update_history)
+    batch_law<Normal, Tangential, true, Ledger>(b, 0, count, c, dt, tangential_damping);
+  else
+    batch_law<Normal, Tangential, false, Ledger>(b, 0, count, c, dt, tangential_damping);
+  double max_overlap = 0.0;
+  for (std::size_t k = 0; k < count; ++k) max_overlap = std::max(max_overlap, b.overlap[k]);
+  return max_overlap;
+}
+
 // One chunk of gathered contacts [0, count): the law (springs advanced in the batch; with Ledger
 // the ledger's parts kept), and the forces added to the grains in the contacts' order (as
 // accumulate_owned does for one member): to their rows when given, else to their columns. Returns
@@ -121,12 +144,7 @@ VIBROCHUTE_SCALAR void gather_near(const Grains& g, const PackedInput* inputs, c
 template <class Normal, class Tangential, bool Ledger>
 VIBROCHUTE_SCALAR double finish_chunk(Grains& g, PackedForce* rows, ContactBatch& b, std::size_t count,
                                       const ContactParams& c, double dt, bool update_history, bool tangential_damping) {
-  if (update_history)
-    batch_law<Normal, Tangential, true, Ledger>(b, 0, count, c, dt, tangential_damping);
-  else
-    batch_law<Normal, Tangential, false, Ledger>(b, 0, count, c, dt, tangential_damping);
-  double max_overlap = 0.0;
-  for (std::size_t k = 0; k < count; ++k) max_overlap = std::max(max_overlap, b.overlap[k]);
+  const double max_overlap = chunk_law<Normal, Tangential, Ledger>(b, count, c, dt, update_history, tangential_damping);
   if (rows) {
     add_packed<Tangential::needs_rotation>(rows, b, count);
     return max_overlap;
@@ -213,7 +231,7 @@ ContactStats add_pair_forces_in_chunks(Grains& g, PairList& pl, const ContactPar
     ContactSprings& now = ws.lent_next;
     if constexpr (Tangential::needs_history) {
       if (!pl.springs_lent) lend_springs(pl, ws);
-      grow_to(now.near, near), grow_to(now.hx, near), grow_to(now.hy, near), grow_to(now.hz, near);
+      now.grow(near);
     }
     std::uint32_t* chosen = ws.selected.data();
     std::size_t cursor = 0;
@@ -223,12 +241,7 @@ ContactStats add_pair_forces_in_chunks(Grains& g, PairList& pl, const ContactPar
       gather_near<Tangential>(g, inputs, ws.near, chosen, count, touching + m, b, ws.lent, cursor);
       max_overlap = std::max(max_overlap, finish_chunk<Normal, Tangential, Ledger>(g, rows, b, count, c, dt,
                                                                                    update_history, tangential_damping));
-      if constexpr (Tangential::needs_history) {
-        std::copy_n(chosen, count, now.near.begin() + static_cast<std::ptrdiff_t>(m));
-        std::copy_n(b.hx.begin(), count, now.hx.begin() + static_cast<std::ptrdiff_t>(m));
-        std::copy_n(b.hy.begin(), count, now.hy.begin() + static_cast<std::ptrdiff_t>(m));
-        std::copy_n(b.hz.begin(), count, now.hz.begin() + static_cast<std::ptrdiff_t>(m));
-      }
+      if constexpr (Tangential::needs_history) now.put(m, chosen, b.hx.data(), b.hy.data(), b.hz.data(), count);
       m += count;
     }
     if constexpr (Tangential::needs_history) {
@@ -237,12 +250,7 @@ ContactStats add_pair_forces_in_chunks(Grains& g, PairList& pl, const ContactPar
       std::swap(ws.lent, ws.lent_next);
     }
   }
-  if constexpr (Tangential::needs_history) {
-    grow_to(ws.was.pairs, m);
-    std::copy_n(ws.touching.begin(), m, ws.was.pairs.begin());
-    ws.was.count = m;
-    ws.was.generation = pl.generation;
-  }
+  if constexpr (Tangential::needs_history) remember_contacts(ws, m, pl.generation);
   if (rows && keep_rows) {
     ws.forces_in_rows = true;
   } else if (rows) {
@@ -275,7 +283,7 @@ ContactStats add_pair_forces_split(Grains& g, PairList& pl, const ContactParams&
   ContactSprings& now = ws.lent_next;
   if constexpr (Tangential::needs_history) {
     if (!pl.springs_lent) lend_springs(pl, ws);
-    grow_to(now.near, near), grow_to(now.hx, near), grow_to(now.hy, near), grow_to(now.hz, near);
+    now.grow(near);
   }
   PackedPosition* packed = nullptr;
   if (vector_contact_tests()) {
@@ -293,8 +301,7 @@ ContactStats add_pair_forces_split(Grains& g, PairList& pl, const ContactParams&
     }
     mf.batch.reserve(kChunk + 8);
     grow_to(mf.chosen, kChunk + 8), grow_to(mf.touching, span + 8);
-    if constexpr (Tangential::needs_history)
-      grow_to(mf.near, span), grow_to(mf.hx, span), grow_to(mf.hy, span), grow_to(mf.hz, span);
+    if constexpr (Tangential::needs_history) mf.springs.grow(span);
     grow_to(mf.own, plan.kept[u]), grow_to(mf.given, plan.kept[u]);
     sync_members(team);  // every grain's position packed
     std::size_t cursor = 0;
@@ -311,11 +318,8 @@ ContactStats add_pair_forces_split(Grains& g, PairList& pl, const ContactParams&
     for (std::size_t q0 = q_begin; q0 < q_end; q0 += kChunk) {
       const std::size_t count = select_near(g, packed, nl, q0, std::min(q0 + kChunk, q_end), mf.chosen.data(), b);
       gather_near<Tangential>(g, nullptr, nl, mf.chosen.data(), count, mf.touching.data() + m, b, ws.lent, cursor);
-      if (update_history)
-        batch_law<Normal, Tangential, true, false>(b, 0, count, c, dt, tangential_damping);
-      else
-        batch_law<Normal, Tangential, false, false>(b, 0, count, c, dt, tangential_damping);
-      for (std::size_t k = 0; k < count; ++k) max_overlap = std::max(max_overlap, b.overlap[k]);
+      max_overlap = std::max(max_overlap,
+                             chunk_law<Normal, Tangential, false>(b, count, c, dt, update_history, tangential_damping));
       for (std::size_t k = 0; k < count; ++k) {
         const double fx = b.fx[k], fy = b.fy[k], fz = b.fz[k], lx = b.lx[k], ly = b.ly[k], lz = b.lz[k];
         const std::uint32_t i = b.gi[k], j = b.gj[k];
@@ -328,12 +332,8 @@ ContactStats add_pair_forces_split(Grains& g, PairList& pl, const ContactParams&
         else
           (owner[j] == me ? mf.own[own++] : mf.given[given++]) = KeptSide{j, false, fx, fy, fz, lx, ly, lz};
       }
-      if constexpr (Tangential::needs_history) {
-        std::copy_n(mf.chosen.begin(), count, mf.near.begin() + static_cast<std::ptrdiff_t>(m));
-        std::copy_n(b.hx.begin(), count, mf.hx.begin() + static_cast<std::ptrdiff_t>(m));
-        std::copy_n(b.hy.begin(), count, mf.hy.begin() + static_cast<std::ptrdiff_t>(m));
-        std::copy_n(b.hz.begin(), count, mf.hz.begin() + static_cast<std::ptrdiff_t>(m));
-      }
+      if constexpr (Tangential::needs_history)
+        mf.springs.put(m, mf.chosen.data(), b.hx.data(), b.hy.data(), b.hz.data(), count);
       m += count;
     }
     mf.contacts = m, mf.given_count = given, mf.max_overlap = max_overlap;
@@ -351,10 +351,8 @@ ContactStats add_pair_forces_split(Grains& g, PairList& pl, const ContactParams&
     // This member's contacts and springs at their place in the step's list.
     std::copy_n(mf.touching.begin(), m, ws.touching.begin() + static_cast<std::ptrdiff_t>(at));
     if constexpr (Tangential::needs_history) {
-      std::copy_n(mf.near.begin(), m, now.near.begin() + static_cast<std::ptrdiff_t>(at));
-      std::copy_n(mf.hx.begin(), m, now.hx.begin() + static_cast<std::ptrdiff_t>(at));
-      std::copy_n(mf.hy.begin(), m, now.hy.begin() + static_cast<std::ptrdiff_t>(at));
-      std::copy_n(mf.hz.begin(), m, now.hz.begin() + static_cast<std::ptrdiff_t>(at));
+      const ContactSprings& mine = mf.springs;
+      now.put(at, mine.near.data(), mine.hx.data(), mine.hy.data(), mine.hz.data(), m);
     }
     after_contacts(t, g0, g1);
     if (t == 0 && n > g.n_flowing) after_contacts(t, g.n_flowing, n);  // the base grains, member 0's
@@ -368,10 +366,7 @@ ContactStats add_pair_forces_split(Grains& g, PairList& pl, const ContactParams&
   if constexpr (Tangential::needs_history) {
     now.count = m;
     std::swap(ws.lent, ws.lent_next);
-    grow_to(ws.was.pairs, m);
-    std::copy_n(ws.touching.begin(), m, ws.was.pairs.begin());
-    ws.was.count = m;
-    ws.was.generation = pl.generation;
+    remember_contacts(ws, m, pl.generation);
   }
   ws.count = m;
   return ContactStats{max_overlap, m};
@@ -501,12 +496,7 @@ ContactStats add_pair_forces(Grains& g, PairList& pl, const ContactParams& c, do
   for (std::size_t u = 0; u < static_cast<std::size_t>(members); ++u)
     m += ws.member_contacts[u], max_overlap = std::max(max_overlap, ws.member_max_overlap[u]);
   ws.count = m;
-  if constexpr (Tangential::needs_history) {
-    grow_to(ws.was.pairs, m);
-    std::copy_n(ws.touching.begin(), m, ws.was.pairs.begin());
-    ws.was.count = m;
-    ws.was.generation = pl.generation;
-  }
+  if constexpr (Tangential::needs_history) detail::remember_contacts(ws, m, pl.generation);
   return ContactStats{max_overlap, m};
 }
 

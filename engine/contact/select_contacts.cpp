@@ -212,7 +212,7 @@ void lend_springs(PairList& pl, ContactWorkspace& ws) {
     throw std::logic_error("force loop: springs lent against another pair list");
   ContactSprings& lent = ws.lent;
   const std::size_t m = ws.was.count;
-  grow_to(lent.near, m), grow_to(lent.hx, m), grow_to(lent.hy, m), grow_to(lent.hz, m);
+  lent.grow(m);
   std::size_t q = 0, k = 0;
   for (std::size_t u = 0; u < m; ++u) {
     const std::uint32_t p = ws.was.pairs[u];

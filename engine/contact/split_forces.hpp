@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "contact/contact_batch.hpp"
+#include "contact/contact_springs.hpp"
 #include "contact/evaluate_contact.hpp"
 #include "core/grains.hpp"
 #include "core/team.hpp"
@@ -80,8 +81,8 @@ struct KeptSide {
 // A member's scratch: its chunk's batch, the contacts it found and their springs, the sides it keeps.
 struct MemberForces {
   ContactBatch batch;
-  std::vector<std::uint32_t> chosen, touching, near;
-  Column hx, hy, hz;
+  std::vector<std::uint32_t> chosen, touching;
+  ContactSprings springs;  // its contacts' springs, in order (count unused)
   std::vector<KeptSide> own, given;
   std::size_t contacts = 0, given_count = 0;
   double max_overlap = 0.0;
