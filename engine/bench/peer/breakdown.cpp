@@ -1,6 +1,8 @@
 #include "bench/peer/breakdown.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <thread>
 #include <vector>
 
 #include "bench/peer/peer_common.hpp"
@@ -80,6 +82,34 @@ Breakdown breakdown(const Simulation& start, const Scene& scene, std::int64_t st
                        guard / static_cast<double>(scene.guard.check_interval));
   }
   return b;
+}
+
+double core_round_trip_ns() {
+  const auto relax = [] {
+#if defined(__x86_64__)
+    __builtin_ia32_pause();
+#endif
+  };
+  constexpr int kTrips = 100000;
+  double best = 0;
+  for (int rep = 0; rep < 3; ++rep) {
+    alignas(64) std::atomic<int> line{0};
+    std::thread other([&line, &relax] {
+      for (int k = 0; k < kTrips; ++k) {
+        while (line.load(std::memory_order_acquire) != 2 * k + 1) relax();
+        line.store(2 * k + 2, std::memory_order_release);
+      }
+    });
+    const auto t0 = Clock::now();
+    for (int k = 0; k < kTrips; ++k) {
+      line.store(2 * k + 1, std::memory_order_release);
+      while (line.load(std::memory_order_acquire) != 2 * k + 2) relax();
+    }
+    const double ns = 1e9 * seconds_since(t0) / kTrips;
+    other.join();
+    best = rep == 0 ? ns : std::min(best, ns);
+  }
+  return best;
 }
 
 Machine measure_machine() {

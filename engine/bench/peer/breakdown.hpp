@@ -22,6 +22,10 @@ struct Machine {
   double gflops = 0, gbytes_l2 = 0, gbytes_l3 = 0, gbytes_dram = 0;
 };
 Machine measure_machine();
+// Two threads bouncing one cache line, ns a round trip (the best of three runs): what a team's
+// barriers and every line one member reads from another's cache pay. It depends on where the host
+// puts the two cores, so a 2-thread speed-up is read against it.
+double core_round_trip_ns();
 
 struct Work {
   double flops = 0, bytes = 0;  // per step

@@ -99,9 +99,12 @@ int main(int argc, char** argv) {
       {"fixed", {"gravity.angle=26"}},
       {"vibrated", {"gravity.angle=26", "vibration.amplitude=0.5", "vibration.frequency=5"}},
   };
-  std::printf("%d alternating repetitions of %lld steps per engine and scene, 1 thread each\n\n", reps,
+  std::printf("%d alternating repetitions of %lld steps per engine and scene, 1 thread each\n", reps,
               static_cast<long long>(steps));
-  std::vector<std::string> summary;
+  // A team's speed-up depends on it: read the threads lines against it.
+  const double round_trip = core_round_trip_ns();
+  std::printf("core-to-core round trip (two threads bouncing one cache line): %.0f ns\n\n", round_trip);
+  std::vector<std::string> summary{"core round trip " + std::to_string(static_cast<int>(round_trip + 0.5)) + " ns"};
   Breakdown fixed_breakdown;
   std::size_t fixed_grains = 0;
   for (const auto& sc : cases) {
