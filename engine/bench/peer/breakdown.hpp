@@ -23,8 +23,8 @@ struct Machine {
 };
 Machine measure_machine();
 // Two threads bouncing one cache line, ns a round trip (the best of three runs): what a team's
-// barriers and every line one member reads from another's cache pay. It depends on where the host
-// puts the two cores, so a 2-thread speed-up is read against it.
+// barriers and every line one member reads from another's cache pay. It varies between jobs on this
+// machine (where the host puts the two vCPUs), so a 2-thread speed-up is read against it.
 double core_round_trip_ns();
 
 struct Work {
