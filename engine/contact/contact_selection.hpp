@@ -2,6 +2,7 @@
 // Which candidate pairs touch: the selection the production force loop starts with, the near list
 // that keeps it short, and the contacts of the previous call (whose springs are zeroed when they
 // part). Implemented in select_contacts.cpp; nothing here depends on a law.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -24,17 +25,27 @@ namespace vibrochute {
 // skin keeps builds rare, this one keeps the per-step test short). Remade when the pair list changes
 // (generation) or a grain has moved too far; the result is the same bits. Each near pair's grains
 // and image shift are copied beside it, so the per-step test streams through them instead of
-// reading the pair list through the pair's index.
+// reading the pair list through the pair's index: 9 bytes a pair, the shift as a code into the
+// axis's three shift values (a periodic box's 0, +L, -L) and the contact distance recomputed from the
+// radii (the same sum and product as when it was stored: the same bits), where the shifts and
+// (R_i + R_j)^2 as doubles made 32 (the big scene's near test streams them from memory).
 struct NearList {
-  double skin = 0.02;  // d; 0 turns the near list off
+  static constexpr int kShiftValues = 8;  // a table of shifts is one vector's lanes (codes 0-2 used)
+  double skin = 0.02;                     // d; 0 turns the near list off
   std::vector<std::uint32_t> pairs;
   std::vector<std::uint32_t> i, j;  // pairs' grains
-  std::vector<double> sx, sy;       // pairs' image shifts
-  std::vector<double> touch_sq;     // pairs' (R_i + R_j)^2: in contact below it (radii never change within a list)
+  // Pair k's image shift added to x_i - x_j is shift_x[code[k] & 7], to y_i - y_j shift_y[code[k] >> 4].
+  std::vector<std::uint8_t> code;
+  std::array<double, kShiftValues> shift_x{}, shift_y{};
   std::vector<std::uint8_t> touch;  // per near pair: 1 when in contact
   Column x0, y0, z0;                // the positions it was made at
   std::uint64_t generation = 0;     // the pair list's it was made from
   std::size_t builds = 0;
+  std::vector<std::uint8_t> pair_code;  // every candidate's code, of the pair list of generation `shifts_of`
+  std::uint64_t shifts_of = 0;
+
+  double sx(std::size_t k) const { return shift_x[code[k] & 7]; }
+  double sy(std::size_t k) const { return shift_y[code[k] >> 4]; }
 };
 
 // The pairs in contact at the previous call, [0, count) of pairs, against the list of `generation`.

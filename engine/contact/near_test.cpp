@@ -1,8 +1,9 @@
 // The per-step contact test of the near list (contact_selection.hpp: select_near), and its
 // reference. With AVX-512 (VL) eight near pairs at a time: each pair's two packed records
-// (packed_positions.hpp) subtracted as one vector, eight such differences transposed into x, y, z
-// vectors, the image shift added and |.|^2 compared with (R_i + R_j)^2; the pairs in contact are
-// compressed into the output (near index and separation) with no branch and no pass of flags.
+// (packed_positions.hpp) subtracted as one vector (their radii added), eight such differences
+// transposed into x, y, z vectors, the image shift (from the pair's code) added and |.|^2 compared
+// with (R_i + R_j)^2; the pairs in contact are compressed into the output (near index and
+// separation) with no branch and no pass of flags.
 // Every lane takes the scalar path's operations in its order — (x_i - x_j) + s_x, (dx dx + dy dy) +
 // dz dz — so the same bits (tests/unit/near_test_test.cpp compares the two).
 #include <bit>
@@ -27,11 +28,12 @@ struct EightPairs {
   __m512d dx, dy, dz, rsq, radsum;
   __mmask8 live;
 };
+// Their image shifts (sx, sy) are given, a lane a pair.
 template <bool Tail, bool Radii>
 [[gnu::always_inline]] inline EightPairs eight_pairs(const PackedPosition* __restrict p,
                                                      const std::uint32_t* __restrict pi,
-                                                     const std::uint32_t* __restrict pj, const double* __restrict sx,
-                                                     const double* __restrict sy, std::size_t k, unsigned lanes) {
+                                                     const std::uint32_t* __restrict pj, __m512d sx, __m512d sy,
+                                                     std::size_t k, unsigned lanes) {
   __m256d d[8];
   for (unsigned u = 0; u < 8; ++u) {
     std::uint32_t i = 0, j = 0;
@@ -47,8 +49,8 @@ template <bool Tail, bool Radii>
   const __m512i even = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), odd = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
   EightPairs q;
   q.live = Tail ? static_cast<__mmask8>((1u << lanes) - 1) : static_cast<__mmask8>(0xff);
-  q.dx = _mm512_add_pd(_mm512_permutex2var_pd(t0, even, t2), _mm512_maskz_loadu_pd(q.live, sx + k));
-  q.dy = _mm512_add_pd(_mm512_permutex2var_pd(t1, even, t3), _mm512_maskz_loadu_pd(q.live, sy + k));
+  q.dx = _mm512_add_pd(_mm512_permutex2var_pd(t0, even, t2), sx);
+  q.dy = _mm512_add_pd(_mm512_permutex2var_pd(t1, even, t3), sy);
   q.dz = _mm512_permutex2var_pd(t0, odd, t2);
   q.rsq = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(q.dx, q.dx), _mm512_mul_pd(q.dy, q.dy)), _mm512_mul_pd(q.dz, q.dz));
   q.radsum = Radii ? _mm512_permutex2var_pd(t1, odd, t3) : _mm512_setzero_pd();
@@ -56,17 +58,22 @@ template <bool Tail, bool Radii>
 }
 
 // Near pairs [k, k + 8) (lanes at or past `lanes` never count), their contacts written from out[m];
-// returns the new m.
+// returns the new m. Their shifts from their codes (NearList) through the axis's table of values,
+// in contact below (R_i + R_j)^2 of their packed radii.
 template <bool Tail>
 [[gnu::always_inline]] inline std::size_t test_eight(const PackedPosition* __restrict p,
                                                      const std::uint32_t* __restrict pi,
-                                                     const std::uint32_t* __restrict pj, const double* __restrict sx,
-                                                     const double* __restrict sy, const double* __restrict touch_sq,
-                                                     std::size_t k, unsigned lanes, std::size_t m,
+                                                     const std::uint32_t* __restrict pj,
+                                                     const std::uint8_t* __restrict code, __m512d table_x,
+                                                     __m512d table_y, std::size_t k, unsigned lanes, std::size_t m,
                                                      std::uint32_t* __restrict out, const BatchView& b) {
-  const EightPairs q = eight_pairs<Tail, false>(p, pi, pj, sx, sy, k, lanes);
-  const __mmask8 touch =
-      _mm512_mask_cmp_pd_mask(q.live, q.rsq, _mm512_maskz_loadu_pd(q.live, touch_sq + k), _CMP_LT_OQ);
+  std::uint64_t bytes = 0;
+  std::memcpy(&bytes, code + k, Tail ? lanes : 8);
+  const __m512i codes = _mm512_cvtepu8_epi64(_mm_cvtsi64_si128(static_cast<long long>(bytes)));
+  const __m512d sx = _mm512_permutexvar_pd(_mm512_and_epi64(codes, _mm512_set1_epi64(7)), table_x);
+  const __m512d sy = _mm512_permutexvar_pd(_mm512_srli_epi64(codes, 4), table_y);
+  const EightPairs q = eight_pairs<Tail, true>(p, pi, pj, sx, sy, k, lanes);
+  const __mmask8 touch = _mm512_mask_cmp_pd_mask(q.live, q.rsq, _mm512_mul_pd(q.radsum, q.radsum), _CMP_LT_OQ);
   const __m256i index =
       _mm256_add_epi32(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), _mm256_set1_epi32(static_cast<int>(k)));
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + m), _mm256_maskz_compress_epi32(touch, index));
@@ -95,7 +102,9 @@ template <bool Tail>
                                               const std::uint32_t* __restrict pj, const double* __restrict sx,
                                               const double* __restrict sy, __m512d skin, std::size_t k, unsigned lanes,
                                               std::uint8_t* __restrict flags) {
-  const EightPairs q = eight_pairs<Tail, true>(p, pi, pj, sx, sy, k, lanes);
+  const __mmask8 live = Tail ? static_cast<__mmask8>((1u << lanes) - 1) : static_cast<__mmask8>(0xff);
+  const EightPairs q = eight_pairs<Tail, true>(p, pi, pj, _mm512_maskz_loadu_pd(live, sx + k),
+                                               _mm512_maskz_loadu_pd(live, sy + k), k, lanes);
   const __m512d reach = _mm512_add_pd(q.radsum, skin);
   const auto touch =
       static_cast<unsigned>(_mm512_mask_cmp_pd_mask(q.live, q.rsq, _mm512_mul_pd(q.radsum, q.radsum), _CMP_LT_OQ));
@@ -138,10 +147,12 @@ std::size_t select_near(const Grains& g, const PackedPosition* p, NearList& nl, 
   (void)g;
   const BatchView b(batch);
   const std::uint32_t *pi = nl.i.data(), *pj = nl.j.data();
-  const double *sx = nl.sx.data(), *sy = nl.sy.data(), *touch_sq = nl.touch_sq.data();
+  const std::uint8_t* code = nl.code.data();
+  static_assert(NearList::kShiftValues == 8, "a table of shifts is one vector");
+  const __m512d table_x = _mm512_loadu_pd(nl.shift_x.data()), table_y = _mm512_loadu_pd(nl.shift_y.data());
   std::size_t m = 0, k = begin;
-  for (; k + 8 <= end; k += 8) m = test_eight<false>(p, pi, pj, sx, sy, touch_sq, k, 8, m, out, b);
-  if (k < end) m = test_eight<true>(p, pi, pj, sx, sy, touch_sq, k, static_cast<unsigned>(end - k), m, out, b);
+  for (; k + 8 <= end; k += 8) m = test_eight<false>(p, pi, pj, code, table_x, table_y, k, 8, m, out, b);
+  if (k < end) m = test_eight<true>(p, pi, pj, code, table_x, table_y, k, static_cast<unsigned>(end - k), m, out, b);
   return m;
 #else
   (void)p;

@@ -21,10 +21,12 @@ struct PairView {
   PairView(const Grains& g, const std::uint32_t* i, const std::uint32_t* j, const double* shift_x,
            const double* shift_y)
       : x(g.x.data()), y(g.y.data()), z(g.z.data()), rad(g.radius.data()), sx(shift_x), sy(shift_y), pi(i), pj(j) {}
-  [[gnu::always_inline]] Separation separation(std::size_t p) const {
+  [[gnu::always_inline]] Separation separation(std::size_t p) const { return separation(p, sx[p], sy[p]); }
+  // The same with the pair's shifts given (the near list keeps them as codes).
+  [[gnu::always_inline]] Separation separation(std::size_t p, double shift_x, double shift_y) const {
     const std::uint32_t i = pi[p], j = pj[p];
-    const double dx = x[i] - x[j] + sx[p];
-    const double dy = y[i] - y[j] + sy[p];
+    const double dx = x[i] - x[j] + shift_x;
+    const double dy = y[i] - y[j] + shift_y;
     const double dz = z[i] - z[j];
     return Separation{dx, dy, dz, dx * dx + dy * dy + dz * dz};
   }

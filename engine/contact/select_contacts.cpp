@@ -30,18 +30,21 @@ VIBROCHUTE_SCALAR void flag_all(const Grains& g, const PairList& pl, double near
 // measured alone).
 VIBROCHUTE_SCALAR void flag_near(const Grains& g, const NearList& nl, std::size_t begin, std::size_t end,
                                  std::uint8_t* __restrict flags) {
-  const PairView v(g, nl.i.data(), nl.j.data(), nl.sx.data(), nl.sy.data());
-  const double* touch_sq = nl.touch_sq.data();
-  for (std::size_t k = begin; k < end; ++k) flags[k] = v.separation(k).rsq < touch_sq[k] ? 1 : 0;
+  const PairView v(g, nl.i.data(), nl.j.data(), nullptr, nullptr);
+  for (std::size_t k = begin; k < end; ++k) {
+    const double radsum = v.radsum(k);
+    flags[k] = v.separation(k, nl.sx(k), nl.sy(k)).rsq < radsum * radsum ? 1 : 0;
+  }
 }
 
 // The separations of near pairs near_index[0, m) into the batch's dx, dy, dz, rsq from 0.
 VIBROCHUTE_SCALAR void separations_of(const Grains& g, const NearList& nl, const std::uint32_t* near_index,
                                       std::size_t m, ContactBatch& batch) {
-  const PairView v(g, nl.i.data(), nl.j.data(), nl.sx.data(), nl.sy.data());
+  const PairView v(g, nl.i.data(), nl.j.data(), nullptr, nullptr);
   const BatchView b(batch);
   for (std::size_t c = 0; c < m; ++c) {
-    const Separation s = v.separation(near_index[c]);
+    const std::uint32_t k = near_index[c];
+    const Separation s = v.separation(k, nl.sx(k), nl.sy(k));
     b.dx[c] = s.dx, b.dy[c] = s.dy, b.dz[c] = s.dz, b.rsq[c] = s.rsq;
   }
 }
@@ -120,7 +123,7 @@ bool prepare_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws
     if (ws.near.pairs.capacity() < n) {  // finish_selection fills them up to n
       const std::size_t room = n + n / 4 + 16;
       ws.near.pairs.reserve(room), ws.near.i.reserve(room), ws.near.j.reserve(room);
-      ws.near.sx.reserve(room), ws.near.sy.reserve(room), ws.near.touch_sq.reserve(room);
+      ws.near.code.reserve(room);
     }
   }
   ws.batch.reserve(std::min(tested, batch_contacts));
@@ -165,6 +168,34 @@ std::size_t select_near_scalar(const Grains& g, NearList& nl, std::size_t begin,
   return m;
 }
 
+namespace {
+// Each axis's shifts are 0, the largest and the smallest of the pair list's (a periodic box's 0,
+// +L, -L): coded 0, 1, 2 by their bits, so the table gives back every shift's bits (also where two
+// of the three are equal). Once a pair list, for every candidate (unit stride: it vectorises).
+void code_shifts(const PairList& pl, NearList& nl) {
+  const std::size_t n = pl.size();
+  const double *sx = pl.sx.data(), *sy = pl.sy.data();
+  double x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;
+  for (std::size_t p = 0; p < n; ++p) x_lo = std::min(x_lo, sx[p]), x_hi = std::max(x_hi, sx[p]);
+  for (std::size_t p = 0; p < n; ++p) y_lo = std::min(y_lo, sy[p]), y_hi = std::max(y_hi, sy[p]);
+  nl.shift_x = {0.0, x_hi, x_lo}, nl.shift_y = {0.0, y_hi, y_lo};
+  const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
+  const std::uint64_t xh = bits(x_hi), xl = bits(x_lo), yh = bits(y_hi), yl = bits(y_lo);
+  if (nl.pair_code.size() < n) nl.pair_code.resize(n + n / 4 + 16);
+  std::uint8_t* __restrict code = nl.pair_code.data();
+  unsigned odd = 0;  // a shift none of the three is
+  for (std::size_t p = 0; p < n; ++p) {
+    const std::uint64_t bx = bits(sx[p]), by = bits(sy[p]);
+    const unsigned hx = bx == xh, lx = bx == xl, hy = by == yh, ly = by == yl;
+    odd |= (bx != 0 && !(hx | lx)) | (by != 0 && !(hy | ly));
+    code[p] = static_cast<std::uint8_t>((hx + (lx & ~hx) * 2) | (hy + (ly & ~hy) * 2) << 4);
+  }
+  if (odd) throw std::logic_error("near list: an image shift other than 0, +L and -L along an axis");
+  nl.shifts_of = pl.generation;
+}
+
+}  // namespace
+
 void finish_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws, bool full, int members) {
   if (!full || ws.near.skin <= 0.0) return;
   // The members' near segments, end to end: the near list, ascending.
@@ -179,12 +210,12 @@ void finish_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws,
   }
   ws.near.pairs.resize(k);
   NearList& nl = ws.near;
-  nl.i.resize(k), nl.j.resize(k), nl.sx.resize(k), nl.sy.resize(k), nl.touch_sq.resize(k);
-  const PairView v(g, pl);
+  nl.i.resize(k), nl.j.resize(k), nl.code.resize(k);
+  if (nl.shifts_of != pl.generation) code_shifts(pl, nl);
+  const std::uint8_t* pair_code = nl.pair_code.data();
   for (std::size_t q = 0; q < k; ++q) {
     const std::uint32_t p = nl.pairs[q];
-    const double radsum = v.radsum(p);
-    nl.i[q] = pl.i[p], nl.j[q] = pl.j[p], nl.sx[q] = pl.sx[p], nl.sy[q] = pl.sy[p], nl.touch_sq[q] = radsum * radsum;
+    nl.i[q] = pl.i[p], nl.j[q] = pl.j[p], nl.code[q] = pair_code[p];
   }
   ws.near.x0.assign(g.x.begin(), g.x.end());
   ws.near.y0.assign(g.y.begin(), g.y.end());

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cstring>
+#include <stdexcept>
+#include <string>
 
 #include "contact/contact_selection.hpp"
 #include "core/rng.hpp"
@@ -46,9 +48,15 @@ TEST(NearTest, PackedEqualsScalarBitForBit) {
     const std::size_t n = nl.pairs.size();
     ASSERT_GT(n, 600u);
     ASSERT_NE(n % 8, 0u) << "the test wants a ragged tail";
-    const auto across = std::count_if(nl.sx.begin(), nl.sx.end(), [](double s) { return s != 0.0; }) +
-                        std::count_if(nl.sy.begin(), nl.sy.end(), [](double s) { return s != 0.0; });
-    ASSERT_GT(across, 20) << "pairs across the periodic boundary";
+    std::size_t across = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t p = nl.pairs[k];
+      // The codes give back the pair list's shifts, bit for bit.
+      EXPECT_EQ(std::memcmp(&list.pairs().sx[p], &nl.shift_x[nl.code[k] & 7], sizeof(double)), 0);
+      EXPECT_EQ(std::memcmp(&list.pairs().sy[p], &nl.shift_y[nl.code[k] >> 4], sizeof(double)), 0);
+      across += (nl.sx(k) != 0.0) + (nl.sy(k) != 0.0);
+    }
+    ASSERT_GT(across, 20u) << "pairs across the periodic boundary";
     // Move the grains a little (under half the near skin), as steps between remakes do: some pairs
     // close, some part.
     Rng rng(seed + 10);
@@ -73,7 +81,8 @@ TEST(NearTest, PackedEqualsScalarBitForBit) {
       for (std::size_t c = 0; c < ms; ++c) {
         EXPECT_GE(out_s[c], begin);
         EXPECT_LT(out_s[c], end);
-        EXPECT_LT(bs.rsq[c], nl.touch_sq[out_s[c]]);
+        const double radsum = g.radius[nl.i[out_s[c]]] + g.radius[nl.j[out_s[c]]];
+        EXPECT_LT(bs.rsq[c], radsum * radsum);
       }
     }
   }
@@ -112,6 +121,33 @@ TEST(NearTest, PackedFullPassFlagsEqualScalar) {
       EXPECT_GT(flagged(detail::kNearFlag | detail::kTouchFlag), 50) << "touching";
       EXPECT_GT(flagged(0), 50) << "neither";
     }
+  }
+}
+
+// The near list keeps a pair's shift as a code into its axis's 0, +L and -L: a pair list with any
+// other shift (none a periodic box makes) is refused, not coded wrong.
+TEST(NearTest, AFourthImageShiftIsRefused) {
+  Grains g = dense_grains(6);
+  PairList pl;
+  const auto make = [&pl](bool fourth) {
+    pl.clear();  // a new list, as a builder makes one
+    pl.add(0, 1, 0.0, 0.0), pl.add(0, 2, 6.0, 0.0), pl.add(1, 2, -6.0, 0.0), pl.add(1, 3, 0.0, 6.0);
+    if (fourth) pl.add(2, 3, 12.0, 0.0);
+  };
+  make(false);
+  ContactWorkspace ws;
+  ws.near.skin = 0.1;
+  ASSERT_TRUE(detail::prepare_selection(g, pl, ws, 1));
+  detail::select_share(g, pl, ws, true, 0, 1);
+  EXPECT_NO_THROW(detail::finish_selection(g, pl, ws, true, 1));
+  make(true);
+  ASSERT_TRUE(detail::prepare_selection(g, pl, ws, 1));
+  detail::select_share(g, pl, ws, true, 0, 1);
+  try {
+    detail::finish_selection(g, pl, ws, true, 1);
+    ADD_FAILURE() << "a shift of 2 L coded";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("image shift other than 0, +L and -L"), std::string::npos) << e.what();
   }
 }
 

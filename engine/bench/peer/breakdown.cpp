@@ -142,8 +142,8 @@ Machine measure_machine() {
 }
 
 Work step_work(const Breakdown& b, std::size_t grains) {
-  // Selection: per near pair 2 indices, 2 shifts, the contact distance, 6 doubles of positions and
-  // a flag, ~12 flops; at each near-list remake the same over every candidate (with radii, 2 flags).
+  // Selection: per near pair 2 indices, a shift code, 8 doubles of positions and radii and a flag,
+  // ~14 flops; at each near-list remake the same over every candidate (with radii, 2 flags).
   // Law: ~120 flops (divisions and roots counted once); through the grains and springs, the gather's
   // ~27 loads and the accumulation's 12 read-modify-writes (~51 memory operations); in the batch, the
   // gather's 17 stores, the law's ~27 loads and stores, the accumulation's 7 loads (~51). Per grain:
@@ -152,8 +152,8 @@ Work step_work(const Breakdown& b, std::size_t grains) {
   const double c = static_cast<double>(b.candidates), q = static_cast<double>(b.near),
                m = static_cast<double>(b.contacts), n = static_cast<double>(grains), r = b.near_rebuild_rate;
   Work w;
-  w.flops = 12 * q + 14 * c * r + 120 * m + 48 * n;
-  w.bytes = (8 + 16 + 8 + 48 + 1) * q + (8 + 16 + 64 + 2) * c * r + 51 * 8 * m + 52 * 8 * n;
+  w.flops = 14 * q + 14 * c * r + 120 * m + 48 * n;
+  w.bytes = (8 + 1 + 64 + 1) * q + (8 + 16 + 64 + 2) * c * r + 51 * 8 * m + 52 * 8 * n;
   w.batch_bytes = 51 * 8 * m;
   // Resident: 23 columns a grain (core/grains.hpp), a candidate's indices, shifts and spring (48 B)
   // and its flag, a near pair's copy (37 B), a contact's lent spring (two copies of 3 doubles) and
