@@ -155,10 +155,10 @@ Work step_work(const Breakdown& b, std::size_t grains) {
   w.flops = 14 * q + 14 * c * r + 120 * m + 48 * n;
   w.bytes = (8 + 1 + 64 + 1) * q + (8 + 16 + 64 + 2) * c * r + 51 * 8 * m + 52 * 8 * n;
   w.batch_bytes = 51 * 8 * m;
-  // Resident: 23 columns a grain (core/grains.hpp), a candidate's indices, shifts and spring (48 B)
-  // and its flag, a near pair's copy (37 B), a contact's lent spring (two copies of 3 doubles) and
-  // pair; the batch is one chunk's (pair_forces.hpp), ~120 KiB whatever N.
-  w.resident = 23 * 8 * n + 49 * c + 37 * q + 52 * m + 120 * 1024.0;
+  // Resident: 23 columns a grain (core/grains.hpp), a candidate's indices, shifts and spring (48 B),
+  // its flag and shift code, a near pair's copy (14 B), a contact's lent spring (two copies of 3
+  // doubles) and pair; the batch is one chunk's (pair_forces.hpp), ~120 KiB whatever N.
+  w.resident = 23 * 8 * n + 50 * c + 14 * q + 52 * m + 120 * 1024.0;
   return w;
 }
 
