@@ -91,8 +91,9 @@ int main(int argc, char** argv) {
                 "do not keep the energy ledger (its /timeseries columns: 2-19 % of a step, make bench)");
   int threads = 1;
   run->add_option("--threads", threads,
-                  "cores for this one case; the trajectory is the same bit for bit for any count. Campaigns "
-                  "run one case per core, which is faster on a 2-core machine (README, Speed)")
+                  "cores for this one case; the trajectory is the same bit for bit for any count. On the "
+                  "README's 2-core machine two threads pay from ~10^4 grains (1.3-1.5x), not at the paper's "
+                  "~1100 (0.3-0.9x); campaigns run one case per core, faster still (README, Speed)")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
   std::string engine;
