@@ -11,6 +11,7 @@
 #include "app/run_file.hpp"
 #include "app/run_loop.hpp"
 #include "app/run_observers.hpp"
+#include "app/stop_signals.hpp"
 #include "io/base_file.hpp"
 #include "io/warm_start.hpp"
 #include "setup/bumpy_base.hpp"
@@ -21,6 +22,9 @@ namespace vibrochute {
 // Set-up, resume, the loop, the run file: each step's observers in app/run_observers.hpp, the
 // checkpoint in app/run_checkpoint.hpp, the files in app/run_file.hpp.
 RunSummary run_scene(const Scene& scene, const RunOptions& options) {
+  // From here on a stop signal is kept, not fatal: the set-up (a base poured, a checkpoint read) can
+  // take seconds, and scancel or Slurm's time limit may come then; the loop stops at its first step.
+  const ScopedStopSignals stop_signals;
   if (scene.run.engine == "lammps") return run_scene_on_lammps(scene, options);  // LAMMPS steps, we observe
   // ---- Set-up: the base, the flowing grains (a packing, or a warm start's), the physics.
   RunSetUp setup = set_up_run(scene);
