@@ -41,8 +41,7 @@ struct NearList {
   Column x0, y0, z0;                // the positions it was made at
   std::uint64_t generation = 0;     // the pair list's it was made from
   std::size_t builds = 0;
-  std::vector<std::uint8_t> pair_code;  // every candidate's code, of the pair list of generation `shifts_of`
-  std::uint64_t shifts_of = 0;
+  std::vector<std::uint8_t> pair_code;  // every candidate's code, of the pair list of `generation`
 
   double sx(std::size_t k) const { return shift_x[code[k] & 7]; }
   double sy(std::size_t k) const { return shift_y[code[k] >> 4]; }

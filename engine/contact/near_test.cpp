@@ -24,6 +24,11 @@ namespace {
 // Pairs [k, k + 8) as columns: their separations at their images, |.|^2 and, with Radii, R_i + R_j.
 // Each pair's two records subtracted (with Radii, their radii added) as one vector; the eight
 // transposed by unpacking and one permute. Lanes at or past `lanes` read record 0; `live` masks them.
+// Lanes [0, lanes) of eight, all of them when not a tail.
+template <bool Tail>
+[[gnu::always_inline]] inline __mmask8 live_lanes(unsigned lanes) {
+  return Tail ? static_cast<__mmask8>((1u << lanes) - 1) : static_cast<__mmask8>(0xff);
+}
 struct EightPairs {
   __m512d dx, dy, dz, rsq, radsum;
   __mmask8 live;
@@ -48,7 +53,7 @@ template <bool Tail, bool Radii>
   const __m512d t2 = _mm512_unpacklo_pd(e[2], e[3]), t3 = _mm512_unpackhi_pd(e[2], e[3]);
   const __m512i even = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), odd = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
   EightPairs q;
-  q.live = Tail ? static_cast<__mmask8>((1u << lanes) - 1) : static_cast<__mmask8>(0xff);
+  q.live = live_lanes<Tail>(lanes);
   q.dx = _mm512_add_pd(_mm512_permutex2var_pd(t0, even, t2), sx);
   q.dy = _mm512_add_pd(_mm512_permutex2var_pd(t1, even, t3), sy);
   q.dz = _mm512_permutex2var_pd(t0, odd, t2);
@@ -102,7 +107,7 @@ template <bool Tail>
                                               const std::uint32_t* __restrict pj, const double* __restrict sx,
                                               const double* __restrict sy, __m512d skin, std::size_t k, unsigned lanes,
                                               std::uint8_t* __restrict flags) {
-  const __mmask8 live = Tail ? static_cast<__mmask8>((1u << lanes) - 1) : static_cast<__mmask8>(0xff);
+  const __mmask8 live = live_lanes<Tail>(lanes);
   const EightPairs q = eight_pairs<Tail, true>(p, pi, pj, _mm512_maskz_loadu_pd(live, sx + k),
                                                _mm512_maskz_loadu_pd(live, sy + k), k, lanes);
   const __m512d reach = _mm512_add_pd(q.radsum, skin);

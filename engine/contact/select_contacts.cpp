@@ -171,7 +171,8 @@ std::size_t select_near_scalar(const Grains& g, NearList& nl, std::size_t begin,
 namespace {
 // Each axis's shifts are 0, the largest and the smallest of the pair list's (a periodic box's 0,
 // +L, -L): coded 0, 1, 2 by their bits, so the table gives back every shift's bits (also where two
-// of the three are equal). Once a pair list, for every candidate (unit stride: it vectorises).
+// of the three are equal). Once a pair list (the near list's generation says which it was made
+// from), for every candidate (unit stride: it vectorises).
 void code_shifts(const PairList& pl, NearList& nl) {
   const std::size_t n = pl.size();
   const double *sx = pl.sx.data(), *sy = pl.sy.data();
@@ -181,7 +182,7 @@ void code_shifts(const PairList& pl, NearList& nl) {
   nl.shift_x = {0.0, x_hi, x_lo}, nl.shift_y = {0.0, y_hi, y_lo};
   const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
   const std::uint64_t xh = bits(x_hi), xl = bits(x_lo), yh = bits(y_hi), yl = bits(y_lo);
-  if (nl.pair_code.size() < n) nl.pair_code.resize(n + n / 4 + 16);
+  grow_to(nl.pair_code, n);
   std::uint8_t* __restrict code = nl.pair_code.data();
   unsigned odd = 0;  // a shift none of the three is
   for (std::size_t p = 0; p < n; ++p) {
@@ -191,7 +192,6 @@ void code_shifts(const PairList& pl, NearList& nl) {
     code[p] = static_cast<std::uint8_t>((hx + (lx & ~hx) * 2) | (hy + (ly & ~hy) * 2) << 4);
   }
   if (odd) throw std::logic_error("near list: an image shift other than 0, +L and -L along an axis");
-  nl.shifts_of = pl.generation;
 }
 
 }  // namespace
@@ -211,7 +211,7 @@ void finish_selection(const Grains& g, const PairList& pl, ContactWorkspace& ws,
   ws.near.pairs.resize(k);
   NearList& nl = ws.near;
   nl.i.resize(k), nl.j.resize(k), nl.code.resize(k);
-  if (nl.shifts_of != pl.generation) code_shifts(pl, nl);
+  if (nl.generation != pl.generation) code_shifts(pl, nl);  // a near list of another pair list before
   const std::uint8_t* pair_code = nl.pair_code.data();
   for (std::size_t q = 0; q < k; ++q) {
     const std::uint32_t p = nl.pairs[q];
